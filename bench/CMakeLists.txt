@@ -1,0 +1,3 @@
+# Commands that print performance figures (never timed unit tests).
+add_executable(ballast_bench_settle settle.cpp)
+target_link_libraries(ballast_bench_settle PRIVATE ballast_engine)

@@ -1,0 +1,169 @@
+// Settling benchmark: a fixed random pack of polydisperse spheres (Hertz-Mindlin with rolling friction)
+// falls into a box for a fixed number of steps. Prints sphere-steps per second and contacts per sphere for
+// 1 and 2 threads, with the box made of planes and again of triangle meshes (wall contacts must cost no
+// more than particle contacts).
+//
+//   ballast_bench_settle [--spheres N] [--steps N] [--warmup N]
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "engine/simulation.hpp"
+
+using namespace ballast::engine;
+
+namespace {
+
+struct Options {
+  std::size_t spheres = 20000;
+  int steps = 2000;
+  int warmup = 200;
+};
+
+// A box floor or side as a triangulated square (divisions x divisions cells), facing `normal`.
+TriangleMesh square_mesh(const Vec3& centre, const Vec3& u, const Vec3& v, int divisions) {
+  TriangleMesh m;
+  for (int a = 0; a <= divisions; ++a)
+    for (int b = 0; b <= divisions; ++b)
+      m.vertices.push_back(centre + u * (2.0 * a / divisions - 1.0) + v * (2.0 * b / divisions - 1.0));
+  auto id = [&](int a, int b) { return static_cast<std::uint32_t>(a * (divisions + 1) + b); };
+  for (int a = 0; a < divisions; ++a)
+    for (int b = 0; b < divisions; ++b) {
+      m.triangles.push_back({id(a, b), id(a + 1, b), id(a + 1, b + 1)});
+      m.triangles.push_back({id(a, b), id(a + 1, b + 1), id(a, b + 1)});
+    }
+  return m;
+}
+
+// The bench box: a floor and four sides of half-width `half_width`, planes or 16 x 16-cell meshes.
+void add_box(Scene& s, double half_width, double height, bool mesh_walls) {
+  const Vec3 ex = Vec3::UnitX(), ey = Vec3::UnitY(), ez = Vec3::UnitZ();
+  struct Face {
+    Vec3 point, normal, u, v;
+  };
+  const double h = 0.5 * height;
+  const std::vector<Face> faces = {
+      {Vec3(0, 0, 0), ez, ex * half_width, ey * half_width},
+      {Vec3(-half_width, 0, h), ex, ey * half_width, ez * h},
+      {Vec3(half_width, 0, h), -ex, ey * half_width, ez * h},
+      {Vec3(0, -half_width, h), ey, ex * half_width, ez * h},
+      {Vec3(0, half_width, h), -ey, ex * half_width, ez * h},
+  };
+  for (const Face& f : faces) {
+    WallSpec w;
+    w.material = 1;
+    if (mesh_walls) {
+      w.shape = MeshShape{square_mesh(f.point, f.u, f.v, 16), "bench"};
+    } else {
+      w.shape = PlaneShape{f.point, f.normal};
+    }
+    s.walls.push_back(w);
+  }
+}
+
+// Paper materials at the reduced modulus of the repose test (5.45e8 Pa) and the paper's optimum contact
+// parameters (e 0.72, mu_s 0.56, mu_r 0.27, CDT rolling friction).
+Scene base_scene() {
+  Scene s;
+  s.seed = 2024;
+  s.materials = {{"ballast", 2600.0, 5.45e8, 0.24}, {"steel", 7800.0, 5.45e8, 0.3}};
+  s.interactions = {{0, 0, 0.72, 0.56, 0.27, RollingModel::ConstantTorque, {}, 0.3},
+                    {0, 1, 0.72, 0.52, 0.27, RollingModel::ConstantTorque, {}, 0.3}};
+  s.domain.min = Vec3(-2, -2, -0.5);
+  s.domain.max = Vec3(2, 2, 4);
+  s.time.duration = 1.0;
+  return s;
+}
+
+constexpr double kHalfWidth = 1.2;
+constexpr double kHeight = 3.0;
+
+// The fixed random pack: spheres with radii of the special-grade band (sieve sizes 22.4-63 mm) on a
+// jittered lattice, fixed by the seed, then settled (untimed) under gravity with strong damping into a
+// resting bed, so the timed steps see the contacts of a real heap rather than free flight.
+ParticleArrays prepare_pack(const Options& o) {
+  Scene s = base_scene();
+  s.interactions[0].restitution = s.interactions[1].restitution = 0.2;
+  add_box(s, kHalfWidth, kHeight, false);
+  const double r_min = 0.0112, r_max = 0.0315;
+  std::mt19937_64 rng(s.seed);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const double spacing = 2.0 * r_max * 1.02;
+  const int per_row = static_cast<int>(2.0 * (kHalfWidth - r_max) / spacing);
+  for (std::size_t k = 0; k < o.spheres; ++k) {
+    const int layer = static_cast<int>(k / (per_row * per_row));
+    const int in_layer = static_cast<int>(k % (per_row * per_row));
+    SphereSpec p;
+    p.radius = r_min + (r_max - r_min) * unit(rng);
+    const double slack = 0.5 * (spacing - 2.0 * p.radius);
+    p.position = Vec3(-kHalfWidth + r_max + spacing * (in_layer % per_row) + 0.5 * spacing,
+                      -kHalfWidth + r_max + spacing * (in_layer / per_row) + 0.5 * spacing,
+                      r_max + spacing * (layer + 0.5));
+    p.position += Vec3(unit(rng) - 0.5, unit(rng) - 0.5, unit(rng) - 0.5) * 2.0 * slack;
+    s.particles.push_back(p);
+  }
+  s.threads = 2;
+  Simulation sim(s);
+  const auto start = std::chrono::steady_clock::now();
+  const double fall_time = std::sqrt(2.0 * s.particles.back().position.z() / 9.81);
+  sim.advance_to(fall_time + 0.3);
+  std::printf("prepared the pack in %.1f s (%.2f s simulated, %llu steps): kinetic energy %.3g J, "
+              "contacts/sphere %.2f\n",
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), sim.time(),
+              static_cast<unsigned long long>(sim.steps()), sim.kinetic_energy(),
+              static_cast<double>(sim.contact_count()) / static_cast<double>(o.spheres));
+  return sim.particles();
+}
+
+void measure(const Options& o, const ParticleArrays& pack, bool mesh_walls) {
+  double single_rate = 0.0;
+  for (int threads : {1, 2}) {
+    Scene scene = base_scene();
+    add_box(scene, kHalfWidth, kHeight, mesh_walls);
+    for (std::size_t i = 0; i < pack.size(); ++i) {
+      scene.particles.push_back({0, pack.radius[i], pack.position[i], pack.velocity[i], pack.angular_velocity[i]});
+    }
+    scene.threads = threads;
+    Simulation sim(scene);
+    for (int k = 0; k < o.warmup; ++k) sim.step();
+    const auto start = std::chrono::steady_clock::now();
+    for (int k = 0; k < o.steps; ++k) sim.step();
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double rate = static_cast<double>(pack.size()) * o.steps / seconds;
+    if (threads == 1) single_rate = rate;
+    std::printf("%-5s walls  threads %d  %7.2f s  %6.2f M sphere-steps/s  contacts/sphere %.2f  speed-up %.2f\n",
+                mesh_walls ? "mesh" : "plane", threads, seconds, rate / 1e6,
+                static_cast<double>(sim.contact_count()) / static_cast<double>(pack.size()), rate / single_rate);
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  for (int a = 1; a + 1 < argc; a += 2) {
+    const std::string flag = argv[a];
+    const long value = std::strtol(argv[a + 1], nullptr, 10);
+    if (value <= 0) {
+      std::fprintf(stderr, "%s: needs a positive whole number\n", flag.c_str());
+      return 2;
+    }
+    if (flag == "--spheres") o.spheres = static_cast<std::size_t>(value);
+    else if (flag == "--steps") o.steps = static_cast<int>(value);
+    else if (flag == "--warmup") o.warmup = static_cast<int>(value);
+    else {
+      std::fprintf(stderr, "unknown option %s (use --spheres, --steps, --warmup)\n", flag.c_str());
+      return 2;
+    }
+  }
+  std::printf("settle benchmark: %zu spheres, %d warm-up + %d timed steps, Hertz-Mindlin + CDT rolling friction\n",
+              o.spheres, o.warmup, o.steps);
+  const ParticleArrays pack = prepare_pack(o);
+  measure(o, pack, false);
+  measure(o, pack, true);
+  return 0;
+}

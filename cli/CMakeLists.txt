@@ -1,0 +1,6 @@
+# The `ballast` command: git-style subcommands over the engine and the scene-file edge.
+add_executable(ballast
+  main.cpp
+  run_command.cpp
+)
+target_link_libraries(ballast PRIVATE ballast_scene)

@@ -1,0 +1,38 @@
+#pragma once
+/// The subcommands of `ballast` and what they share: argument errors, scene loading and exit codes.
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "scene/scene_loader.hpp"
+
+namespace ballast::cli {
+
+/// Process exit codes.
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitFailure = 1;     ///< anything else, such as a result folder that cannot be written
+inline constexpr int kExitBadInput = 2;    ///< bad command line or bad scene
+inline constexpr int kExitSimulation = 3;  ///< the simulation stopped on a guard
+
+/// A bad command line; the message says what is wrong and the usage is printed after it.
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// A scene file that was refused, with its path in the message: "scene PATH: /pointer: reason".
+class SceneInputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// scene::read_scene_file, with the path put into the error message. Throws SceneInputError.
+scene::SceneFile load_scene(const std::string& path);
+
+/// A subcommand: called with the arguments after its name, returns the exit code, reports errors by throwing.
+using CommandFunction = int (*)(const std::vector<std::string>& args);
+
+/// `ballast run SCENE.json [--out DIR]`.
+int run_command(const std::vector<std::string>& args);
+
+}  // namespace ballast::cli

@@ -1,0 +1,98 @@
+// `ballast`: a table of subcommands, and the one place that turns exceptions into messages and exit codes.
+#include <exception>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "cli/commands.hpp"
+#include "engine/errors.hpp"
+#include "engine/simulation.hpp"
+#include "scene/scene_loader.hpp"
+
+namespace ballast::cli {
+
+scene::SceneFile load_scene(const std::string& path) {
+  try {
+    return scene::read_scene_file(path);
+  } catch (const scene::SceneFileError& error) {
+    throw SceneInputError("scene " + path + ": " + error.what());
+  }
+}
+
+namespace {
+
+int version_command(const std::vector<std::string>& args) {
+  if (!args.empty()) throw UsageError("version takes no arguments");
+  std::cout << engine::engine_version() << "\n";
+  return kExitOk;
+}
+
+int help_command(const std::vector<std::string>& args);
+
+struct Command {
+  const char* name;
+  const char* arguments;
+  const char* summary;
+  CommandFunction function;
+};
+
+// One line per subcommand.
+constexpr Command kCommands[] = {
+    {"run", "SCENE.json [--out DIR]", "run a scene; write DIR/result.json and DIR/scene.json (DIR: ./result)",
+     run_command},
+    {"version", "", "print the engine version", version_command},
+    {"help", "", "print this help", help_command},
+};
+
+void print_usage() {
+  std::cerr << "usage: ballast <command> [arguments]\n\ncommands:\n";
+  for (const Command& command : kCommands) {
+    const std::string synopsis = std::string(command.name) + " " + command.arguments;
+    std::cerr << "  " << synopsis << std::string(synopsis.size() < 32 ? 32 - synopsis.size() : 1, ' ')
+              << command.summary << "\n";
+  }
+}
+
+// Help is for people reading a terminal, not for scripts, so it shares the usage-error exit code.
+int help_command(const std::vector<std::string>&) {
+  print_usage();
+  return kExitBadInput;
+}
+
+int dispatch(int argc, char** argv) {
+  if (argc < 2) return help_command({});
+  const std::string name = argv[1];
+  const std::vector<std::string> args(argv + 2, argv + argc);
+  for (const Command& command : kCommands) {
+    if (name == command.name) return command.function(args);
+  }
+  std::cerr << "error: unknown command '" << name << "'\n";
+  return help_command({});
+}
+
+}  // namespace
+}  // namespace ballast::cli
+
+int main(int argc, char** argv) {
+  namespace cli = ballast::cli;
+  namespace engine = ballast::engine;
+  try {
+    return cli::dispatch(argc, argv);
+  } catch (const cli::UsageError& error) {
+    std::cerr << "error: " << error.what() << "\n";
+    cli::print_usage();
+    return cli::kExitBadInput;
+  } catch (const cli::SceneInputError& error) {
+    std::cerr << "error: " << error.what() << "\n";
+    return cli::kExitBadInput;
+  } catch (const engine::SceneError& error) {
+    std::cerr << "error: scene: " << error.what() << "\n";
+    return cli::kExitBadInput;
+  } catch (const engine::SimulationError& error) {
+    std::cerr << "error: simulation stopped: " << error.what() << "\n";
+    return cli::kExitSimulation;
+  } catch (const std::exception& error) {
+    std::cerr << "error: " << error.what() << "\n";
+    return cli::kExitFailure;
+  }
+}

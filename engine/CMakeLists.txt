@@ -1,0 +1,15 @@
+# The DEM engine: contact laws, walls, neighbour search, integration. Knows no JSON, HTTP or SQLite.
+add_library(ballast_engine
+  contact_law.cpp
+  material.cpp
+  neighbor_list.cpp
+  simulation.cpp
+  stl.cpp
+  thread_pool.cpp
+  time_step.cpp
+  triangle_mesh.cpp
+  walls.cpp
+)
+target_include_directories(ballast_engine PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(ballast_engine PUBLIC Eigen3::Eigen Threads::Threads)
+target_compile_definitions(ballast_engine PRIVATE BALLAST_ENGINE_VERSION="${PROJECT_VERSION}")

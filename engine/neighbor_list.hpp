@@ -1,0 +1,25 @@
+#pragma once
+/// Verlet pair lists built from a cell list, with a skin so they last several steps.
+#include <cstdint>
+#include <vector>
+
+#include "engine/particles.hpp"
+#include "engine/thread_pool.hpp"
+
+namespace ballast::engine {
+
+/// Candidate pairs (i < j, sorted by i then j) whose gap was below the skin at build time, and for each
+/// particle the pairs it belongs to (CSR), so forces can be gathered per particle in a fixed order.
+struct PairList {
+  std::vector<std::uint32_t> first, second;
+  std::vector<std::uint32_t> particle_start;  ///< size N+1
+  std::vector<std::uint32_t> particle_entries;  ///< 2 * pair + (0 if the particle is `first`, 1 if `second`)
+
+  std::size_t size() const { return first.size(); }
+};
+
+/// Rebuilds `out` for the active particles: pairs whose surfaces are closer than `skin` (m). Uses cells of
+/// edge 2 r_max + skin over the particles' bounding box. The result does not depend on the pool's size.
+void build_pair_list(const ParticleArrays& particles, double skin, ThreadPool& pool, PairList& out);
+
+}  // namespace ballast::engine

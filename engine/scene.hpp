@@ -1,0 +1,92 @@
+#pragma once
+/// The plain description of a simulation: what the scene file says, already validated and in SI units.
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "engine/material.hpp"
+#include "engine/triangle_mesh.hpp"
+#include "engine/vec.hpp"
+
+namespace ballast::engine {
+
+/// One spherical particle at the start of a run.
+struct SphereSpec {
+  std::uint32_t material = 0;
+  double radius = 0.01;  ///< m
+  Vec3 position = Vec3::Zero();
+  Vec3 velocity = Vec3::Zero();
+  Vec3 angular_velocity = Vec3::Zero();  ///< rad/s
+};
+
+/// An infinite plane; particles touch the side the normal points to.
+struct PlaneShape {
+  Vec3 point = Vec3::Zero();
+  Vec3 normal = Vec3::UnitZ();
+};
+
+/// A finite open tube of zero thickness (touched from inside or outside, and at its rims).
+struct CylinderShape {
+  Vec3 base = Vec3::Zero();
+  Vec3 axis = Vec3::UnitZ();  ///< unit vector from the base circle toward the top circle
+  double radius = 0.125;      ///< m
+  double height = 0.9;        ///< m
+};
+
+/// A triangle mesh wall.
+struct MeshShape {
+  TriangleMesh mesh;
+  std::string source;  ///< the STL path it was read from
+};
+
+/// A wall: a shape, a material, and a prescribed translation velocity.
+struct WallSpec {
+  std::uint32_t material = 0;
+  Vec3 velocity = Vec3::Zero();      ///< m/s, constant
+  Vec3 torque_point = Vec3::Zero();  ///< point (at t = 0, moving with the wall) about which torque is reported
+  std::variant<PlaneShape, CylinderShape, MeshShape> shape;
+};
+
+/// The box outside which particles are removed as lost.
+struct Domain {
+  Vec3 min = Vec3::Constant(-1.0);
+  Vec3 max = Vec3::Constant(1.0);
+  double max_lost_fraction = 0.05;  ///< a run stops once more than this fraction is lost
+};
+
+/// Run length and time stepping.
+struct TimeSettings {
+  double duration = 0.01;            ///< s
+  std::optional<double> time_step;   ///< s; empty means rayleigh_fraction x Rayleigh time
+  double rayleigh_fraction = 0.2;    ///< of the smallest sphere's Rayleigh time
+  double output_interval = 0.001;    ///< s between samples of energy and wall loads
+};
+
+/// Neighbour search settings.
+struct NeighborSettings {
+  double skin_fraction = 0.5;  ///< Verlet skin as a fraction of the smallest radius
+};
+
+/// Run guards.
+struct GuardSettings {
+  double max_overlap_fraction = 0.3;  ///< overlap / smaller radius above which the run stops
+};
+
+/// Everything a run needs.
+struct Scene {
+  std::uint64_t seed = 1;
+  Vec3 gravity{0.0, 0.0, -9.81};
+  std::vector<Material> materials;
+  std::vector<Interaction> interactions;
+  std::vector<SphereSpec> particles;
+  std::vector<WallSpec> walls;
+  Domain domain;
+  TimeSettings time;
+  NeighborSettings neighbor;
+  GuardSettings guards;
+  int threads = 1;
+};
+
+}  // namespace ballast::engine

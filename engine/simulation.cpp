@@ -1,0 +1,655 @@
+#include "engine/simulation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+#include "engine/contact_law.hpp"
+#include "engine/errors.hpp"
+#include "engine/neighbor_list.hpp"
+#include "engine/thread_pool.hpp"
+#include "engine/time_step.hpp"
+#include "engine/walls.hpp"
+
+#ifndef BALLAST_ENGINE_VERSION
+#define BALLAST_ENGINE_VERSION "unknown"
+#endif
+
+namespace ballast::engine {
+namespace {
+
+// Work is split into chunks of fixed size, never by thread count, and every chunk writes only its own
+// slots; sums are then taken in chunk order. This makes results bit-identical for any number of threads.
+constexpr std::size_t kParticleChunk = 256;
+constexpr std::size_t kPairChunk = 2048;
+constexpr std::uint32_t kNoTriangle = 0xffffffffu;
+
+/// History of one particle-wall contact, kept per particle sorted by (wall, triangle).
+struct WallHistory {
+  std::uint32_t wall = 0;
+  std::uint32_t triangle = kNoTriangle;  // mesh face the contact was found on; none for analytic walls
+  TangentialHistory tangential;
+  RollingHistory rolling;
+};
+
+/// A mesh triangle near a particle at the last neighbour-list build.
+struct MeshCandidate {
+  std::uint32_t wall;
+  std::uint32_t triangle;
+};
+
+/// The worst overlap seen by one chunk of work, for the guard.
+struct OverlapRecord {
+  double ratio = 0.0;
+  std::uint32_t particle = 0;
+  std::int64_t partner = -1;  // particle index, or -(wall + 2) for a wall
+};
+
+/// Per-chunk output of the particle pass.
+struct ChunkTally {
+  OverlapRecord worst;
+  std::size_t contacts = 0;
+};
+
+std::string describe_partner(const ParticleArrays& particles, std::int64_t partner) {
+  std::ostringstream s;
+  if (partner >= 0) {
+    s << "particle " << particles.id[static_cast<std::size_t>(partner)];
+  } else {
+    s << "wall " << (-partner - 2);
+  }
+  return s.str();
+}
+
+}  // namespace
+
+struct Simulation::Impl {
+  // Settings.
+  Vec3 gravity;
+  Domain domain;
+  GuardSettings guards;
+  std::unique_ptr<ThreadPool> pool;
+  double dt = 0.0;
+  double skin = 0.0;
+  double rayleigh = 0.0;
+  std::size_t material_count = 0;
+  std::vector<PairParameters> pair_table;  // [material_a * material_count + material_b]
+  std::vector<std::uint8_t> pair_defined;
+  std::vector<WallSpec> walls;
+  std::vector<MeshIndex> mesh_index;  // one per wall; empty for analytic walls
+  std::vector<std::string> warnings;
+
+  // State.
+  ParticleArrays particles;
+  double time = 0.0;
+  std::uint64_t steps = 0;
+  std::size_t initial_count = 0;
+  std::vector<LostParticle> lost;
+
+  // Neighbour lists and contact histories.
+  PairList pairs;
+  std::vector<TangentialHistory> pair_tangential;
+  std::vector<RollingHistory> pair_rolling;
+  std::vector<Vec3> pair_force, pair_torque_first, pair_torque_second;  // force on `first`
+  std::vector<Vec3> position_at_build;
+  std::vector<Vec3> wall_offset_at_build;
+  std::vector<std::uint32_t> mesh_candidate_start;
+  std::vector<MeshCandidate> mesh_candidates;
+  std::vector<std::vector<WallHistory>> wall_history;  // per particle
+
+  // Outputs of the last force pass.
+  std::vector<WallLoad> wall_loads;
+  std::size_t contacts = 0;
+
+  const PairParameters& pair(std::uint32_t a, std::uint32_t b) const {
+    return pair_table[a * material_count + b];
+  }
+  Vec3 wall_offset(std::size_t w) const { return walls[w].velocity * time; }
+
+  void setup(const Scene& scene);
+  void rebuild_neighbors();
+  void compute_forces(bool finish_step);
+  void check_guard(const OverlapRecord& worst) const;
+  void kick_and_drift();
+};
+
+void Simulation::Impl::setup(const Scene& scene) {
+  gravity = scene.gravity;
+  domain = scene.domain;
+  guards = scene.guards;
+  pool = std::make_unique<ThreadPool>(std::max(1, scene.threads));
+  walls = scene.walls;
+  material_count = scene.materials.size();
+  if (material_count == 0) throw SceneError("materials: at least one material is needed");
+
+  pair_table.assign(material_count * material_count, PairParameters{});
+  pair_defined.assign(material_count * material_count, 0);
+  for (const Interaction& interaction : scene.interactions) {
+    const auto a = interaction.material_a, b = interaction.material_b;
+    if (a >= material_count || b >= material_count) throw SceneError("interactions: unknown material index");
+    if (pair_defined[a * material_count + b]) {
+      throw SceneError("interactions: materials '" + scene.materials[a].name + "' and '" + scene.materials[b].name +
+                       "' have more than one interaction entry");
+    }
+    const PairParameters p = pair_parameters(scene.materials[a], scene.materials[b], interaction);
+    pair_table[a * material_count + b] = pair_table[b * material_count + a] = p;
+    pair_defined[a * material_count + b] = pair_defined[b * material_count + a] = 1;
+  }
+
+  // Every pair of materials that can touch needs its own contact parameters; refuse the scene otherwise.
+  std::vector<std::uint8_t> particle_material(material_count, 0);
+  for (const SphereSpec& s : scene.particles) {
+    if (s.material >= material_count) throw SceneError("particles: unknown material index");
+    particle_material[s.material] = 1;
+  }
+  for (std::size_t a = 0; a < material_count; ++a) {
+    if (!particle_material[a]) continue;
+    for (std::size_t b = 0; b < material_count; ++b) {
+      if (particle_material[b] && !pair_defined[a * material_count + b]) {
+        throw SceneError("interactions: particles of '" + scene.materials[a].name + "' and '" +
+                         scene.materials[b].name + "' can touch but have no interaction entry");
+      }
+    }
+    for (std::size_t w = 0; w < walls.size(); ++w) {
+      if (walls[w].material >= material_count) throw SceneError("walls: unknown material index");
+      if (!pair_defined[a * material_count + walls[w].material]) {
+        throw SceneError("interactions: particles of '" + scene.materials[a].name + "' and wall " +
+                         std::to_string(w) + " of '" + scene.materials[walls[w].material].name +
+                         "' can touch but have no interaction entry");
+      }
+    }
+  }
+
+  // Particles.
+  const std::size_t n = scene.particles.size();
+  initial_count = n;
+  particles.id.resize(n);
+  particles.material.resize(n);
+  particles.radius.resize(n);
+  particles.mass.resize(n);
+  particles.inertia.resize(n);
+  particles.position.resize(n);
+  particles.velocity.resize(n);
+  particles.angular_velocity.resize(n);
+  particles.force.assign(n, Vec3::Zero());
+  particles.torque.assign(n, Vec3::Zero());
+  particles.active.assign(n, 1);
+  double min_radius = std::numeric_limits<double>::max();
+  rayleigh = std::numeric_limits<double>::max();
+  for (std::size_t i = 0; i < n; ++i) {
+    const SphereSpec& s = scene.particles[i];
+    if (!(s.radius > 0.0)) throw SceneError("particles/" + std::to_string(i) + "/radius: must be > 0");
+    const Material& m = scene.materials[s.material];
+    particles.id[i] = static_cast<std::uint32_t>(i);
+    particles.material[i] = s.material;
+    particles.radius[i] = s.radius;
+    particles.mass[i] = m.density * 4.0 / 3.0 * std::numbers::pi * s.radius * s.radius * s.radius;
+    particles.inertia[i] = 0.4 * particles.mass[i] * s.radius * s.radius;  // solid sphere
+    particles.position[i] = s.position;
+    particles.velocity[i] = s.velocity;
+    particles.angular_velocity[i] = s.angular_velocity;
+    min_radius = std::min(min_radius, s.radius);
+    rayleigh = std::min(rayleigh, engine::rayleigh_time(s.radius, m));
+  }
+
+  // Time step: a fraction of the smallest sphere's Rayleigh time unless set by hand.
+  if (scene.time.time_step) {
+    dt = *scene.time.time_step;
+    if (n > 0 && dt > 0.3 * rayleigh) {
+      std::ostringstream s;
+      s << "time.time_step " << dt << " s is " << dt / rayleigh
+        << " Rayleigh times of the smallest sphere (above 0.3): the run may be unstable";
+      warnings.push_back(s.str());
+    }
+  } else {
+    if (n == 0) throw SceneError("time/time_step: 'auto' needs at least one particle; give a number");
+    dt = scene.time.rayleigh_fraction * rayleigh;
+  }
+  if (!(dt > 0.0)) throw SceneError("time/time_step: must be > 0");
+  skin = scene.neighbor.skin_fraction * (n > 0 ? min_radius : 0.0);
+
+  mesh_index.resize(walls.size());
+  double max_radius = 0.0;
+  for (double r : particles.radius) max_radius = std::max(max_radius, r);
+  for (std::size_t w = 0; w < walls.size(); ++w) {
+    if (const auto* mesh = std::get_if<MeshShape>(&walls[w].shape)) {
+      if (mesh->mesh.triangles.empty()) throw SceneError("walls/" + std::to_string(w) + ": mesh has no triangles");
+      mesh_index[w] = MeshIndex(mesh->mesh, std::max(2.0 * max_radius + skin, 1e-6));
+    }
+  }
+
+  wall_loads.assign(walls.size(), WallLoad{});
+  wall_history.assign(n, {});
+  rebuild_neighbors();
+  compute_forces(false);
+}
+
+void Simulation::Impl::rebuild_neighbors() {
+  std::vector<std::uint32_t> old_first = std::move(pairs.first), old_second = std::move(pairs.second);
+  std::vector<TangentialHistory> old_tangential = std::move(pair_tangential);
+  std::vector<RollingHistory> old_rolling = std::move(pair_rolling);
+  build_pair_list(particles, skin, *pool, pairs);
+
+  // Carry each surviving pair's history over: both lists are sorted by (first, second).
+  const std::size_t count = pairs.size();
+  pair_tangential.assign(count, TangentialHistory{});
+  pair_rolling.assign(count, RollingHistory{});
+  std::size_t k = 0;
+  for (std::size_t p = 0; p < count; ++p) {
+    const auto key = std::make_pair(pairs.first[p], pairs.second[p]);
+    while (k < old_first.size() && std::make_pair(old_first[k], old_second[k]) < key) ++k;
+    if (k < old_first.size() && old_first[k] == key.first && old_second[k] == key.second) {
+      pair_tangential[p] = old_tangential[k];
+      pair_rolling[p] = old_rolling[k];
+    }
+  }
+  pair_force.assign(count, Vec3::Zero());
+  pair_torque_first.assign(count, Vec3::Zero());
+  pair_torque_second.assign(count, Vec3::Zero());
+
+  // Mesh triangles within reach of each particle until the next rebuild.
+  const std::size_t n = particles.size();
+  mesh_candidate_start.assign(n + 1, 0);
+  mesh_candidates.clear();
+  bool any_mesh = false;
+  for (const auto& w : walls) any_mesh |= std::holds_alternative<MeshShape>(w.shape);
+  if (any_mesh) {
+    const std::size_t chunks = (n + kParticleChunk - 1) / kParticleChunk;
+    std::vector<std::vector<MeshCandidate>> per_chunk(chunks);
+    pool->for_each_chunk(chunks, [&](std::size_t chunk) {
+      std::vector<std::uint32_t> found;
+      std::vector<MeshContact> near;
+      const std::size_t end = std::min(n, (chunk + 1) * kParticleChunk);
+      for (std::size_t i = chunk * kParticleChunk; i < end; ++i) {
+        std::size_t before = per_chunk[chunk].size();
+        if (particles.active[i]) {
+          for (std::size_t w = 0; w < walls.size(); ++w) {
+            const auto* mesh = std::get_if<MeshShape>(&walls[w].shape);
+            if (!mesh) continue;
+            const Vec3 local = particles.position[i] - wall_offset(w);
+            const double reach = particles.radius[i] + skin;
+            found.clear();
+            mesh_index[w].candidates(local, reach, found);
+            for (std::uint32_t t : found) {
+              MeshFeature feature;
+              std::array<int, 2> corners;
+              const auto& tri = mesh->mesh.triangles[t];
+              const Vec3 q = closest_point_on_triangle(local, mesh->mesh.vertices[tri[0]], mesh->mesh.vertices[tri[1]],
+                                                       mesh->mesh.vertices[tri[2]], feature, corners);
+              if ((q - local).squaredNorm() < reach * reach) {
+                per_chunk[chunk].push_back({static_cast<std::uint32_t>(w), t});
+              }
+            }
+          }
+        }
+        mesh_candidate_start[i + 1] = static_cast<std::uint32_t>(per_chunk[chunk].size() - before);
+      }
+    });
+    for (std::size_t i = 0; i < n; ++i) mesh_candidate_start[i + 1] += mesh_candidate_start[i];
+    mesh_candidates.reserve(mesh_candidate_start[n]);
+    for (auto& c : per_chunk) mesh_candidates.insert(mesh_candidates.end(), c.begin(), c.end());
+  }
+
+  position_at_build = particles.position;
+  wall_offset_at_build.resize(walls.size());
+  for (std::size_t w = 0; w < walls.size(); ++w) wall_offset_at_build[w] = wall_offset(w);
+}
+
+// Forces at the current positions. With `finish_step`, each particle's second velocity-Verlet half kick is
+// applied as soon as its force is known, which saves a pass over the particles (and a thread barrier).
+void Simulation::Impl::compute_forces(bool finish_step) {
+  const std::size_t n = particles.size();
+  const std::size_t pair_count = pairs.size();
+  const std::size_t pair_chunks = (pair_count + kPairChunk - 1) / kPairChunk;
+  const std::size_t particle_chunks = (n + kParticleChunk - 1) / kParticleChunk;
+  std::vector<ChunkTally> pair_tally(pair_chunks), particle_tally(particle_chunks);
+  const std::size_t wall_count = walls.size();
+  std::vector<WallLoad> chunk_wall_loads(particle_chunks * wall_count);
+  auto& P = particles;
+
+  // Pass 1: every candidate pair's contact force, stored per pair.
+  pool->for_each_chunk(pair_chunks, [&](std::size_t chunk) {
+    ChunkTally tally;
+    const std::size_t end = std::min(pair_count, (chunk + 1) * kPairChunk);
+    for (std::size_t p = chunk * kPairChunk; p < end; ++p) {
+      const std::uint32_t i = pairs.first[p], j = pairs.second[p];
+      const Vec3 d = P.position[i] - P.position[j];
+      const double contact_distance = P.radius[i] + P.radius[j];
+      const double distance_sq = d.squaredNorm();
+      if (!P.active[i] || !P.active[j] || distance_sq >= contact_distance * contact_distance) {
+        pair_force[p].setZero();
+        pair_torque_first[p].setZero();
+        pair_torque_second[p].setZero();
+        pair_tangential[p] = TangentialHistory{};
+        pair_rolling[p] = RollingHistory{};
+        continue;
+      }
+      const double distance = std::sqrt(distance_sq);
+      ContactGeometry g;
+      g.normal = distance > 0.0 ? Vec3(d / distance) : Vec3::UnitZ();
+      g.overlap = contact_distance - distance;
+      const double ratio = g.overlap / std::min(P.radius[i], P.radius[j]);
+      if (ratio > tally.worst.ratio) tally.worst = {ratio, i, static_cast<std::int64_t>(j)};
+      ++tally.contacts;
+      // The contact point sits midway through the overlap.
+      const Vec3 arm_i = -g.normal * (P.radius[i] - 0.5 * g.overlap);
+      const Vec3 arm_j = g.normal * (P.radius[j] - 0.5 * g.overlap);
+      g.effective_radius = P.radius[i] * P.radius[j] / contact_distance;
+      g.effective_mass = P.mass[i] * P.mass[j] / (P.mass[i] + P.mass[j]);
+      g.relative_velocity = P.velocity[i] + P.angular_velocity[i].cross(arm_i) - P.velocity[j] -
+                            P.angular_velocity[j].cross(arm_j);
+      const PairParameters& params = pair(P.material[i], P.material[j]);
+      const ContactForce cf = hertz_mindlin(params, g, pair_tangential[p], dt);
+      pair_force[p] = cf.force;
+      pair_torque_first[p] = arm_i.cross(cf.force);
+      pair_torque_second[p] = arm_j.cross(-cf.force);
+      if (params.rolling_model != RollingModel::None) {
+        RollingGeometry r;
+        r.normal = g.normal;
+        r.relative_angular_velocity = P.angular_velocity[i] - P.angular_velocity[j];
+        r.lever_i = arm_i.norm();
+        r.lever_j = arm_j.norm();
+        r.inverse_inertia_i = 1.0 / P.inertia[i];
+        r.inverse_inertia_j = 1.0 / P.inertia[j];
+        r.rolling_radius = g.effective_radius;
+        r.rolling_inertia = 1.0 / (1.0 / (P.inertia[i] + P.mass[i] * r.lever_i * r.lever_i) +
+                                   1.0 / (P.inertia[j] + P.mass[j] * r.lever_j * r.lever_j));
+        r.normal_stiffness = 2.0 * params.effective_youngs_modulus * std::sqrt(g.effective_radius * g.overlap);
+        const RollingTorque rt = rolling_resistance(params, r, cf.normal_force, pair_rolling[p], dt);
+        pair_torque_first[p] += rt.on_i;
+        pair_torque_second[p] += rt.on_j;
+      }
+    }
+    pair_tally[chunk] = tally;
+  });
+
+  // Pass 2: per particle, gather its pairs in fixed order, then its wall contacts.
+  pool->for_each_chunk(particle_chunks, [&](std::size_t chunk) {
+    ChunkTally tally;
+    std::vector<std::uint32_t> triangles;
+    std::vector<MeshContact> mesh_contacts;
+    std::vector<WallHistory> new_history;
+    WallLoad* loads = chunk_wall_loads.data() + chunk * wall_count;
+    const std::size_t end = std::min(n, (chunk + 1) * kParticleChunk);
+    for (std::size_t i = chunk * kParticleChunk; i < end; ++i) {
+      if (!P.active[i]) {
+        P.force[i].setZero();
+        P.torque[i].setZero();
+        continue;
+      }
+      Vec3 force = P.mass[i] * gravity;
+      Vec3 torque = Vec3::Zero();
+      for (std::uint32_t k = pairs.particle_start[i]; k < pairs.particle_start[i + 1]; ++k) {
+        const std::uint32_t entry = pairs.particle_entries[k];
+        const std::uint32_t p = entry >> 1;
+        if (entry & 1u) {
+          force -= pair_force[p];
+          torque += pair_torque_second[p];
+        } else {
+          force += pair_force[p];
+          torque += pair_torque_first[p];
+        }
+      }
+
+      // Walls: one history record per (wall, triangle) in contact, looked up in last step's records.
+      const std::vector<WallHistory>& old_history = wall_history[i];
+      new_history.clear();
+      auto wall_contact = [&](std::uint32_t w, std::uint32_t triangle, const Vec3& normal, double overlap) {
+        WallHistory record{w, triangle, {}, {}};
+        for (const WallHistory& h : old_history) {
+          if (h.wall == w && h.triangle == triangle) {
+            record = h;
+            break;
+          }
+        }
+        const WallSpec& wall = walls[w];
+        const double ratio = overlap / P.radius[i];
+        if (ratio > tally.worst.ratio) tally.worst = {ratio, static_cast<std::uint32_t>(i), -static_cast<std::int64_t>(w) - 2};
+        ++tally.contacts;
+        ContactGeometry g;
+        g.normal = normal;
+        g.overlap = overlap;
+        const Vec3 arm = -normal * (P.radius[i] - 0.5 * overlap);
+        g.effective_radius = P.radius[i];  // a wall has infinite radius and mass
+        g.effective_mass = P.mass[i];
+        g.relative_velocity = P.velocity[i] + P.angular_velocity[i].cross(arm) - wall.velocity;
+        const PairParameters& params = pair(P.material[i], wall.material);
+        const ContactForce cf = hertz_mindlin(params, g, record.tangential, dt);
+        Vec3 contact_torque = arm.cross(cf.force);
+        Vec3 rolling_torque = Vec3::Zero();
+        if (params.rolling_model != RollingModel::None) {
+          RollingGeometry r;
+          r.normal = normal;
+          r.relative_angular_velocity = P.angular_velocity[i];
+          r.lever_i = arm.norm();
+          r.inverse_inertia_i = 1.0 / P.inertia[i];
+          r.rolling_radius = P.radius[i];
+          r.rolling_inertia = P.inertia[i] + P.mass[i] * r.lever_i * r.lever_i;
+          r.normal_stiffness = 2.0 * params.effective_youngs_modulus * std::sqrt(P.radius[i] * overlap);
+          rolling_torque = rolling_resistance(params, r, cf.normal_force, record.rolling, dt).on_i;
+        }
+        force += cf.force;
+        torque += contact_torque + rolling_torque;
+        // The wall receives the opposite force, and the opposite rolling couple.
+        const Vec3 contact_point = P.position[i] + arm;
+        const Vec3 lever = contact_point - (wall.torque_point + wall_offset(w));
+        loads[w].force -= cf.force;
+        loads[w].torque += lever.cross(-cf.force) - rolling_torque;
+        new_history.push_back(record);
+      };
+
+      for (std::uint32_t w = 0; w < wall_count; ++w) {
+        const WallSpec& wall = walls[w];
+        if (const auto* plane = std::get_if<PlaneShape>(&wall.shape)) {
+          const WallPoint wp = closest_point(*plane, wall_offset(w), P.position[i]);
+          if (wp.distance < P.radius[i]) wall_contact(w, kNoTriangle, wp.normal, P.radius[i] - wp.distance);
+        } else if (const auto* cylinder = std::get_if<CylinderShape>(&wall.shape)) {
+          const WallPoint wp = closest_point(*cylinder, wall_offset(w), P.position[i]);
+          if (wp.distance < P.radius[i]) wall_contact(w, kNoTriangle, wp.normal, P.radius[i] - wp.distance);
+        } else if (const auto* mesh = std::get_if<MeshShape>(&wall.shape)) {
+          triangles.clear();
+          for (std::uint32_t k = mesh_candidate_start[i]; k < mesh_candidate_start[i + 1]; ++k) {
+            if (mesh_candidates[k].wall == w) triangles.push_back(mesh_candidates[k].triangle);
+          }
+          if (triangles.empty()) continue;
+          mesh_contacts.clear();
+          sphere_mesh_contacts(mesh->mesh, P.position[i] - wall_offset(w), P.radius[i], triangles, mesh_contacts);
+          for (const MeshContact& c : mesh_contacts) wall_contact(w, c.triangle, c.normal, P.radius[i] - c.distance);
+        }
+      }
+      wall_history[i].assign(new_history.begin(), new_history.end());
+      P.force[i] = force;
+      P.torque[i] = torque;
+      if (finish_step) {
+        P.velocity[i] += force * (0.5 * dt / P.mass[i]);
+        P.angular_velocity[i] += torque * (0.5 * dt / P.inertia[i]);
+      }
+    }
+    particle_tally[chunk] = tally;
+  });
+
+  // Reduce in chunk order.
+  OverlapRecord worst;
+  contacts = 0;
+  for (const ChunkTally& t : pair_tally) {
+    if (t.worst.ratio > worst.ratio) worst = t.worst;
+    contacts += t.contacts;
+  }
+  for (const ChunkTally& t : particle_tally) {
+    if (t.worst.ratio > worst.ratio) worst = t.worst;
+    contacts += t.contacts;
+  }
+  for (std::size_t w = 0; w < wall_count; ++w) {
+    WallLoad total;
+    for (std::size_t chunk = 0; chunk < particle_chunks; ++chunk) {
+      total.force += chunk_wall_loads[chunk * wall_count + w].force;
+      total.torque += chunk_wall_loads[chunk * wall_count + w].torque;
+    }
+    wall_loads[w] = total;
+  }
+  check_guard(worst);
+}
+
+void Simulation::Impl::check_guard(const OverlapRecord& worst) const {
+  if (worst.ratio <= guards.max_overlap_fraction) return;
+  std::ostringstream s;
+  s << "particle " << particles.id[worst.particle] << " overlaps " << describe_partner(particles, worst.partner)
+    << " by " << worst.ratio * 100.0 << "% of its radius (limit " << guards.max_overlap_fraction * 100.0
+    << "%) at t = " << time << " s, step " << steps << ": ";
+  if (steps == 0) {
+    s << "the initial positions overlap";
+  } else {
+    s << "the time step (" << dt << " s, " << dt / rayleigh
+      << " Rayleigh times) is likely too large for the stiffness and speeds, or the initial positions overlap";
+  }
+  throw SimulationError(s.str());
+}
+
+// The first velocity-Verlet half kick and the drift, fused in one pass; then the guards that need the new
+// positions (non-finite values, particles outside the domain) and the neighbour-list rebuild test.
+void Simulation::Impl::kick_and_drift() {
+  const std::size_t n = particles.size();
+  const std::size_t chunks = (n + kParticleChunk - 1) / kParticleChunk;
+  std::vector<double> chunk_max_move(chunks, 0.0);
+  std::vector<std::uint8_t> chunk_flag(chunks, 0);  // 1: non-finite, 2: outside the domain
+  pool->for_each_chunk(chunks, [&](std::size_t chunk) {
+    double max_move = 0.0;
+    std::uint8_t flag = 0;
+    const std::size_t end = std::min(n, (chunk + 1) * kParticleChunk);
+    for (std::size_t i = chunk * kParticleChunk; i < end; ++i) {
+      if (!particles.active[i]) continue;
+      particles.velocity[i] += particles.force[i] * (0.5 * dt / particles.mass[i]);
+      particles.angular_velocity[i] += particles.torque[i] * (0.5 * dt / particles.inertia[i]);
+      Vec3& x = particles.position[i];
+      x += particles.velocity[i] * dt;
+      if (!x.allFinite() || !particles.velocity[i].allFinite() || !particles.angular_velocity[i].allFinite()) {
+        flag |= 1;
+        continue;
+      }
+      if ((x.array() < domain.min.array()).any() || (x.array() > domain.max.array()).any()) flag |= 2;
+      max_move = std::max(max_move, (x - position_at_build[i]).squaredNorm());
+    }
+    chunk_max_move[chunk] = max_move;
+    chunk_flag[chunk] = flag;
+  });
+  time = static_cast<double>(steps + 1) * dt;
+
+  std::uint8_t flags = 0;
+  double max_move = 0.0;
+  for (std::size_t c = 0; c < chunks; ++c) {
+    flags |= chunk_flag[c];
+    max_move = std::max(max_move, chunk_max_move[c]);
+  }
+  max_move = std::sqrt(max_move);
+  if (flags & 1) {
+    for (std::size_t i = 0; i < n; ++i) {
+      if (particles.active[i] && (!particles.position[i].allFinite() || !particles.velocity[i].allFinite() ||
+                                  !particles.angular_velocity[i].allFinite())) {
+        std::ostringstream s;
+        s << "particle " << particles.id[i] << " has a non-finite position or velocity at t = " << time
+          << " s, step " << steps + 1 << ": the time step (" << dt << " s, " << dt / rayleigh
+          << " Rayleigh times) is likely too large, or the initial positions overlap";
+        throw SimulationError(s.str());
+      }
+    }
+  }
+  if (flags & 2) {
+    for (std::size_t i = 0; i < n; ++i) {
+      const Vec3& x = particles.position[i];
+      if (particles.active[i] && ((x.array() < domain.min.array()).any() || (x.array() > domain.max.array()).any())) {
+        particles.active[i] = 0;
+        lost.push_back({particles.id[i], time, x});
+        wall_history[i].clear();
+      }
+    }
+    if (static_cast<double>(lost.size()) > domain.max_lost_fraction * static_cast<double>(initial_count)) {
+      const LostParticle& last = lost.back();
+      std::ostringstream s;
+      s << lost.size() << " of " << initial_count << " particles left the domain box by t = " << time
+        << " s, more than domain.max_lost_fraction = " << domain.max_lost_fraction << "; the last, particle " << last.id
+        << ", at (" << last.position.x() << ", " << last.position.y() << ", " << last.position.z()
+        << "): check the domain box and that the walls hold the particles";
+      throw SimulationError(s.str());
+    }
+  }
+
+  double max_wall_move = 0.0;
+  for (std::size_t w = 0; w < walls.size(); ++w) {
+    max_wall_move = std::max(max_wall_move, (wall_offset(w) - wall_offset_at_build[w]).norm());
+  }
+  // A pair can close by twice the largest particle move; a particle and a mesh by that move plus the wall's.
+  if (2.0 * max_move >= skin || max_move + max_wall_move >= skin) rebuild_neighbors();
+}
+
+Simulation::Simulation(const Scene& scene) : impl_(std::make_unique<Impl>()) { impl_->setup(scene); }
+Simulation::~Simulation() = default;
+
+void Simulation::step() {
+  Impl& s = *impl_;
+  s.kick_and_drift();
+  ++s.steps;
+  s.compute_forces(true);
+}
+
+void Simulation::advance_to(double end_time) {
+  while (impl_->time + 0.5 * impl_->dt < end_time) step();
+}
+
+double Simulation::time() const { return impl_->time; }
+double Simulation::time_step() const { return impl_->dt; }
+std::uint64_t Simulation::steps() const { return impl_->steps; }
+const ParticleArrays& Simulation::particles() const { return impl_->particles; }
+const std::vector<WallLoad>& Simulation::wall_loads() const { return impl_->wall_loads; }
+Vec3 Simulation::wall_displacement(std::size_t wall) const { return impl_->wall_offset(wall); }
+const std::vector<LostParticle>& Simulation::lost_particles() const { return impl_->lost; }
+std::size_t Simulation::contact_count() const { return impl_->contacts; }
+const std::vector<std::string>& Simulation::warnings() const { return impl_->warnings; }
+double Simulation::rayleigh_time() const { return impl_->rayleigh; }
+
+double Simulation::kinetic_energy() const {
+  const ParticleArrays& p = impl_->particles;
+  double energy = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (!p.active[i]) continue;
+    energy += 0.5 * p.mass[i] * p.velocity[i].squaredNorm() + 0.5 * p.inertia[i] * p.angular_velocity[i].squaredNorm();
+  }
+  return energy;
+}
+
+RunResult run_scene(const Scene& scene, const ProgressCallback& progress) {
+  const auto start = std::chrono::steady_clock::now();
+  Simulation sim(scene);
+  RunResult result;
+  result.time_step = sim.time_step();
+  result.warnings = sim.warnings();
+  result.wall_loads.resize(scene.walls.size());
+  auto sample = [&] {
+    result.kinetic_energy_time.push_back(sim.time());
+    result.kinetic_energy.push_back(sim.kinetic_energy());
+    for (std::size_t w = 0; w < scene.walls.size(); ++w) {
+      result.wall_loads[w].time.push_back(sim.time());
+      result.wall_loads[w].force.push_back(sim.wall_loads()[w].force);
+      result.wall_loads[w].torque.push_back(sim.wall_loads()[w].torque);
+    }
+    if (progress) progress(sim);
+  };
+  const auto total_steps = static_cast<std::uint64_t>(std::ceil(scene.time.duration / sim.time_step() - 1e-9));
+  const auto output_every =
+      std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(scene.time.output_interval / sim.time_step())));
+  sample();
+  while (sim.steps() < total_steps) {
+    sim.step();
+    if (sim.steps() % output_every == 0 || sim.steps() == total_steps) sample();
+  }
+  result.steps = sim.steps();
+  result.simulated_time = sim.time();
+  result.lost_particles = sim.lost_particles();
+  result.final_particles = sim.particles();
+  result.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+const char* engine_version() { return BALLAST_ENGINE_VERSION; }
+
+}  // namespace ballast::engine

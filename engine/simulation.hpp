@@ -1,0 +1,95 @@
+#pragma once
+/// Time integration of a scene: the stepper and the run loop that samples its outputs.
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine/particles.hpp"
+#include "engine/scene.hpp"
+
+namespace ballast::engine {
+
+/// The load one wall receives from all particles at one instant.
+struct WallLoad {
+  Vec3 force = Vec3::Zero();   ///< N, sum of the forces particles exert on the wall
+  Vec3 torque = Vec3::Zero();  ///< N m, about the wall's (moving) torque point
+};
+
+/// A particle removed because it left the domain box.
+struct LostParticle {
+  std::uint32_t id = 0;
+  double time = 0.0;  ///< s
+  Vec3 position = Vec3::Zero();
+};
+
+/// A steppable simulation built from a Scene. Its parts (particles, walls, neighbour list, contact
+/// histories) are separate pieces that the step hands to free functions; this class only owns them.
+class Simulation {
+ public:
+  /// Validates the scene's physics (interactions for every pair that can touch, time step) and sets it up.
+  /// Throws SceneError with a message naming the offending item.
+  explicit Simulation(const Scene& scene);
+  ~Simulation();
+  Simulation(const Simulation&) = delete;
+  Simulation& operator=(const Simulation&) = delete;
+
+  /// Advances one time step. Throws SimulationError when a guard trips.
+  void step();
+  /// Steps until the simulated time reaches `end_time` (s).
+  void advance_to(double end_time);
+
+  double time() const;
+  double time_step() const;
+  std::uint64_t steps() const;
+  const ParticleArrays& particles() const;
+  /// Loads on each wall after the last step, in scene order.
+  const std::vector<WallLoad>& wall_loads() const;
+  /// Current position offset of each wall from its scene position (velocity x time).
+  Vec3 wall_displacement(std::size_t wall) const;
+  const std::vector<LostParticle>& lost_particles() const;
+  /// Translational plus rotational kinetic energy of active particles, J.
+  double kinetic_energy() const;
+  /// Number of particle-particle and particle-wall contacts with positive overlap after the last step.
+  std::size_t contact_count() const;
+  /// Warnings raised while setting up (for example a hand-set time step above 0.3 Rayleigh times).
+  const std::vector<std::string>& warnings() const;
+  /// The Rayleigh time of the smallest sphere, s.
+  double rayleigh_time() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// A time series of the load on one wall.
+struct WallLoadSeries {
+  std::vector<double> time;
+  std::vector<Vec3> force, torque;
+};
+
+/// What a whole run produced.
+struct RunResult {
+  std::uint64_t steps = 0;
+  double time_step = 0.0;       ///< s
+  double simulated_time = 0.0;  ///< s
+  double wall_time = 0.0;       ///< s of real time
+  std::vector<LostParticle> lost_particles;
+  ParticleArrays final_particles;
+  std::vector<WallLoadSeries> wall_loads;
+  std::vector<double> kinetic_energy_time, kinetic_energy;  ///< s, J
+  std::vector<std::string> warnings;
+};
+
+/// Called at every output sample with the simulated time and the duration; for progress reports.
+using ProgressCallback = std::function<void(const Simulation&)>;
+
+/// Runs a scene for its duration, sampling kinetic energy and wall loads every output interval.
+RunResult run_scene(const Scene& scene, const ProgressCallback& progress = {});
+
+/// The engine's version, stored beside every result.
+const char* engine_version();
+
+}  // namespace ballast::engine

@@ -1,0 +1,102 @@
+#include "scene/result_writer.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+#include <system_error>
+
+namespace ballast::scene {
+
+using nlohmann::json;
+
+namespace {
+
+json vec3_json(const engine::Vec3& v) { return json::array({v.x(), v.y(), v.z()}); }
+
+json vec3_list(const std::vector<engine::Vec3>& vectors) {
+  json out = json::array();
+  for (const engine::Vec3& v : vectors) out.push_back(vec3_json(v));
+  return out;
+}
+
+/// Writes `bytes` to DIR/NAME through a temporary file in the same folder: rename within one file system is
+/// atomic, so a crash or full disk leaves either the old file, no file, or the whole new one.
+void write_file_atomically(const std::string& dir, const std::string& name, const std::string& bytes) {
+  namespace fs = std::filesystem;
+  std::error_code error;
+  fs::create_directories(dir, error);
+  if (error) throw std::runtime_error("cannot create the folder " + dir + ": " + error.message());
+  const fs::path target = fs::path(dir) / name;
+  const fs::path temporary = fs::path(dir) / ("." + name + ".partial");
+  {
+    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    out.close();
+    if (!out) {
+      fs::remove(temporary, error);
+      throw std::runtime_error("cannot write " + target.string());
+    }
+  }
+  fs::rename(temporary, target, error);
+  if (error) {
+    std::error_code ignored;
+    fs::remove(temporary, ignored);
+    throw std::runtime_error("cannot write " + target.string() + ": " + error.message());
+  }
+}
+
+}  // namespace
+
+json result_to_json(const engine::RunResult& result, const std::string& scene_sha256) {
+  json lost = json::array();
+  for (const engine::LostParticle& particle : result.lost_particles) {
+    lost.push_back(
+        {{"id", particle.id}, {"time", particle.time}, {"position", vec3_json(particle.position)}});
+  }
+
+  const engine::ParticleArrays& particles = result.final_particles;
+  json active = json::array();
+  for (std::size_t i = 0; i < particles.size(); ++i) {
+    if (!particles.active[i]) continue;
+    active.push_back({{"id", particles.id[i]},
+                      {"position", vec3_json(particles.position[i])},
+                      {"velocity", vec3_json(particles.velocity[i])},
+                      {"angular_velocity", vec3_json(particles.angular_velocity[i])}});
+  }
+
+  json wall_forces = json::array();
+  for (std::size_t wall = 0; wall < result.wall_loads.size(); ++wall) {
+    const engine::WallLoadSeries& series = result.wall_loads[wall];
+    wall_forces.push_back({{"wall", wall},
+                           {"time", series.time},
+                           {"force", vec3_list(series.force)},
+                           {"torque", vec3_list(series.torque)}});
+  }
+
+  return {{"engine_version", engine::engine_version()},
+          {"scene_sha256", scene_sha256},
+          {"steps", result.steps},
+          {"time_step", result.time_step},
+          {"simulated_time", result.simulated_time},
+          {"wall_time", result.wall_time},
+          {"lost_particles", std::move(lost)},
+          {"lost_particle_count", result.lost_particles.size()},
+          {"particles", std::move(active)},
+          {"wall_forces", std::move(wall_forces)},
+          {"kinetic_energy", {{"time", result.kinetic_energy_time}, {"value", result.kinetic_energy}}},
+          {"warnings", result.warnings}};
+}
+
+void write_result(const std::string& dir, const engine::RunResult& result, const std::string& scene_sha256) {
+  // Compact, because a result holds every particle; invalid UTF-8 in a warning is replaced rather than
+  // failing the whole result.
+  const std::string text =
+      result_to_json(result, scene_sha256).dump(-1, ' ', false, json::error_handler_t::replace);
+  write_file_atomically(dir, "result.json", text + "\n");
+}
+
+void write_scene_copy(const std::string& dir, const std::string& scene_bytes) {
+  write_file_atomically(dir, "scene.json", scene_bytes);
+}
+
+}  // namespace ballast::scene

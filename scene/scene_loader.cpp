@@ -1,0 +1,346 @@
+#include "scene/scene_loader.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <sstream>
+#include <system_error>
+#include <utility>
+#include <valijson/adapters/nlohmann_json_adapter.hpp>
+#include <valijson/schema.hpp>
+#include <valijson/schema_parser.hpp>
+#include <valijson/validation_results.hpp>
+#include <valijson/validator.hpp>
+
+#include "engine/errors.hpp"
+#include "scene/scene_schema.hpp"
+
+namespace ballast::scene {
+
+using nlohmann::json;
+
+SceneFileError::SceneFileError(std::string pointer, std::string reason)
+    : std::runtime_error((pointer.empty() ? std::string("(document)") : pointer) + ": " + reason),
+      pointer_(std::move(pointer)),
+      reason_(std::move(reason)) {}
+
+namespace {
+
+// The embedded schema, compiled once; valijson only reads it while validating.
+const valijson::Schema& compiled_schema() {
+  static const std::unique_ptr<const valijson::Schema> schema = [] {
+    const json doc = json::parse(scene_schema_text());
+    auto compiled = std::make_unique<valijson::Schema>();
+    valijson::SchemaParser parser(valijson::SchemaParser::kDraft7);
+    parser.populateSchema(valijson::adapters::NlohmannJsonAdapter(doc), *compiled);
+    return compiled;
+  }();
+  return *schema;
+}
+
+/// Appends one reference token to a JSON pointer, escaped as RFC 6901 says.
+std::string child_pointer(const std::string& pointer, const std::string& token) {
+  std::string out = pointer + '/';
+  for (char c : token) {
+    if (c == '~') {
+      out += "~0";
+    } else if (c == '/') {
+      out += "~1";
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
+std::string child_pointer(const std::string& pointer, std::size_t index) {
+  return pointer + '/' + std::to_string(index);
+}
+
+/// valijson names a location as {"<root>", "[particles]", "[0]", "[radius]"}; that is "/particles/0/radius".
+std::string pointer_from_context(const std::vector<std::string>& context) {
+  std::string pointer;
+  for (std::size_t i = 0; i < context.size(); ++i) {
+    const std::string& part = context[i];
+    if (i == 0 && part == "<root>") continue;
+    const bool bracketed = part.size() >= 2 && part.front() == '[' && part.back() == ']';
+    pointer = child_pointer(pointer, bracketed ? part.substr(1, part.size() - 2) : part);
+  }
+  return pointer;
+}
+
+/// Whether a valijson error is the one `additionalProperties: false` raises for an unknown property.
+bool is_unknown_property_error(const valijson::ValidationResults::Error& error) {
+  return error.description.rfind("Object contains a property", 0) == 0;
+}
+
+// Programmatically built documents can hold inf or NaN (parsed text cannot), which the schema's range checks
+// let through. Run after validation, whose closed objects and typed arrays bound the depth of this recursion.
+void check_finite(const json& value, const std::string& pointer) {
+  if (value.is_number_float() && !std::isfinite(value.get<double>())) {
+    throw SceneFileError(pointer, "must be a finite number");
+  }
+  if (value.is_object()) {
+    for (const auto& [key, child] : value.items()) check_finite(child, child_pointer(pointer, key));
+  } else if (value.is_array()) {
+    for (std::size_t i = 0; i < value.size(); ++i) check_finite(value[i], child_pointer(pointer, i));
+  }
+}
+
+void validate_against_schema(const json& doc) {
+  valijson::Validator validator(valijson::Validator::kStrongTypes);
+  valijson::ValidationResults results;
+  if (validator.validate(compiled_schema(), valijson::adapters::NlohmannJsonAdapter(doc), &results)) return;
+
+  // valijson queues an error before the errors of the objects and arrays that contain it, so the first one is
+  // the most specific. A misspelt property also makes its object miss a required one; the unknown name is the
+  // real cause, so it wins over other errors at the same location.
+  valijson::ValidationResults::Error first;
+  results.popError(first);
+  valijson::ValidationResults::Error other;
+  while (!is_unknown_property_error(first) && results.popError(other)) {
+    if (other.context == first.context && is_unknown_property_error(other)) first = other;
+  }
+  throw SceneFileError(pointer_from_context(first.context), first.description);
+}
+
+engine::Vec3 vec3(const json& value) {
+  return {value[0].get<double>(), value[1].get<double>(), value[2].get<double>()};
+}
+
+// Optional fields overwrite the engine's defaults only when present, so the defaults live in one place.
+void read_optional(const json& object, const char* key, double& out) {
+  if (const auto it = object.find(key); it != object.end()) out = it->get<double>();
+}
+
+void read_optional(const json& object, const char* key, engine::Vec3& out) {
+  if (const auto it = object.find(key); it != object.end()) out = vec3(*it);
+}
+
+engine::Vec3 unit_vector(const json& value, const std::string& pointer) {
+  const engine::Vec3 raw = vec3(value);
+  // stableNorm, because squaring components near the double range would overflow to inf.
+  const double length = raw.stableNorm();
+  if (!(length > 0.0) || !std::isfinite(length)) throw SceneFileError(pointer, "must be a non-zero vector");
+  return raw / length;
+}
+
+/// Material names to their indices in Scene::materials.
+class MaterialTable {
+ public:
+  explicit MaterialTable(const std::vector<engine::Material>& materials) {
+    for (std::size_t i = 0; i < materials.size(); ++i) {
+      index_.emplace(materials[i].name, static_cast<std::uint32_t>(i));
+      if (!known_.empty()) known_ += ", ";
+      known_ += "'" + materials[i].name + "'";
+    }
+  }
+
+  /// The index of the material `name` (a JSON string); throws SceneFileError at `pointer` if unknown.
+  std::uint32_t index_of(const json& name, const std::string& pointer) const {
+    const std::string text = name.get<std::string>();
+    const auto it = index_.find(text);
+    if (it == index_.end()) {
+      throw SceneFileError(pointer, "unknown material '" + text + "' (known: " + known_ + ")");
+    }
+    return it->second;
+  }
+
+ private:
+  std::map<std::string, std::uint32_t> index_;
+  std::string known_;
+};
+
+std::vector<engine::Material> read_materials(const json& materials) {
+  std::vector<engine::Material> out;
+  for (const auto& [name, item] : materials.items()) {
+    engine::Material material;
+    material.name = name;
+    material.density = item.at("density").get<double>();
+    material.youngs_modulus = item.at("youngs_modulus").get<double>();
+    material.poisson_ratio = item.at("poisson_ratio").get<double>();
+    out.push_back(std::move(material));
+  }
+  return out;
+}
+
+std::vector<engine::Interaction> read_interactions(const json& interactions, const MaterialTable& materials) {
+  std::vector<engine::Interaction> out;
+  // Unordered material pair -> pointer of the interaction that defined it.
+  std::map<std::pair<std::uint32_t, std::uint32_t>, std::string> defined;
+  for (std::size_t i = 0; i < interactions.size(); ++i) {
+    const json& item = interactions[i];
+    const std::string pointer = child_pointer("/interactions", i);
+    engine::Interaction interaction;
+    const json& names = item.at("materials");
+    interaction.material_a = materials.index_of(names[0], pointer + "/materials/0");
+    interaction.material_b = materials.index_of(names[1], pointer + "/materials/1");
+    const std::pair<std::uint32_t, std::uint32_t> pair =
+        std::minmax(interaction.material_a, interaction.material_b);
+    if (const auto [it, inserted] = defined.emplace(pair, pointer); !inserted) {
+      throw SceneFileError(pointer, "duplicate interaction for materials '" + names[0].get<std::string>() +
+                                        "' and '" + names[1].get<std::string>() + "' (already given at " +
+                                        it->second + ")");
+    }
+    interaction.restitution = item.at("restitution").get<double>();
+    interaction.static_friction = item.at("static_friction").get<double>();
+    interaction.rolling_friction = item.at("rolling_friction").get<double>();
+    if (const auto it = item.find("rolling_model"); it != item.end()) {
+      const auto model = engine::rolling_model_from_name(it->get<std::string>());
+      // The schema lists the same names as the engine's table; this only trips if the two drift apart.
+      if (!model) throw SceneFileError(pointer + "/rolling_model", "unknown rolling model");
+      interaction.rolling_model = *model;
+    }
+    if (const auto it = item.find("rolling_stiffness"); it != item.end()) {
+      interaction.rolling_stiffness = it->get<double>();
+    }
+    read_optional(item, "rolling_damping_ratio", interaction.rolling_damping_ratio);
+    out.push_back(interaction);
+  }
+  return out;
+}
+
+std::vector<engine::SphereSpec> read_particles(const json& particles, const MaterialTable& materials) {
+  std::vector<engine::SphereSpec> out;
+  out.reserve(particles.size());
+  for (std::size_t i = 0; i < particles.size(); ++i) {
+    const json& item = particles[i];
+    engine::SphereSpec sphere;
+    sphere.material = materials.index_of(item.at("material"), child_pointer("/particles", i) + "/material");
+    sphere.radius = item.at("radius").get<double>();
+    sphere.position = vec3(item.at("position"));
+    read_optional(item, "velocity", sphere.velocity);
+    read_optional(item, "angular_velocity", sphere.angular_velocity);
+    out.push_back(sphere);
+  }
+  return out;
+}
+
+engine::MeshShape read_mesh(const json& item, const std::string& pointer, const std::string& base_dir) {
+  std::filesystem::path stl = item.at("stl").get<std::string>();
+  if (stl.is_relative()) stl = std::filesystem::path(base_dir) / stl;
+  double scale = 1.0;
+  read_optional(item, "scale", scale);
+  engine::MeshShape shape;
+  shape.source = stl.string();
+  try {
+    shape.mesh = engine::read_stl(shape.source, scale);
+  } catch (const engine::SceneError& error) {
+    throw SceneFileError(pointer + "/stl", error.what());
+  }
+  return shape;
+}
+
+std::vector<engine::WallSpec> read_walls(const json& walls, const MaterialTable& materials,
+                                         const std::string& base_dir) {
+  std::vector<engine::WallSpec> out;
+  for (std::size_t i = 0; i < walls.size(); ++i) {
+    const json& item = walls[i];
+    const std::string pointer = child_pointer("/walls", i);
+    engine::WallSpec wall;
+    wall.material = materials.index_of(item.at("material"), pointer + "/material");
+    read_optional(item, "velocity", wall.velocity);
+    read_optional(item, "torque_point", wall.torque_point);
+    const std::string type = item.at("type").get<std::string>();
+    if (type == "plane") {
+      engine::PlaneShape plane;
+      plane.point = vec3(item.at("point"));
+      plane.normal = unit_vector(item.at("normal"), pointer + "/normal");
+      wall.shape = plane;
+    } else if (type == "cylinder") {
+      engine::CylinderShape cylinder;
+      cylinder.base = vec3(item.at("base"));
+      cylinder.axis = unit_vector(item.at("axis"), pointer + "/axis");
+      cylinder.radius = item.at("radius").get<double>();
+      cylinder.height = item.at("height").get<double>();
+      wall.shape = cylinder;
+    } else {  // "mesh", the only type left by the schema's enum
+      wall.shape = read_mesh(item, pointer, base_dir);
+    }
+    out.push_back(std::move(wall));
+  }
+  return out;
+}
+
+engine::Domain read_domain(const json& item) {
+  engine::Domain domain;
+  domain.min = vec3(item.at("min"));
+  domain.max = vec3(item.at("max"));
+  if (!(domain.min.array() < domain.max.array()).all()) {
+    throw SceneFileError("/domain/max", "must exceed /domain/min in every component");
+  }
+  read_optional(item, "max_lost_fraction", domain.max_lost_fraction);
+  return domain;
+}
+
+engine::TimeSettings read_time(const json& item) {
+  engine::TimeSettings time;
+  time.duration = item.at("duration").get<double>();
+  if (const auto it = item.find("time_step"); it != item.end() && it->is_number()) {
+    time.time_step = it->get<double>();
+  }
+  read_optional(item, "rayleigh_fraction", time.rayleigh_fraction);
+  read_optional(item, "output_interval", time.output_interval);
+  return time;
+}
+
+std::string read_bytes(const std::string& path) {
+  // A folder opens as a stream on Linux and then reads as nothing; say what is actually wrong.
+  std::error_code ignored;
+  if (std::filesystem::is_directory(path, ignored)) throw SceneFileError("", "is a folder, not a file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw SceneFileError("", "cannot open the file");
+  std::ostringstream bytes;
+  bytes << in.rdbuf();
+  if (in.bad()) throw SceneFileError("", "cannot read the file");
+  return bytes.str();
+}
+
+}  // namespace
+
+engine::Scene parse_scene_text(const std::string& text, const std::string& base_dir) {
+  json doc;
+  try {
+    doc = json::parse(text);
+  } catch (const json::exception& error) {
+    throw SceneFileError("", std::string("not valid JSON: ") + error.what());
+  }
+  return parse_scene(doc, base_dir);
+}
+
+engine::Scene parse_scene(const json& doc, const std::string& base_dir) {
+  validate_against_schema(doc);
+  check_finite(doc, "");
+
+  engine::Scene scene;
+  if (const auto it = doc.find("seed"); it != doc.end()) scene.seed = it->get<std::uint64_t>();
+  read_optional(doc, "gravity", scene.gravity);
+  scene.materials = read_materials(doc.at("materials"));
+  const MaterialTable materials(scene.materials);
+  scene.interactions = read_interactions(doc.at("interactions"), materials);
+  scene.particles = read_particles(doc.at("particles"), materials);
+  if (const auto it = doc.find("walls"); it != doc.end()) scene.walls = read_walls(*it, materials, base_dir);
+  scene.domain = read_domain(doc.at("domain"));
+  scene.time = read_time(doc.at("time"));
+  if (const auto it = doc.find("neighbor"); it != doc.end()) {
+    read_optional(*it, "skin_fraction", scene.neighbor.skin_fraction);
+  }
+  if (const auto it = doc.find("guards"); it != doc.end()) {
+    read_optional(*it, "max_overlap_fraction", scene.guards.max_overlap_fraction);
+  }
+  if (const auto it = doc.find("threads"); it != doc.end()) scene.threads = it->get<int>();
+  return scene;
+}
+
+SceneFile read_scene_file(const std::string& path) {
+  SceneFile file;
+  file.bytes = read_bytes(path);
+  file.scene = parse_scene_text(file.bytes, std::filesystem::path(path).parent_path().string());
+  return file;
+}
+
+engine::Scene load_scene_file(const std::string& path) { return read_scene_file(path).scene; }
+
+}  // namespace ballast::scene

@@ -1,0 +1,25 @@
+# Catch2 (v2) tests, one executable per library; each test case is registered with CTest.
+include(Catch)
+
+add_library(ballast_test_main OBJECT test_main.cpp)
+target_link_libraries(ballast_test_main PUBLIC Catch2::Catch2)
+
+file(GLOB ENGINE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/engine/*.cpp)
+add_executable(ballast_engine_tests ${ENGINE_TESTS})
+target_link_libraries(ballast_engine_tests PRIVATE ballast_test_main ballast_engine)
+catch_discover_tests(ballast_engine_tests TEST_PREFIX "engine: ")
+
+file(GLOB SCENE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/scene/*.cpp)
+add_executable(ballast_scene_tests ${SCENE_TESTS})
+target_link_libraries(ballast_scene_tests PRIVATE ballast_test_main ballast_scene)
+target_compile_definitions(ballast_scene_tests PRIVATE BALLAST_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+catch_discover_tests(ballast_scene_tests TEST_PREFIX "scene: ")
+
+# End-to-end: the real `ballast` executable on a tiny scene.
+file(GLOB CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
+add_executable(ballast_cli_tests ${CLI_TESTS})
+target_link_libraries(ballast_cli_tests PRIVATE ballast_test_main nlohmann_json::nlohmann_json)
+target_compile_definitions(ballast_cli_tests PRIVATE BALLAST_EXE="$<TARGET_FILE:ballast>"
+                                                     BALLAST_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+add_dependencies(ballast_cli_tests ballast)
+catch_discover_tests(ballast_cli_tests TEST_PREFIX "cli: ")

@@ -1,0 +1,170 @@
+// End-to-end: runs the real `ballast` executable and reads what it leaves behind.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <catch2/catch.hpp>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+const std::string kData = BALLAST_TEST_DATA;
+
+/// A fresh folder under the system temp folder, removed again at the end of the test.
+struct TempDir {
+  fs::path path = fs::temp_directory_path() / ("ballast-cli-test-" + std::to_string(::getpid()));
+  TempDir() {
+    fs::remove_all(path);
+    fs::create_directories(path);
+  }
+  ~TempDir() { fs::remove_all(path); }
+};
+
+std::string read_text(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+/// `text` as one shell word.
+std::string shell_quote(const std::string& text) {
+  std::string quoted = "'";
+  for (char c : text) {
+    if (c == '\'') {
+      quoted += "'\\''";
+    } else {
+      quoted += c;
+    }
+  }
+  quoted += '\'';
+  return quoted;
+}
+
+struct Outcome {
+  int exit_code = -1;
+  std::string out, err;
+};
+
+/// Runs `ballast ARGS...` through the shell with stdout and stderr captured in files of `temp`.
+Outcome run_ballast(const TempDir& temp, const std::vector<std::string>& args) {
+  const fs::path out = temp.path / "stdout.txt", err = temp.path / "stderr.txt";
+  std::string command = shell_quote(BALLAST_EXE);
+  // Appended piece by piece: GCC 12 warns falsely (-Wrestrict) about "literal" + std::string temporaries.
+  for (const std::string& arg : args) command.append(" ").append(shell_quote(arg));
+  command.append(" >").append(shell_quote(out.string())).append(" 2>").append(shell_quote(err.string()));
+  const int status = std::system(command.c_str());
+  Outcome outcome;
+  outcome.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  outcome.out = read_text(out);
+  outcome.err = read_text(err);
+  return outcome;
+}
+
+}  // namespace
+
+TEST_CASE("ballast run drops a sphere onto a plane and writes the result folder", "[cli]") {
+  TempDir temp;
+  const fs::path out_dir = temp.path / "drop";
+  const Outcome outcome = run_ballast(temp, {"run", kData + "/drop.json", "--out", out_dir.string()});
+  INFO("stderr: " << outcome.err);
+  REQUIRE(outcome.exit_code == 0);
+  CHECK(outcome.out == (out_dir / "result.json").string() + "\n");
+  CHECK_THAT(outcome.err, Catch::Contains("steps"));
+
+  const json result = json::parse(read_text(out_dir / "result.json"));
+  CHECK(result["engine_version"].is_string());
+  CHECK(result["scene_sha256"].get<std::string>().size() == 64);
+  CHECK(result["steps"].get<std::uint64_t>() > 0);
+  CHECK(result["time_step"].get<double>() > 0.0);
+  CHECK(result["simulated_time"].get<double>() == Approx(0.02).epsilon(0.01));
+  CHECK(result["wall_time"].get<double>() >= 0.0);
+  CHECK(result["lost_particle_count"] == 0);
+  CHECK(result["lost_particles"].empty());
+  CHECK(result["warnings"].is_array());
+  REQUIRE(result["particles"].size() == 1);
+  const json& sphere = result["particles"][0];
+  CHECK(sphere["id"] == 0);
+  // The sphere (radius 10 mm) hit the floor at 0.5 m/s and bounced: it is above the floor, not through it.
+  const double z = sphere["position"][2].get<double>();
+  CHECK(z > 0.009);
+  CHECK(z < 0.015);
+  CHECK(sphere["velocity"][2].get<double>() > 0.0);
+  REQUIRE(result["wall_forces"].size() == 1);
+  CHECK(result["wall_forces"][0]["wall"] == 0);
+  CHECK(result["wall_forces"][0]["time"].size() == result["wall_forces"][0]["force"].size());
+  CHECK(result["kinetic_energy"]["time"].size() == result["kinetic_energy"]["value"].size());
+  CHECK(result["kinetic_energy"]["value"].size() >= 2);
+
+  // The exact input is stored beside the result.
+  CHECK(read_text(out_dir / "scene.json") == read_text(kData + "/drop.json"));
+}
+
+TEST_CASE("ballast version prints the engine version", "[cli]") {
+  TempDir temp;
+  const Outcome outcome = run_ballast(temp, {"version"});
+  CHECK(outcome.exit_code == 0);
+  CHECK_THAT(outcome.out, Catch::Matches(R"(\d+\.\d+\.\d+.*\n)"));
+}
+
+TEST_CASE("a bad scene exits 2 naming the bad field and writes nothing", "[cli]") {
+  TempDir temp;
+  const fs::path out_dir = temp.path / "bad";
+  const Outcome outcome = run_ballast(temp, {"run", kData + "/bad_radius.json", "--out", out_dir.string()});
+  CHECK(outcome.exit_code == 2);
+  CHECK_THAT(outcome.err,
+             Catch::StartsWith("error: scene " + kData + "/bad_radius.json: /particles/0/radius: "));
+  CHECK_FALSE(fs::exists(out_dir));
+}
+
+TEST_CASE("a scene the engine refuses exits 2", "[cli]") {
+  TempDir temp;
+  const fs::path out_dir = temp.path / "out";
+  const Outcome outcome =
+      run_ballast(temp, {"run", kData + "/missing_interaction.json", "--out", out_dir.string()});
+  CHECK(outcome.exit_code == 2);
+  CHECK_THAT(outcome.err, Catch::StartsWith("error: scene: "));
+  CHECK_FALSE(fs::exists(out_dir));
+}
+
+TEST_CASE("a simulation stopped by a guard exits 3 and writes nothing", "[cli]") {
+  TempDir temp;
+  const fs::path out_dir = temp.path / "out";
+  const Outcome outcome =
+      run_ballast(temp, {"run", kData + "/initial_overlap.json", "--out", out_dir.string()});
+  CHECK(outcome.exit_code == 3);
+  CHECK_THAT(outcome.err, Catch::Contains("error: simulation stopped: "));
+  CHECK_FALSE(fs::exists(out_dir));
+}
+
+TEST_CASE("a missing scene file exits 2", "[cli]") {
+  TempDir temp;
+  const Outcome outcome = run_ballast(temp, {"run", (temp.path / "missing.json").string()});
+  CHECK(outcome.exit_code == 2);
+  CHECK_THAT(outcome.err, Catch::Contains("missing.json"));
+}
+
+TEST_CASE("usage errors print the usage and exit 2", "[cli]") {
+  TempDir temp;
+  const std::vector<std::vector<std::string>> bad_command_lines = {{},
+                                                                   {"help"},
+                                                                   {"frobnicate"},
+                                                                   {"run"},
+                                                                   {"run", "a.json", "b.json"},
+                                                                   {"run", "a.json", "--out"},
+                                                                   {"run", "--fast"},
+                                                                   {"version", "extra"}};
+  for (const auto& args : bad_command_lines) {
+    INFO("ballast " << json(args).dump());
+    const Outcome outcome = run_ballast(temp, args);
+    CHECK(outcome.exit_code == 2);
+    CHECK_THAT(outcome.err, Catch::Contains("usage: ballast"));
+    CHECK(outcome.out.empty());
+  }
+}

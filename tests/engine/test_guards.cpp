@@ -1,0 +1,60 @@
+// Guards and set-up errors: each must name what is wrong and where.
+#include <catch2/catch.hpp>
+
+#include "engine/errors.hpp"
+#include "engine/simulation.hpp"
+#include "scenes.hpp"
+
+using namespace ballast;
+using Catch::Matchers::Contains;
+using engine::Vec3;
+
+TEST_CASE("overlapping initial positions stop the run naming both particles", "[guards]") {
+  engine::Scene s = test::one_material_scene(0.5, 0.5, 0.0);
+  s.particles = {test::sphere(Vec3(0, 0, 0), 0.01), test::sphere(Vec3(0.01, 0, 0), 0.01)};  // 50% overlap
+  REQUIRE_THROWS_AS(engine::Simulation(s), engine::SimulationError);
+  REQUIRE_THROWS_WITH(engine::Simulation(s), Contains("particle 0") && Contains("particle 1") &&
+                                                 Contains("initial positions overlap"));
+}
+
+TEST_CASE("a time step far too large stops the run and says so", "[guards]") {
+  engine::Scene s = test::one_material_scene(0.5, 0.5, 0.0);
+  s.time.time_step = 2e-4;  // about 17 Rayleigh times of a 10 mm sphere
+  // Closing at 40 m/s, the pair overlaps by 0.8 of a radius within one step.
+  s.particles = {test::sphere(Vec3(-0.0101, 0, 0), 0.01, Vec3(20, 0, 0)),
+                 test::sphere(Vec3(0.0101, 0, 0), 0.01, Vec3(-20, 0, 0))};
+  engine::Simulation sim(s);
+  CHECK_THAT(sim.warnings().at(0), Contains("Rayleigh"));
+  REQUIRE_THROWS_WITH(sim.advance_to(0.01), Contains("time step"));
+}
+
+TEST_CASE("particles leaving the domain are removed, counted, and stop the run past the limit", "[guards]") {
+  engine::Scene s = test::one_material_scene(0.5, 0.5, 0.0);
+  s.domain.min = Vec3::Constant(-0.1);
+  s.domain.max = Vec3::Constant(0.1);
+  s.domain.max_lost_fraction = 0.3;
+  for (int k = 0; k < 4; ++k) s.particles.push_back(test::sphere(Vec3(0.03 * k - 0.045, 0, 0), 0.01));
+  s.particles[0].velocity = Vec3(0, 0, 1.0);  // leaves through the top at t = 0.1 s
+  {
+    engine::Simulation sim(s);
+    sim.advance_to(0.2);
+    REQUIRE(sim.lost_particles().size() == 1);
+    CHECK(sim.lost_particles()[0].id == 0);
+    CHECK(sim.lost_particles()[0].time == Approx(0.1).epsilon(0.01));
+    CHECK(sim.lost_particles()[0].position.z() > 0.1);
+  }
+  s.particles[1].velocity = Vec3(0, -1.0, 0);  // a second one: 2 of 4 > 30%
+  engine::Simulation sim(s);
+  REQUIRE_THROWS_WITH(sim.advance_to(0.2), Contains("2 of 4") && Contains("max_lost_fraction"));
+}
+
+TEST_CASE("a pair of materials that can touch but has no interaction is refused by name", "[guards]") {
+  engine::Scene s = test::one_material_scene(0.5, 0.5, 0.0);
+  s.materials.push_back({"steel", 7800.0, 2.1e11, 0.3});
+  engine::WallSpec w = test::floor_plane();
+  w.material = 1;
+  s.walls = {w};
+  s.particles = {test::sphere(Vec3(0, 0, 0.05), 0.01)};
+  REQUIRE_THROWS_AS(engine::Simulation(s), engine::SceneError);
+  REQUIRE_THROWS_WITH(engine::Simulation(s), Contains("'ballast'") && Contains("'steel'"));
+}
