@@ -8,7 +8,6 @@ add_library(ballast_engine
   thread_pool.cpp
   time_step.cpp
   triangle_mesh.cpp
-  walls.cpp
 )
 target_include_directories(ballast_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(ballast_engine PUBLIC Eigen3::Eigen Threads::Threads)

@@ -21,8 +21,8 @@ namespace {
 
 // Work is split into chunks of fixed size, never by thread count, and every chunk writes only its own
 // slots; sums are then taken in chunk order. This makes results bit-identical for any number of threads.
-constexpr std::size_t kParticleChunk = 256;
-constexpr std::size_t kPairChunk = 2048;
+constexpr std::size_t kParticleChunk = 128;
+constexpr std::size_t kPairChunk = 512;
 constexpr std::uint32_t kNoTriangle = 0xffffffffu;
 
 /// History of one particle-wall contact, kept per particle sorted by (wall, triangle).
@@ -33,10 +33,11 @@ struct WallHistory {
   RollingHistory rolling;
 };
 
-/// A mesh triangle near a particle at the last neighbour-list build.
-struct MeshCandidate {
+/// A wall (and for a mesh, one of its triangles) within reach of a particle at the last neighbour-list
+/// build; only these are tested for contact until the next build.
+struct WallCandidate {
   std::uint32_t wall;
-  std::uint32_t triangle;
+  std::uint32_t triangle;  // kNoTriangle for analytic walls
 };
 
 /// The worst overlap seen by one chunk of work, for the guard.
@@ -92,10 +93,11 @@ struct Simulation::Impl {
   std::vector<TangentialHistory> pair_tangential;
   std::vector<RollingHistory> pair_rolling;
   std::vector<Vec3> pair_force, pair_torque_first, pair_torque_second;  // force on `first`
+  std::vector<std::uint8_t> pair_touching;  // 1 while the pair overlaps; the three loads above are valid
   std::vector<Vec3> position_at_build;
   std::vector<Vec3> wall_offset_at_build;
-  std::vector<std::uint32_t> mesh_candidate_start;
-  std::vector<MeshCandidate> mesh_candidates;
+  std::vector<std::uint32_t> wall_candidate_start;  // CSR per particle
+  std::vector<WallCandidate> wall_candidates;
   std::vector<std::vector<WallHistory>> wall_history;  // per particle
 
   // Outputs of the last force pass.
@@ -106,6 +108,12 @@ struct Simulation::Impl {
     return pair_table[a * material_count + b];
   }
   Vec3 wall_offset(std::size_t w) const { return walls[w].velocity * time; }
+  /// Closest point of analytic wall w to `x` (planes and cylinders only).
+  WallPoint analytic_wall_point(std::size_t w, const Vec3& x) const {
+    if (const auto* plane = std::get_if<PlaneShape>(&walls[w].shape)) return closest_point(*plane, wall_offset(w), x);
+    return closest_point(std::get<CylinderShape>(walls[w].shape), wall_offset(w), x);
+  }
+  double wall_distance(std::size_t w, const Vec3& x) const { return analytic_wall_point(w, x).distance; }
 
   void setup(const Scene& scene);
   void rebuild_neighbors();
@@ -229,12 +237,14 @@ void Simulation::Impl::rebuild_neighbors() {
   std::vector<std::uint32_t> old_first = std::move(pairs.first), old_second = std::move(pairs.second);
   std::vector<TangentialHistory> old_tangential = std::move(pair_tangential);
   std::vector<RollingHistory> old_rolling = std::move(pair_rolling);
+  std::vector<std::uint8_t> old_touching = std::move(pair_touching);
   build_pair_list(particles, skin, *pool, pairs);
 
   // Carry each surviving pair's history over: both lists are sorted by (first, second).
   const std::size_t count = pairs.size();
   pair_tangential.assign(count, TangentialHistory{});
   pair_rolling.assign(count, RollingHistory{});
+  pair_touching.assign(count, 0);
   std::size_t k = 0;
   for (std::size_t p = 0; p < count; ++p) {
     const auto key = std::make_pair(pairs.first[p], pairs.second[p]);
@@ -242,33 +252,30 @@ void Simulation::Impl::rebuild_neighbors() {
     if (k < old_first.size() && old_first[k] == key.first && old_second[k] == key.second) {
       pair_tangential[p] = old_tangential[k];
       pair_rolling[p] = old_rolling[k];
+      pair_touching[p] = old_touching[k];
     }
   }
   pair_force.assign(count, Vec3::Zero());
   pair_torque_first.assign(count, Vec3::Zero());
   pair_torque_second.assign(count, Vec3::Zero());
 
-  // Mesh triangles within reach of each particle until the next rebuild.
+  // Walls and mesh triangles within reach of each particle until the next rebuild, in wall order.
   const std::size_t n = particles.size();
-  mesh_candidate_start.assign(n + 1, 0);
-  mesh_candidates.clear();
-  bool any_mesh = false;
-  for (const auto& w : walls) any_mesh |= std::holds_alternative<MeshShape>(w.shape);
-  if (any_mesh) {
+  wall_candidate_start.assign(n + 1, 0);
+  wall_candidates.clear();
+  if (!walls.empty()) {
     const std::size_t chunks = (n + kParticleChunk - 1) / kParticleChunk;
-    std::vector<std::vector<MeshCandidate>> per_chunk(chunks);
+    std::vector<std::vector<WallCandidate>> per_chunk(chunks);
     pool->for_each_chunk(chunks, [&](std::size_t chunk) {
       std::vector<std::uint32_t> found;
-      std::vector<MeshContact> near;
       const std::size_t end = std::min(n, (chunk + 1) * kParticleChunk);
       for (std::size_t i = chunk * kParticleChunk; i < end; ++i) {
-        std::size_t before = per_chunk[chunk].size();
-        if (particles.active[i]) {
-          for (std::size_t w = 0; w < walls.size(); ++w) {
-            const auto* mesh = std::get_if<MeshShape>(&walls[w].shape);
-            if (!mesh) continue;
-            const Vec3 local = particles.position[i] - wall_offset(w);
-            const double reach = particles.radius[i] + skin;
+        const std::size_t before = per_chunk[chunk].size();
+        const double reach = particles.radius[i] + skin;
+        for (std::uint32_t w = 0; particles.active[i] && w < walls.size(); ++w) {
+          const Vec3& x = particles.position[i];
+          if (const auto* mesh = std::get_if<MeshShape>(&walls[w].shape)) {
+            const Vec3 local = x - wall_offset(w);
             found.clear();
             mesh_index[w].candidates(local, reach, found);
             for (std::uint32_t t : found) {
@@ -277,18 +284,18 @@ void Simulation::Impl::rebuild_neighbors() {
               const auto& tri = mesh->mesh.triangles[t];
               const Vec3 q = closest_point_on_triangle(local, mesh->mesh.vertices[tri[0]], mesh->mesh.vertices[tri[1]],
                                                        mesh->mesh.vertices[tri[2]], feature, corners);
-              if ((q - local).squaredNorm() < reach * reach) {
-                per_chunk[chunk].push_back({static_cast<std::uint32_t>(w), t});
-              }
+              if ((q - local).squaredNorm() < reach * reach) per_chunk[chunk].push_back({w, t});
             }
+          } else if (wall_distance(w, x) < reach) {
+            per_chunk[chunk].push_back({w, kNoTriangle});
           }
         }
-        mesh_candidate_start[i + 1] = static_cast<std::uint32_t>(per_chunk[chunk].size() - before);
+        wall_candidate_start[i + 1] = static_cast<std::uint32_t>(per_chunk[chunk].size() - before);
       }
     });
-    for (std::size_t i = 0; i < n; ++i) mesh_candidate_start[i + 1] += mesh_candidate_start[i];
-    mesh_candidates.reserve(mesh_candidate_start[n]);
-    for (auto& c : per_chunk) mesh_candidates.insert(mesh_candidates.end(), c.begin(), c.end());
+    for (std::size_t i = 0; i < n; ++i) wall_candidate_start[i + 1] += wall_candidate_start[i];
+    wall_candidates.reserve(wall_candidate_start[n]);
+    for (auto& c : per_chunk) wall_candidates.insert(wall_candidates.end(), c.begin(), c.end());
   }
 
   position_at_build = particles.position;
@@ -318,13 +325,16 @@ void Simulation::Impl::compute_forces(bool finish_step) {
       const double contact_distance = P.radius[i] + P.radius[j];
       const double distance_sq = d.squaredNorm();
       if (!P.active[i] || !P.active[j] || distance_sq >= contact_distance * contact_distance) {
-        pair_force[p].setZero();
-        pair_torque_first[p].setZero();
-        pair_torque_second[p].setZero();
-        pair_tangential[p] = TangentialHistory{};
-        pair_rolling[p] = RollingHistory{};
+        // Most candidate pairs are apart; touch their memory only when a contact has just ended, since
+        // this loop is limited by memory traffic more than by arithmetic.
+        if (pair_touching[p]) {
+          pair_touching[p] = 0;
+          pair_tangential[p] = TangentialHistory{};
+          pair_rolling[p] = RollingHistory{};
+        }
         continue;
       }
+      pair_touching[p] = 1;
       const double distance = std::sqrt(distance_sq);
       ContactGeometry g;
       g.normal = distance > 0.0 ? Vec3(d / distance) : Vec3::UnitZ();
@@ -383,6 +393,7 @@ void Simulation::Impl::compute_forces(bool finish_step) {
       for (std::uint32_t k = pairs.particle_start[i]; k < pairs.particle_start[i + 1]; ++k) {
         const std::uint32_t entry = pairs.particle_entries[k];
         const std::uint32_t p = entry >> 1;
+        if (!pair_touching[p]) continue;
         if (entry & 1u) {
           force -= pair_force[p];
           torque += pair_torque_second[p];
@@ -439,24 +450,22 @@ void Simulation::Impl::compute_forces(bool finish_step) {
         new_history.push_back(record);
       };
 
-      for (std::uint32_t w = 0; w < wall_count; ++w) {
-        const WallSpec& wall = walls[w];
-        if (const auto* plane = std::get_if<PlaneShape>(&wall.shape)) {
-          const WallPoint wp = closest_point(*plane, wall_offset(w), P.position[i]);
+      // Candidates come grouped by wall: one analytic entry, or a run of a mesh's triangles.
+      const std::uint32_t candidates_end = wall_candidate_start[i + 1];
+      for (std::uint32_t k = wall_candidate_start[i]; k < candidates_end;) {
+        const std::uint32_t w = wall_candidates[k].wall;
+        if (wall_candidates[k].triangle == kNoTriangle) {
+          const WallPoint wp = analytic_wall_point(w, P.position[i]);
           if (wp.distance < P.radius[i]) wall_contact(w, kNoTriangle, wp.normal, P.radius[i] - wp.distance);
-        } else if (const auto* cylinder = std::get_if<CylinderShape>(&wall.shape)) {
-          const WallPoint wp = closest_point(*cylinder, wall_offset(w), P.position[i]);
-          if (wp.distance < P.radius[i]) wall_contact(w, kNoTriangle, wp.normal, P.radius[i] - wp.distance);
-        } else if (const auto* mesh = std::get_if<MeshShape>(&wall.shape)) {
-          triangles.clear();
-          for (std::uint32_t k = mesh_candidate_start[i]; k < mesh_candidate_start[i + 1]; ++k) {
-            if (mesh_candidates[k].wall == w) triangles.push_back(mesh_candidates[k].triangle);
-          }
-          if (triangles.empty()) continue;
-          mesh_contacts.clear();
-          sphere_mesh_contacts(mesh->mesh, P.position[i] - wall_offset(w), P.radius[i], triangles, mesh_contacts);
-          for (const MeshContact& c : mesh_contacts) wall_contact(w, c.triangle, c.normal, P.radius[i] - c.distance);
+          ++k;
+          continue;
         }
+        triangles.clear();
+        for (; k < candidates_end && wall_candidates[k].wall == w; ++k) triangles.push_back(wall_candidates[k].triangle);
+        mesh_contacts.clear();
+        sphere_mesh_contacts(std::get<MeshShape>(walls[w].shape).mesh, P.position[i] - wall_offset(w), P.radius[i],
+                             triangles, mesh_contacts);
+        for (const MeshContact& c : mesh_contacts) wall_contact(w, c.triangle, c.normal, P.radius[i] - c.distance);
       }
       wall_history[i].assign(new_history.begin(), new_history.end());
       P.force[i] = force;

@@ -21,7 +21,8 @@ class ThreadPool {
   int threads() const { return static_cast<int>(workers_.size()) + 1; }
 
   /// Calls body(chunk) once for every chunk in [0, chunks), spread over the pool, and returns when all are
-  /// done. Which thread runs a chunk varies; callers make each chunk write only its own slots.
+  /// done. Thread t of T takes chunks t, t + T, t + 2T, ...: the same particles stay in the same core's
+  /// cache from loop to loop, and dense and sparse regions of a pack are shared evenly; callers make each chunk write only its own slots.
   template <class Body>
   void for_each_chunk(std::size_t chunks, Body&& body) {
     if (chunks == 0) return;
@@ -35,14 +36,13 @@ class ThreadPool {
  private:
   using ChunkFunction = void (*)(void*, std::size_t);
   void run(std::size_t chunks, ChunkFunction function, void* context);
-  void work_loop();
-  void take_chunks();
+  void work_loop(std::size_t thread);
+  void take_chunks(std::size_t thread);
 
   std::vector<std::thread> workers_;
   ChunkFunction function_ = nullptr;
   void* context_ = nullptr;
   std::size_t chunks_ = 0;
-  std::atomic<std::size_t> next_chunk_{0};
   std::atomic<std::uint32_t> generation_{0};
   std::atomic<std::uint32_t> busy_workers_{0};
   std::atomic<bool> stop_{false};
