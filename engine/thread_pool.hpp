@@ -1,17 +1,21 @@
 #pragma once
-/// A fork-join pool for the engine's chunked loops. Workers spin briefly and then sleep on a futex, so an
-/// oversubscribed machine (several runs sharing few cores) hands the core over instead of burning it in
-/// a spin barrier, as OpenMP's default active wait does.
+/// A fork-join pool for the engine's chunked loops. Chunks are claimed one at a time, so the calling thread
+/// finishes a loop alone when the workers are descheduled (a shared or oversubscribed machine), and waiting
+/// threads poll briefly before sleeping on a futex rather than spinning as OpenMP's default barrier does.
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <thread>
+#include <type_traits>
 #include <vector>
 
 namespace ballast::engine {
 
 class ThreadPool {
  public:
+  /// Loops with fewer chunks run on the calling thread alone: waking workers costs more than they save.
+  static constexpr std::size_t kMinChunksToShare = 8;
+
   /// A pool of `threads` threads in all: the caller of for_each_chunk plus threads - 1 workers.
   explicit ThreadPool(int threads);
   ~ThreadPool();
@@ -21,30 +25,34 @@ class ThreadPool {
   int threads() const { return static_cast<int>(workers_.size()) + 1; }
 
   /// Calls body(chunk) once for every chunk in [0, chunks), spread over the pool, and returns when all are
-  /// done. Thread t of T takes chunks t, t + T, t + 2T, ...: the same particles stay in the same core's
-  /// cache from loop to loop, and dense and sparse regions of a pack are shared evenly; callers make each chunk write only its own slots.
+  /// done. Which thread runs a chunk varies from call to call; callers make each chunk write only its own
+  /// slots, so results do not depend on it.
   template <class Body>
   void for_each_chunk(std::size_t chunks, Body&& body) {
     if (chunks == 0) return;
-    if (workers_.empty() || chunks == 1) {
+    if (workers_.empty() || chunks < kMinChunksToShare) {
       for (std::size_t c = 0; c < chunks; ++c) body(c);
       return;
     }
-    run(chunks, [](void* context, std::size_t c) { (*static_cast<Body*>(context))(c); }, &body);
+    run(chunks, [](void* context, std::size_t c) { (*static_cast<std::remove_reference_t<Body>*>(context))(c); },
+        &body);
   }
 
  private:
   using ChunkFunction = void (*)(void*, std::size_t);
   void run(std::size_t chunks, ChunkFunction function, void* context);
-  void work_loop(std::size_t thread);
-  void take_chunks(std::size_t thread);
+  void work_loop();
+  /// Claims and runs chunks of job `job` until none is left or a newer job has been posted.
+  void take_chunks(std::uint64_t job);
 
   std::vector<std::thread> workers_;
   ChunkFunction function_ = nullptr;
   void* context_ = nullptr;
-  std::size_t chunks_ = 0;
-  std::atomic<std::uint32_t> generation_{0};
-  std::atomic<std::uint32_t> busy_workers_{0};
+  // The job ticket packs the job number (high 24 bits), its chunk count and the next unclaimed chunk
+  // (20 bits each), so a worker that wakes late can never claim a chunk of a job that has ended.
+  std::atomic<std::uint64_t> ticket_{0};
+  std::atomic<std::uint32_t> posted_{0};  // job number of the last posted job; workers wait on it
+  std::atomic<std::uint32_t> done_{0};    // chunks of the current job finished
   std::atomic<bool> stop_{false};
 };
 
