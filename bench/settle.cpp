@@ -4,6 +4,7 @@
 // more than particle contacts).
 //
 //   ballast_bench_settle [--spheres N] [--steps N] [--warmup N]
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -130,14 +131,19 @@ void measure(const Options& o, const ParticleArrays& pack, bool mesh_walls) {
     scene.threads = threads;
     Simulation sim(scene);
     for (int k = 0; k < o.warmup; ++k) sim.step();
+    const auto rebuilds_before = sim.neighbor_rebuilds();
     const auto start = std::chrono::steady_clock::now();
     for (int k = 0; k < o.steps; ++k) sim.step();
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const double rate = static_cast<double>(pack.size()) * o.steps / seconds;
     if (threads == 1) single_rate = rate;
-    std::printf("%-5s walls  threads %d  %7.2f s  %6.2f M sphere-steps/s  contacts/sphere %.2f  speed-up %.2f\n",
+    std::printf("%-5s walls  threads %d  %7.2f s  %6.2f M sphere-steps/s  contacts/sphere %.2f  candidate pairs/sphere "
+                "%.2f  steps/rebuild %.0f  speed-up %.2f\n",
                 mesh_walls ? "mesh" : "plane", threads, seconds, rate / 1e6,
-                static_cast<double>(sim.contact_count()) / static_cast<double>(pack.size()), rate / single_rate);
+                static_cast<double>(sim.contact_count()) / static_cast<double>(pack.size()),
+                static_cast<double>(sim.candidate_pairs()) / static_cast<double>(pack.size()),
+                o.steps / static_cast<double>(std::max<std::uint64_t>(1, sim.neighbor_rebuilds() - rebuilds_before)),
+                rate / single_rate);
   }
 }
 

@@ -85,6 +85,7 @@ struct Simulation::Impl {
   ParticleArrays particles;
   double time = 0.0;
   std::uint64_t steps = 0;
+  std::uint64_t rebuilds = 0;
   std::size_t initial_count = 0;
   std::vector<LostParticle> lost;
 
@@ -239,6 +240,7 @@ void Simulation::Impl::rebuild_neighbors() {
   std::vector<RollingHistory> old_rolling = std::move(pair_rolling);
   std::vector<std::uint8_t> old_touching = std::move(pair_touching);
   build_pair_list(particles, skin, *pool, pairs);
+  ++rebuilds;
 
   // Carry each surviving pair's history over: both lists are sorted by (first, second).
   const std::size_t count = pairs.size();
@@ -613,6 +615,8 @@ const std::vector<WallLoad>& Simulation::wall_loads() const { return impl_->wall
 Vec3 Simulation::wall_displacement(std::size_t wall) const { return impl_->wall_offset(wall); }
 const std::vector<LostParticle>& Simulation::lost_particles() const { return impl_->lost; }
 std::size_t Simulation::contact_count() const { return impl_->contacts; }
+std::uint64_t Simulation::neighbor_rebuilds() const { return impl_->rebuilds; }
+std::size_t Simulation::candidate_pairs() const { return impl_->pairs.size(); }
 const std::vector<std::string>& Simulation::warnings() const { return impl_->warnings; }
 double Simulation::rayleigh_time() const { return impl_->rayleigh; }
 

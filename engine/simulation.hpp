@@ -54,6 +54,10 @@ class Simulation {
   double kinetic_energy() const;
   /// Number of particle-particle and particle-wall contacts with positive overlap after the last step.
   std::size_t contact_count() const;
+  /// How many times the neighbour lists have been built, the first included.
+  std::uint64_t neighbor_rebuilds() const;
+  /// Candidate pairs in the current neighbour list (touching or within the skin).
+  std::size_t candidate_pairs() const;
   /// Warnings raised while setting up (for example a hand-set time step above 0.3 Rayleigh times).
   const std::vector<std::string>& warnings() const;
   /// The Rayleigh time of the smallest sphere, s.

@@ -84,7 +84,7 @@ TEST_CASE("on a slope below the rolling-friction angle a sphere comes to rest", 
   }
   SECTION("CDT: rests or creeps slower than 1 mm/s") {
     // The constant torque has no elastic state: each step gravity starts a rotation and the capped torque
-    // takes it back, so the sphere creeps at a speed of order g dt. Measured here: below 1 mm/s.
+    // takes it back, so the sphere creeps rather than rests; measured here: 2.9e-5 m/s, below 1 mm/s.
     engine::Simulation sim(
         sphere_on_floor(0.5, mu_r, engine::RollingModel::ConstantTorque, Vec3::Zero(), Vec3::Zero(), tilt));
     sim.advance_to(0.5);
