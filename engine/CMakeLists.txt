@@ -1,6 +1,7 @@
 # The DEM engine: contact laws, walls, neighbour search, integration. Knows no JSON, HTTP or SQLite.
 add_library(ballast_engine
   contact_law.cpp
+  grading.cpp
   material.cpp
   neighbor_list.cpp
   simulation.cpp
