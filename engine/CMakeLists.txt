@@ -1,5 +1,6 @@
 # The DEM engine: contact laws, walls, neighbour search, integration. Knows no JSON, HTTP or SQLite.
 add_library(ballast_engine
+  clump_template.cpp
   contact_law.cpp
   grading.cpp
   material.cpp
