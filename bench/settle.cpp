@@ -98,7 +98,7 @@ ParticleArrays prepare_pack(const Options& o) {
   for (std::size_t k = 0; k < o.spheres; ++k) {
     const int layer = static_cast<int>(k / (per_row * per_row));
     const int in_layer = static_cast<int>(k % (per_row * per_row));
-    SphereSpec p;
+    ParticleSpec p;
     p.radius = r_min + (r_max - r_min) * unit(rng);
     const double slack = 0.5 * (spacing - 2.0 * p.radius);
     p.position = Vec3(-kHalfWidth + r_max + spacing * (in_layer % per_row) + 0.5 * spacing,
@@ -126,7 +126,12 @@ void measure(const Options& o, const ParticleArrays& pack, bool mesh_walls) {
     Scene scene = base_scene();
     add_box(scene, kHalfWidth, kHeight, mesh_walls);
     for (std::size_t i = 0; i < pack.size(); ++i) {
-      scene.particles.push_back({0, pack.radius[i], pack.position[i], pack.velocity[i], pack.angular_velocity[i]});
+      ParticleSpec p;
+      p.radius = pack.radius[i];
+      p.position = pack.position[i];
+      p.velocity = pack.velocity[i];
+      p.angular_velocity = pack.angular_velocity[i];
+      scene.particles.push_back(p);
     }
     scene.threads = threads;
     Simulation sim(scene);

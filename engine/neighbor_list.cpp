@@ -13,7 +13,7 @@ constexpr std::size_t kMaxCells = std::size_t{1} << 22;  // depend on threads
 
 }  // namespace
 
-void build_pair_list(const ParticleArrays& particles, double skin, ThreadPool& pool, PairList& out) {
+void build_pair_list(const SphereArrays& particles, double skin, ThreadPool& pool, PairList& out) {
   const std::size_t n = particles.size();
   out.first.clear();
   out.second.clear();
@@ -87,7 +87,7 @@ void build_pair_list(const ParticleArrays& particles, double skin, ThreadPool& p
             const std::size_t cell_id = cell_index(nc);
             for (std::uint32_t k = cell_start[cell_id]; k < cell_start[cell_id + 1]; ++k) {
               const std::uint32_t j = cell_items[k];
-              if (j <= i) continue;
+              if (j <= i || particles.body[j] == particles.body[i]) continue;
               const double reach = particles.radius[i] + particles.radius[j] + skin;
               if ((particles.position[j] - pi).squaredNorm() < reach * reach) partners.push_back(j);
             }

@@ -8,8 +8,9 @@
 
 namespace ballast::engine {
 
-/// Candidate pairs (i < j, sorted by i then j) whose gap was below the skin at build time, and for each
-/// particle the pairs it belongs to (CSR), so forces can be gathered per particle in a fixed order.
+/// Candidate sphere pairs (i < j, sorted by i then j) whose gap was below the skin at build time, and for
+/// each sphere the pairs it belongs to (CSR), so forces can be gathered per sphere in a fixed order. Spheres
+/// of one body never pair.
 struct PairList {
   std::vector<std::uint32_t> first, second;
   std::vector<std::uint32_t> particle_start;  ///< size N+1
@@ -18,8 +19,8 @@ struct PairList {
   std::size_t size() const { return first.size(); }
 };
 
-/// Rebuilds `out` for the active particles: pairs whose surfaces are closer than `skin` (m). Uses cells of
+/// Rebuilds `out` for the active spheres: pairs of different bodies whose surfaces are closer than `skin` (m). Uses cells of
 /// edge 2 r_max + skin over the particles' bounding box. The result does not depend on the pool's size.
-void build_pair_list(const ParticleArrays& particles, double skin, ThreadPool& pool, PairList& out);
+void build_pair_list(const SphereArrays& spheres, double skin, ThreadPool& pool, PairList& out);
 
 }  // namespace ballast::engine

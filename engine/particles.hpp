@@ -1,5 +1,7 @@
 #pragma once
-/// The hot per-particle data, as a structure of arrays.
+/// The hot per-particle data, as structures of arrays: rigid bodies (lone spheres and clumps) and the
+/// spheres that make them up, which are what contacts see.
+#include <Eigen/Geometry>
 #include <cstdint>
 #include <vector>
 
@@ -7,14 +9,36 @@
 
 namespace ballast::engine {
 
-/// Spheres as parallel arrays; index i is the same particle in every array. Removed (lost) particles stay in
-/// place with `active[i] == 0` so indices and contact histories keep their meaning.
+/// Rigid bodies; index b is the same body in every array. A lone sphere is a body of one sphere. Removed
+/// (lost) bodies stay in place with `active[b] == 0` so indices and contact histories keep their meaning.
 struct ParticleArrays {
   std::vector<std::uint32_t> id;  ///< the particle's index in the scene file
   std::vector<std::uint32_t> material;
-  std::vector<double> radius, mass, inertia;  ///< m, kg, kg m^2 (solid sphere: 2/5 m R^2)
-  std::vector<Vec3> position, velocity, angular_velocity;
-  std::vector<Vec3> force, torque;
+  std::vector<std::int32_t> clump_template;  ///< index into the scene's templates, or kLoneSphere
+  std::vector<double> radius;                ///< m: a lone sphere's radius; a clump's bounding radius about its centre of mass
+  std::vector<double> mass;                  ///< kg
+  std::vector<Vec3> inertia;                 ///< principal moments, kg m^2 (a sphere: 2/5 m R^2 thrice)
+  std::vector<Vec3> position;                ///< centre of mass, m
+  std::vector<Eigen::Quaterniond> orientation;  ///< principal frame to world
+  std::vector<Vec3> velocity, angular_velocity;  ///< m/s, rad/s (world frame)
+  std::vector<Vec3> angular_momentum;            ///< about the centre of mass, world frame, kg m^2/s
+  std::vector<Vec3> force, torque;               ///< N, N m about the centre of mass
+  std::vector<std::uint32_t> first_sphere, sphere_count;  ///< the body's spheres: a contiguous run
+  std::vector<std::uint8_t> active;
+
+  std::size_t size() const { return position.size(); }
+};
+
+/// The spheres of all bodies, contiguous per body. Contact laws work on these; their motion follows
+/// their body's.
+struct SphereArrays {
+  std::vector<std::uint32_t> body;
+  std::vector<std::uint32_t> material;
+  std::vector<double> radius;           ///< m
+  std::vector<Vec3> offset;             ///< centre relative to the body's centre of mass, principal frame, m
+  std::vector<Vec3> arm;                ///< the same in the world frame (updated every step), m
+  std::vector<Vec3> position, velocity;  ///< of the sphere's centre, world frame
+  std::vector<Vec3> force, torque;       ///< N, N m about the sphere's centre, from its contacts
   std::vector<std::uint8_t> active;
 
   std::size_t size() const { return position.size(); }

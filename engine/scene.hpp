@@ -6,17 +6,30 @@
 #include <variant>
 #include <vector>
 
+#include "engine/clump_template.hpp"
 #include "engine/material.hpp"
 #include "engine/triangle_mesh.hpp"
 #include "engine/vec.hpp"
 
 namespace ballast::engine {
 
-/// One spherical particle at the start of a run.
-struct SphereSpec {
+/// A clump template: a rigid set of overlapping spheres in the template's own frame (m).
+struct ClumpTemplate {
+  std::string name;
+  std::vector<TemplateSphere> spheres;
+};
+
+/// Marks a particle that is a lone sphere rather than a clump.
+inline constexpr std::int32_t kLoneSphere = -1;
+
+/// One particle at the start of a run: a lone sphere, or a clump of a template scaled by `scale`.
+struct ParticleSpec {
   std::uint32_t material = 0;
-  double radius = 0.01;  ///< m
-  Vec3 position = Vec3::Zero();
+  double radius = 0.01;                  ///< m; lone spheres only
+  std::int32_t clump_template = kLoneSphere;  ///< index into Scene::templates, or kLoneSphere
+  double scale = 1.0;                    ///< clumps: template lengths are multiplied by this
+  Vec3 position = Vec3::Zero();          ///< m; the centre of mass
+  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  ///< clumps: template frame to world
   Vec3 velocity = Vec3::Zero();
   Vec3 angular_velocity = Vec3::Zero();  ///< rad/s
 };
@@ -80,7 +93,8 @@ struct Scene {
   Vec3 gravity{0.0, 0.0, -9.81};
   std::vector<Material> materials;
   std::vector<Interaction> interactions;
-  std::vector<SphereSpec> particles;
+  std::vector<ClumpTemplate> templates;
+  std::vector<ParticleSpec> particles;
   std::vector<WallSpec> walls;
   Domain domain;
   TimeSettings time;

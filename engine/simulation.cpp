@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <sstream>
 
+#include "engine/clump_template.hpp"
 #include "engine/contact_law.hpp"
 #include "engine/errors.hpp"
 #include "engine/neighbor_list.hpp"
@@ -21,11 +23,12 @@ namespace {
 
 // Work is split into chunks of fixed size, never by thread count, and every chunk writes only its own
 // slots; sums are then taken in chunk order. This makes results bit-identical for any number of threads.
-constexpr std::size_t kParticleChunk = 128;
+constexpr std::size_t kBodyChunk = 128;
+constexpr std::size_t kSphereChunk = 128;
 constexpr std::size_t kPairChunk = 512;
 constexpr std::uint32_t kNoTriangle = 0xffffffffu;
 
-/// History of one particle-wall contact, kept per particle sorted by (wall, triangle).
+/// History of one sphere-wall contact, kept per sphere sorted by (wall, triangle).
 struct WallHistory {
   std::uint32_t wall = 0;
   std::uint32_t triangle = kNoTriangle;  // mesh face the contact was found on; none for analytic walls
@@ -33,7 +36,7 @@ struct WallHistory {
   RollingHistory rolling;
 };
 
-/// A wall (and for a mesh, one of its triangles) within reach of a particle at the last neighbour-list
+/// A wall (and for a mesh, one of its triangles) within reach of a sphere at the last neighbour-list
 /// build; only these are tested for contact until the next build.
 struct WallCandidate {
   std::uint32_t wall;
@@ -43,24 +46,27 @@ struct WallCandidate {
 /// The worst overlap seen by one chunk of work, for the guard.
 struct OverlapRecord {
   double ratio = 0.0;
-  std::uint32_t particle = 0;
-  std::int64_t partner = -1;  // particle index, or -(wall + 2) for a wall
+  std::uint32_t sphere = 0;
+  std::int64_t partner = -1;  // sphere index, or -(wall + 2) for a wall
 };
 
-/// Per-chunk output of the particle pass.
+/// Per-chunk output of a force pass.
 struct ChunkTally {
   OverlapRecord worst;
   std::size_t contacts = 0;
 };
 
-std::string describe_partner(const ParticleArrays& particles, std::int64_t partner) {
-  std::ostringstream s;
-  if (partner >= 0) {
-    s << "particle " << particles.id[static_cast<std::size_t>(partner)];
-  } else {
-    s << "wall " << (-partner - 2);
-  }
-  return s.str();
+/// World-frame angular velocity of a body from its angular momentum: omega = R I^-1 R^T L.
+Vec3 angular_velocity_of(const Eigen::Quaterniond& orientation, const Vec3& principal_inertia, const Vec3& momentum) {
+  const Eigen::Matrix3d r = orientation.toRotationMatrix();
+  return r * (r.transpose() * momentum).cwiseQuotient(principal_inertia);
+}
+
+/// Rotation by omega dt (world frame) applied to `orientation`.
+Eigen::Quaterniond rotated(const Eigen::Quaterniond& orientation, const Vec3& omega, double dt) {
+  const double angle = omega.norm() * dt;
+  if (angle == 0.0) return orientation;
+  return (Eigen::Quaterniond(Eigen::AngleAxisd(angle, omega.normalized())) * orientation).normalized();
 }
 
 }  // namespace
@@ -82,24 +88,26 @@ struct Simulation::Impl {
   std::vector<std::string> warnings;
 
   // State.
-  ParticleArrays particles;
+  ParticleArrays bodies;
+  SphereArrays spheres;
+  std::vector<double> smallest_inertia;  // per body, kg m^2: the conservative moment for rolling caps
   double time = 0.0;
   std::uint64_t steps = 0;
   std::uint64_t rebuilds = 0;
   std::size_t initial_count = 0;
   std::vector<LostParticle> lost;
 
-  // Neighbour lists and contact histories.
+  // Neighbour lists and contact histories (per sphere).
   PairList pairs;
   std::vector<TangentialHistory> pair_tangential;
   std::vector<RollingHistory> pair_rolling;
   std::vector<Vec3> pair_force, pair_torque_first, pair_torque_second;  // force on `first`
   std::vector<std::uint8_t> pair_touching;  // 1 while the pair overlaps; the three loads above are valid
-  std::vector<Vec3> position_at_build;
+  std::vector<Vec3> position_at_build;      // per sphere
   std::vector<Vec3> wall_offset_at_build;
-  std::vector<std::uint32_t> wall_candidate_start;  // CSR per particle
+  std::vector<std::uint32_t> wall_candidate_start;  // CSR per sphere
   std::vector<WallCandidate> wall_candidates;
-  std::vector<std::vector<WallHistory>> wall_history;  // per particle
+  std::vector<std::vector<WallHistory>> wall_history;  // per sphere
 
   // Outputs of the last force pass.
   std::vector<WallLoad> wall_loads;
@@ -115,8 +123,17 @@ struct Simulation::Impl {
     return closest_point(std::get<CylinderShape>(walls[w].shape), wall_offset(w), x);
   }
   double wall_distance(std::size_t w, const Vec3& x) const { return analytic_wall_point(w, x).distance; }
+  std::string describe_sphere(std::uint32_t sphere) const {
+    return "particle " + std::to_string(bodies.id[spheres.body[sphere]]);
+  }
+  std::string describe_partner(std::int64_t partner) const {
+    if (partner >= 0) return describe_sphere(static_cast<std::uint32_t>(partner));
+    return "wall " + std::to_string(-partner - 2);
+  }
 
   void setup(const Scene& scene);
+  void add_bodies(const Scene& scene);
+  void place_spheres(std::size_t body);
   void rebuild_neighbors();
   void compute_forces(bool finish_step);
   void check_guard(const OverlapRecord& worst) const;
@@ -148,7 +165,7 @@ void Simulation::Impl::setup(const Scene& scene) {
 
   // Every pair of materials that can touch needs its own contact parameters; refuse the scene otherwise.
   std::vector<std::uint8_t> particle_material(material_count, 0);
-  for (const SphereSpec& s : scene.particles) {
+  for (const ParticleSpec& s : scene.particles) {
     if (s.material >= material_count) throw SceneError("particles: unknown material index");
     particle_material[s.material] = 1;
   }
@@ -170,57 +187,31 @@ void Simulation::Impl::setup(const Scene& scene) {
     }
   }
 
-  // Particles.
-  const std::size_t n = scene.particles.size();
-  initial_count = n;
-  particles.id.resize(n);
-  particles.material.resize(n);
-  particles.radius.resize(n);
-  particles.mass.resize(n);
-  particles.inertia.resize(n);
-  particles.position.resize(n);
-  particles.velocity.resize(n);
-  particles.angular_velocity.resize(n);
-  particles.force.assign(n, Vec3::Zero());
-  particles.torque.assign(n, Vec3::Zero());
-  particles.active.assign(n, 1);
-  double min_radius = std::numeric_limits<double>::max();
-  rayleigh = std::numeric_limits<double>::max();
-  for (std::size_t i = 0; i < n; ++i) {
-    const SphereSpec& s = scene.particles[i];
-    if (!(s.radius > 0.0)) throw SceneError("particles/" + std::to_string(i) + "/radius: must be > 0");
-    const Material& m = scene.materials[s.material];
-    particles.id[i] = static_cast<std::uint32_t>(i);
-    particles.material[i] = s.material;
-    particles.radius[i] = s.radius;
-    particles.mass[i] = m.density * 4.0 / 3.0 * std::numbers::pi * s.radius * s.radius * s.radius;
-    particles.inertia[i] = 0.4 * particles.mass[i] * s.radius * s.radius;  // solid sphere
-    particles.position[i] = s.position;
-    particles.velocity[i] = s.velocity;
-    particles.angular_velocity[i] = s.angular_velocity;
-    min_radius = std::min(min_radius, s.radius);
-    rayleigh = std::min(rayleigh, engine::rayleigh_time(s.radius, m));
+  add_bodies(scene);
+  const std::size_t sphere_total = spheres.size();
+  double min_radius = std::numeric_limits<double>::max(), max_radius = 0.0;
+  for (double r : spheres.radius) {
+    min_radius = std::min(min_radius, r);
+    max_radius = std::max(max_radius, r);
   }
 
   // Time step: a fraction of the smallest sphere's Rayleigh time unless set by hand.
   if (scene.time.time_step) {
     dt = *scene.time.time_step;
-    if (n > 0 && dt > 0.3 * rayleigh) {
+    if (sphere_total > 0 && dt > 0.3 * rayleigh) {
       std::ostringstream s;
       s << "time.time_step " << dt << " s is " << dt / rayleigh
         << " Rayleigh times of the smallest sphere (above 0.3): the run may be unstable";
       warnings.push_back(s.str());
     }
   } else {
-    if (n == 0) throw SceneError("time/time_step: 'auto' needs at least one particle; give a number");
+    if (sphere_total == 0) throw SceneError("time/time_step: 'auto' needs at least one particle; give a number");
     dt = scene.time.rayleigh_fraction * rayleigh;
   }
   if (!(dt > 0.0)) throw SceneError("time/time_step: must be > 0");
-  skin = scene.neighbor.skin_fraction * (n > 0 ? min_radius : 0.0);
+  skin = scene.neighbor.skin_fraction * (sphere_total > 0 ? min_radius : 0.0);
 
   mesh_index.resize(walls.size());
-  double max_radius = 0.0;
-  for (double r : particles.radius) max_radius = std::max(max_radius, r);
   for (std::size_t w = 0; w < walls.size(); ++w) {
     if (const auto* mesh = std::get_if<MeshShape>(&walls[w].shape)) {
       if (mesh->mesh.triangles.empty()) throw SceneError("walls/" + std::to_string(w) + ": mesh has no triangles");
@@ -229,9 +220,117 @@ void Simulation::Impl::setup(const Scene& scene) {
   }
 
   wall_loads.assign(walls.size(), WallLoad{});
-  wall_history.assign(n, {});
+  wall_history.assign(sphere_total, {});
   rebuild_neighbors();
   compute_forces(false);
+}
+
+void Simulation::Impl::add_bodies(const Scene& scene) {
+  // Mass properties of each template at unit density and scale, computed once.
+  std::vector<MassProperties> template_mass;
+  template_mass.reserve(scene.templates.size());
+  for (std::size_t t = 0; t < scene.templates.size(); ++t) {
+    if (scene.templates[t].spheres.empty())
+      throw SceneError("templates/" + scene.templates[t].name + ": a template needs at least one sphere");
+    template_mass.push_back(union_mass_properties(scene.templates[t].spheres));
+  }
+
+  const std::size_t n = scene.particles.size();
+  initial_count = n;
+  ParticleArrays& b = bodies;
+  b.id.resize(n);
+  b.material.resize(n);
+  b.clump_template.resize(n);
+  b.radius.resize(n);
+  b.mass.resize(n);
+  b.inertia.resize(n);
+  b.position.resize(n);
+  b.orientation.assign(n, Eigen::Quaterniond::Identity());
+  b.velocity.resize(n);
+  b.angular_velocity.resize(n);
+  b.angular_momentum.resize(n);
+  b.force.assign(n, Vec3::Zero());
+  b.torque.assign(n, Vec3::Zero());
+  b.first_sphere.resize(n);
+  b.sphere_count.resize(n);
+  b.active.assign(n, 1);
+  smallest_inertia.resize(n);
+  rayleigh = std::numeric_limits<double>::max();
+  auto add_sphere = [&](std::uint32_t body, std::uint32_t material, double radius, const Vec3& offset) {
+    spheres.body.push_back(body);
+    spheres.material.push_back(material);
+    spheres.radius.push_back(radius);
+    spheres.offset.push_back(offset);
+    rayleigh = std::min(rayleigh, engine::rayleigh_time(radius, scene.materials[material]));
+  };
+  for (std::size_t i = 0; i < n; ++i) {
+    const ParticleSpec& s = scene.particles[i];
+    const std::string where = "particles/" + std::to_string(i);
+    const Material& m = scene.materials[s.material];
+    const auto body = static_cast<std::uint32_t>(i);
+    b.id[i] = body;
+    b.material[i] = s.material;
+    b.clump_template[i] = s.clump_template;
+    b.first_sphere[i] = static_cast<std::uint32_t>(spheres.body.size());
+    if (s.clump_template == kLoneSphere) {
+      if (!(s.radius > 0.0)) throw SceneError(where + "/radius: must be > 0");
+      b.radius[i] = s.radius;
+      b.mass[i] = m.density * 4.0 / 3.0 * std::numbers::pi * s.radius * s.radius * s.radius;
+      b.inertia[i] = Vec3::Constant(0.4 * b.mass[i] * s.radius * s.radius);  // solid sphere
+      add_sphere(body, s.material, s.radius, Vec3::Zero());
+    } else {
+      if (s.clump_template < 0 || static_cast<std::size_t>(s.clump_template) >= template_mass.size())
+        throw SceneError(where + "/template: unknown template index");
+      if (!(s.scale > 0.0)) throw SceneError(where + "/scale: must be > 0");
+      const MassProperties& mp = template_mass[static_cast<std::size_t>(s.clump_template)];
+      const double k = s.scale;
+      b.mass[i] = m.density * mp.volume * k * k * k;
+      b.inertia[i] = m.density * mp.principal_moments * std::pow(k, 5);
+      // The body frame is the template's principal frame: principal -> template -> world.
+      b.orientation[i] = (s.orientation.normalized() * Eigen::Quaterniond(mp.principal_axes)).normalized();
+      double bound = 0.0;
+      for (const TemplateSphere& ts : scene.templates[static_cast<std::size_t>(s.clump_template)].spheres) {
+        const Vec3 offset = mp.principal_axes.transpose() * (ts.centre - mp.centre_of_mass) * k;
+        add_sphere(body, s.material, ts.radius * k, offset);
+        bound = std::max(bound, offset.norm() + ts.radius * k);
+      }
+      b.radius[i] = bound;
+    }
+    b.sphere_count[i] = static_cast<std::uint32_t>(spheres.body.size()) - b.first_sphere[i];
+    smallest_inertia[i] = b.inertia[i].minCoeff();
+    b.position[i] = s.position;
+    b.velocity[i] = s.velocity;
+    b.angular_velocity[i] = s.angular_velocity;
+    const Eigen::Matrix3d r = b.orientation[i].toRotationMatrix();
+    b.angular_momentum[i] = r * (b.inertia[i].asDiagonal() * (r.transpose() * s.angular_velocity));
+  }
+  const std::size_t count = spheres.body.size();
+  spheres.arm.assign(count, Vec3::Zero());
+  spheres.position.assign(count, Vec3::Zero());
+  spheres.velocity.assign(count, Vec3::Zero());
+  spheres.force.assign(count, Vec3::Zero());
+  spheres.torque.assign(count, Vec3::Zero());
+  spheres.active.assign(count, 1);
+  for (std::size_t i = 0; i < n; ++i) place_spheres(i);
+}
+
+// Moves a body's spheres to follow it: world arm, centre and centre velocity.
+void Simulation::Impl::place_spheres(std::size_t body) {
+  const std::uint32_t first = bodies.first_sphere[body], end = first + bodies.sphere_count[body];
+  const Vec3& x = bodies.position[body];
+  const Vec3& v = bodies.velocity[body];
+  if (bodies.clump_template[body] == kLoneSphere) {
+    spheres.position[first] = x;
+    spheres.velocity[first] = v;
+    return;
+  }
+  const Eigen::Matrix3d r = bodies.orientation[body].toRotationMatrix();
+  const Vec3& w = bodies.angular_velocity[body];
+  for (std::uint32_t s = first; s < end; ++s) {
+    spheres.arm[s] = r * spheres.offset[s];
+    spheres.position[s] = x + spheres.arm[s];
+    spheres.velocity[s] = v + w.cross(spheres.arm[s]);
+  }
 }
 
 void Simulation::Impl::rebuild_neighbors() {
@@ -239,7 +338,7 @@ void Simulation::Impl::rebuild_neighbors() {
   std::vector<TangentialHistory> old_tangential = std::move(pair_tangential);
   std::vector<RollingHistory> old_rolling = std::move(pair_rolling);
   std::vector<std::uint8_t> old_touching = std::move(pair_touching);
-  build_pair_list(particles, skin, *pool, pairs);
+  build_pair_list(spheres, skin, *pool, pairs);
   ++rebuilds;
 
   // Carry each surviving pair's history over: both lists are sorted by (first, second).
@@ -261,21 +360,21 @@ void Simulation::Impl::rebuild_neighbors() {
   pair_torque_first.assign(count, Vec3::Zero());
   pair_torque_second.assign(count, Vec3::Zero());
 
-  // Walls and mesh triangles within reach of each particle until the next rebuild, in wall order.
-  const std::size_t n = particles.size();
+  // Walls and mesh triangles within reach of each sphere until the next rebuild, in wall order.
+  const std::size_t n = spheres.size();
   wall_candidate_start.assign(n + 1, 0);
   wall_candidates.clear();
   if (!walls.empty()) {
-    const std::size_t chunks = (n + kParticleChunk - 1) / kParticleChunk;
+    const std::size_t chunks = (n + kSphereChunk - 1) / kSphereChunk;
     std::vector<std::vector<WallCandidate>> per_chunk(chunks);
     pool->for_each_chunk(chunks, [&](std::size_t chunk) {
       std::vector<std::uint32_t> found;
-      const std::size_t end = std::min(n, (chunk + 1) * kParticleChunk);
-      for (std::size_t i = chunk * kParticleChunk; i < end; ++i) {
+      const std::size_t end = std::min(n, (chunk + 1) * kSphereChunk);
+      for (std::size_t i = chunk * kSphereChunk; i < end; ++i) {
         const std::size_t before = per_chunk[chunk].size();
-        const double reach = particles.radius[i] + skin;
-        for (std::uint32_t w = 0; particles.active[i] && w < walls.size(); ++w) {
-          const Vec3& x = particles.position[i];
+        const double reach = spheres.radius[i] + skin;
+        for (std::uint32_t w = 0; spheres.active[i] && w < walls.size(); ++w) {
+          const Vec3& x = spheres.position[i];
           if (const auto* mesh = std::get_if<MeshShape>(&walls[w].shape)) {
             const Vec3 local = x - wall_offset(w);
             found.clear();
@@ -300,22 +399,23 @@ void Simulation::Impl::rebuild_neighbors() {
     for (auto& c : per_chunk) wall_candidates.insert(wall_candidates.end(), c.begin(), c.end());
   }
 
-  position_at_build = particles.position;
+  position_at_build = spheres.position;
   wall_offset_at_build.resize(walls.size());
   for (std::size_t w = 0; w < walls.size(); ++w) wall_offset_at_build[w] = wall_offset(w);
 }
 
-// Forces at the current positions. With `finish_step`, each particle's second velocity-Verlet half kick is
-// applied as soon as its force is known, which saves a pass over the particles (and a thread barrier).
+// Forces at the current positions. With `finish_step`, each body's second velocity-Verlet half kick is
+// applied as soon as its force is known, which saves a pass over the bodies (and a thread barrier).
 void Simulation::Impl::compute_forces(bool finish_step) {
-  const std::size_t n = particles.size();
+  const std::size_t body_count = bodies.size();
   const std::size_t pair_count = pairs.size();
   const std::size_t pair_chunks = (pair_count + kPairChunk - 1) / kPairChunk;
-  const std::size_t particle_chunks = (n + kParticleChunk - 1) / kParticleChunk;
-  std::vector<ChunkTally> pair_tally(pair_chunks), particle_tally(particle_chunks);
+  const std::size_t body_chunks = (body_count + kBodyChunk - 1) / kBodyChunk;
+  std::vector<ChunkTally> pair_tally(pair_chunks), body_tally(body_chunks);
   const std::size_t wall_count = walls.size();
-  std::vector<WallLoad> chunk_wall_loads(particle_chunks * wall_count);
-  auto& P = particles;
+  std::vector<WallLoad> chunk_wall_loads(body_chunks * wall_count);
+  const SphereArrays& S = spheres;
+  ParticleArrays& B = bodies;
 
   // Pass 1: every candidate pair's contact force, stored per pair.
   pool->for_each_chunk(pair_chunks, [&](std::size_t chunk) {
@@ -323,10 +423,10 @@ void Simulation::Impl::compute_forces(bool finish_step) {
     const std::size_t end = std::min(pair_count, (chunk + 1) * kPairChunk);
     for (std::size_t p = chunk * kPairChunk; p < end; ++p) {
       const std::uint32_t i = pairs.first[p], j = pairs.second[p];
-      const Vec3 d = P.position[i] - P.position[j];
-      const double contact_distance = P.radius[i] + P.radius[j];
+      const Vec3 d = S.position[i] - S.position[j];
+      const double contact_distance = S.radius[i] + S.radius[j];
       const double distance_sq = d.squaredNorm();
-      if (!P.active[i] || !P.active[j] || distance_sq >= contact_distance * contact_distance) {
+      if (!S.active[i] || !S.active[j] || distance_sq >= contact_distance * contact_distance) {
         // Most candidate pairs are apart; touch their memory only when a contact has just ended, since
         // this loop is limited by memory traffic more than by arithmetic.
         if (pair_touching[p]) {
@@ -337,36 +437,38 @@ void Simulation::Impl::compute_forces(bool finish_step) {
         continue;
       }
       pair_touching[p] = 1;
+      const std::uint32_t bi = S.body[i], bj = S.body[j];
       const double distance = std::sqrt(distance_sq);
       ContactGeometry g;
       g.normal = distance > 0.0 ? Vec3(d / distance) : Vec3::UnitZ();
       g.overlap = contact_distance - distance;
-      const double ratio = g.overlap / std::min(P.radius[i], P.radius[j]);
+      const double ratio = g.overlap / std::min(S.radius[i], S.radius[j]);
       if (ratio > tally.worst.ratio) tally.worst = {ratio, i, static_cast<std::int64_t>(j)};
       ++tally.contacts;
       // The contact point sits midway through the overlap.
-      const Vec3 arm_i = -g.normal * (P.radius[i] - 0.5 * g.overlap);
-      const Vec3 arm_j = g.normal * (P.radius[j] - 0.5 * g.overlap);
-      g.effective_radius = P.radius[i] * P.radius[j] / contact_distance;
-      g.effective_mass = P.mass[i] * P.mass[j] / (P.mass[i] + P.mass[j]);
-      g.relative_velocity = P.velocity[i] + P.angular_velocity[i].cross(arm_i) - P.velocity[j] -
-                            P.angular_velocity[j].cross(arm_j);
-      const PairParameters& params = pair(P.material[i], P.material[j]);
+      const Vec3 arm_i = -g.normal * (S.radius[i] - 0.5 * g.overlap);
+      const Vec3 arm_j = g.normal * (S.radius[j] - 0.5 * g.overlap);
+      g.effective_radius = S.radius[i] * S.radius[j] / contact_distance;
+      g.effective_mass = B.mass[bi] * B.mass[bj] / (B.mass[bi] + B.mass[bj]);
+      g.relative_velocity = S.velocity[i] + B.angular_velocity[bi].cross(arm_i) - S.velocity[j] -
+                            B.angular_velocity[bj].cross(arm_j);
+      const PairParameters& params = pair(S.material[i], S.material[j]);
       const ContactForce cf = hertz_mindlin(params, g, pair_tangential[p], dt);
       pair_force[p] = cf.force;
       pair_torque_first[p] = arm_i.cross(cf.force);
       pair_torque_second[p] = arm_j.cross(-cf.force);
       if (params.rolling_model != RollingModel::None) {
+        // Eq. (18): R is the distance from the contact point to the body's centre of mass.
         RollingGeometry r;
         r.normal = g.normal;
-        r.relative_angular_velocity = P.angular_velocity[i] - P.angular_velocity[j];
-        r.lever_i = arm_i.norm();
-        r.lever_j = arm_j.norm();
-        r.inverse_inertia_i = 1.0 / P.inertia[i];
-        r.inverse_inertia_j = 1.0 / P.inertia[j];
+        r.relative_angular_velocity = B.angular_velocity[bi] - B.angular_velocity[bj];
+        r.lever_i = (S.arm[i] + arm_i).norm();
+        r.lever_j = (S.arm[j] + arm_j).norm();
+        r.inverse_inertia_i = 1.0 / smallest_inertia[bi];
+        r.inverse_inertia_j = 1.0 / smallest_inertia[bj];
         r.rolling_radius = g.effective_radius;
-        r.rolling_inertia = 1.0 / (1.0 / (P.inertia[i] + P.mass[i] * r.lever_i * r.lever_i) +
-                                   1.0 / (P.inertia[j] + P.mass[j] * r.lever_j * r.lever_j));
+        r.rolling_inertia = 1.0 / (1.0 / (smallest_inertia[bi] + B.mass[bi] * r.lever_i * r.lever_i) +
+                                   1.0 / (smallest_inertia[bj] + B.mass[bj] * r.lever_j * r.lever_j));
         r.normal_stiffness = 2.0 * params.effective_youngs_modulus * std::sqrt(g.effective_radius * g.overlap);
         const RollingTorque rt = rolling_resistance(params, r, cf.normal_force, pair_rolling[p], dt);
         pair_torque_first[p] += rt.on_i;
@@ -376,108 +478,121 @@ void Simulation::Impl::compute_forces(bool finish_step) {
     pair_tally[chunk] = tally;
   });
 
-  // Pass 2: per particle, gather its pairs in fixed order, then its wall contacts.
-  pool->for_each_chunk(particle_chunks, [&](std::size_t chunk) {
+  // Pass 2: per body, per sphere: gather its pairs in fixed order, then its wall contacts; sum the spheres
+  // into the body's force and torque about its centre of mass.
+  pool->for_each_chunk(body_chunks, [&](std::size_t chunk) {
     ChunkTally tally;
     std::vector<std::uint32_t> triangles;
     std::vector<MeshContact> mesh_contacts;
     std::vector<WallHistory> new_history;
     WallLoad* loads = chunk_wall_loads.data() + chunk * wall_count;
-    const std::size_t end = std::min(n, (chunk + 1) * kParticleChunk);
-    for (std::size_t i = chunk * kParticleChunk; i < end; ++i) {
-      if (!P.active[i]) {
-        P.force[i].setZero();
-        P.torque[i].setZero();
+    const std::size_t end = std::min(body_count, (chunk + 1) * kBodyChunk);
+    for (std::size_t b = chunk * kBodyChunk; b < end; ++b) {
+      if (!B.active[b]) {
+        B.force[b].setZero();
+        B.torque[b].setZero();
         continue;
       }
-      Vec3 force = P.mass[i] * gravity;
-      Vec3 torque = Vec3::Zero();
-      for (std::uint32_t k = pairs.particle_start[i]; k < pairs.particle_start[i + 1]; ++k) {
-        const std::uint32_t entry = pairs.particle_entries[k];
-        const std::uint32_t p = entry >> 1;
-        if (!pair_touching[p]) continue;
-        if (entry & 1u) {
-          force -= pair_force[p];
-          torque += pair_torque_second[p];
-        } else {
-          force += pair_force[p];
-          torque += pair_torque_first[p];
-        }
-      }
-
-      // Walls: one history record per (wall, triangle) in contact, looked up in last step's records.
-      const std::vector<WallHistory>& old_history = wall_history[i];
-      new_history.clear();
-      auto wall_contact = [&](std::uint32_t w, std::uint32_t triangle, const Vec3& normal, double overlap) {
-        WallHistory record{w, triangle, {}, {}};
-        for (const WallHistory& h : old_history) {
-          if (h.wall == w && h.triangle == triangle) {
-            record = h;
-            break;
+      Vec3 body_force = B.mass[b] * gravity;
+      Vec3 body_torque = Vec3::Zero();
+      const std::uint32_t first_sphere = B.first_sphere[b], end_sphere = first_sphere + B.sphere_count[b];
+      for (std::uint32_t i = first_sphere; i < end_sphere; ++i) {
+        Vec3 force = Vec3::Zero();
+        Vec3 torque = Vec3::Zero();
+        for (std::uint32_t k = pairs.particle_start[i]; k < pairs.particle_start[i + 1]; ++k) {
+          const std::uint32_t entry = pairs.particle_entries[k];
+          const std::uint32_t p = entry >> 1;
+          if (!pair_touching[p]) continue;
+          if (entry & 1u) {
+            force -= pair_force[p];
+            torque += pair_torque_second[p];
+          } else {
+            force += pair_force[p];
+            torque += pair_torque_first[p];
           }
         }
-        const WallSpec& wall = walls[w];
-        const double ratio = overlap / P.radius[i];
-        if (ratio > tally.worst.ratio) tally.worst = {ratio, static_cast<std::uint32_t>(i), -static_cast<std::int64_t>(w) - 2};
-        ++tally.contacts;
-        ContactGeometry g;
-        g.normal = normal;
-        g.overlap = overlap;
-        const Vec3 arm = -normal * (P.radius[i] - 0.5 * overlap);
-        g.effective_radius = P.radius[i];  // a wall has infinite radius and mass
-        g.effective_mass = P.mass[i];
-        g.relative_velocity = P.velocity[i] + P.angular_velocity[i].cross(arm) - wall.velocity;
-        const PairParameters& params = pair(P.material[i], wall.material);
-        const ContactForce cf = hertz_mindlin(params, g, record.tangential, dt);
-        Vec3 contact_torque = arm.cross(cf.force);
-        Vec3 rolling_torque = Vec3::Zero();
-        if (params.rolling_model != RollingModel::None) {
-          RollingGeometry r;
-          r.normal = normal;
-          r.relative_angular_velocity = P.angular_velocity[i];
-          r.lever_i = arm.norm();
-          r.inverse_inertia_i = 1.0 / P.inertia[i];
-          r.rolling_radius = P.radius[i];
-          r.rolling_inertia = P.inertia[i] + P.mass[i] * r.lever_i * r.lever_i;
-          r.normal_stiffness = 2.0 * params.effective_youngs_modulus * std::sqrt(P.radius[i] * overlap);
-          rolling_torque = rolling_resistance(params, r, cf.normal_force, record.rolling, dt).on_i;
-        }
-        force += cf.force;
-        torque += contact_torque + rolling_torque;
-        // The wall receives the opposite force, and the opposite rolling couple.
-        const Vec3 contact_point = P.position[i] + arm;
-        const Vec3 lever = contact_point - (wall.torque_point + wall_offset(w));
-        loads[w].force -= cf.force;
-        loads[w].torque += lever.cross(-cf.force) - rolling_torque;
-        new_history.push_back(record);
-      };
 
-      // Candidates come grouped by wall: one analytic entry, or a run of a mesh's triangles.
-      const std::uint32_t candidates_end = wall_candidate_start[i + 1];
-      for (std::uint32_t k = wall_candidate_start[i]; k < candidates_end;) {
-        const std::uint32_t w = wall_candidates[k].wall;
-        if (wall_candidates[k].triangle == kNoTriangle) {
-          const WallPoint wp = analytic_wall_point(w, P.position[i]);
-          if (wp.distance < P.radius[i]) wall_contact(w, kNoTriangle, wp.normal, P.radius[i] - wp.distance);
-          ++k;
-          continue;
+        // Walls: one history record per (wall, triangle) in contact, looked up in last step's records.
+        const std::vector<WallHistory>& old_history = wall_history[i];
+        new_history.clear();
+        auto wall_contact = [&](std::uint32_t w, std::uint32_t triangle, const Vec3& normal, double overlap) {
+          WallHistory record{w, triangle, {}, {}};
+          for (const WallHistory& h : old_history) {
+            if (h.wall == w && h.triangle == triangle) {
+              record = h;
+              break;
+            }
+          }
+          const WallSpec& wall = walls[w];
+          const double ratio = overlap / S.radius[i];
+          if (ratio > tally.worst.ratio) tally.worst = {ratio, i, -static_cast<std::int64_t>(w) - 2};
+          ++tally.contacts;
+          ContactGeometry g;
+          g.normal = normal;
+          g.overlap = overlap;
+          const Vec3 arm = -normal * (S.radius[i] - 0.5 * overlap);
+          g.effective_radius = S.radius[i];  // a wall has infinite radius and mass
+          g.effective_mass = B.mass[b];
+          g.relative_velocity = S.velocity[i] + B.angular_velocity[b].cross(arm) - wall.velocity;
+          const PairParameters& params = pair(S.material[i], wall.material);
+          const ContactForce cf = hertz_mindlin(params, g, record.tangential, dt);
+          Vec3 rolling_torque = Vec3::Zero();
+          if (params.rolling_model != RollingModel::None) {
+            RollingGeometry r;
+            r.normal = normal;
+            r.relative_angular_velocity = B.angular_velocity[b];
+            r.lever_i = (S.arm[i] + arm).norm();
+            r.inverse_inertia_i = 1.0 / smallest_inertia[b];
+            r.rolling_radius = S.radius[i];
+            r.rolling_inertia = smallest_inertia[b] + B.mass[b] * r.lever_i * r.lever_i;
+            r.normal_stiffness = 2.0 * params.effective_youngs_modulus * std::sqrt(S.radius[i] * overlap);
+            rolling_torque = rolling_resistance(params, r, cf.normal_force, record.rolling, dt).on_i;
+          }
+          force += cf.force;
+          torque += arm.cross(cf.force) + rolling_torque;
+          // The wall receives the opposite force, and the opposite rolling couple.
+          const Vec3 contact_point = S.position[i] + arm;
+          const Vec3 lever = contact_point - (wall.torque_point + wall_offset(w));
+          loads[w].force -= cf.force;
+          loads[w].torque += lever.cross(-cf.force) - rolling_torque;
+          new_history.push_back(record);
+        };
+
+        // Candidates come grouped by wall: one analytic entry, or a run of a mesh's triangles.
+        const std::uint32_t candidates_end = wall_candidate_start[i + 1];
+        for (std::uint32_t k = wall_candidate_start[i]; k < candidates_end;) {
+          const std::uint32_t w = wall_candidates[k].wall;
+          if (wall_candidates[k].triangle == kNoTriangle) {
+            const WallPoint wp = analytic_wall_point(w, S.position[i]);
+            if (wp.distance < S.radius[i]) wall_contact(w, kNoTriangle, wp.normal, S.radius[i] - wp.distance);
+            ++k;
+            continue;
+          }
+          triangles.clear();
+          for (; k < candidates_end && wall_candidates[k].wall == w; ++k)
+            triangles.push_back(wall_candidates[k].triangle);
+          mesh_contacts.clear();
+          sphere_mesh_contacts(std::get<MeshShape>(walls[w].shape).mesh, S.position[i] - wall_offset(w), S.radius[i],
+                               triangles, mesh_contacts);
+          for (const MeshContact& c : mesh_contacts) wall_contact(w, c.triangle, c.normal, S.radius[i] - c.distance);
         }
-        triangles.clear();
-        for (; k < candidates_end && wall_candidates[k].wall == w; ++k) triangles.push_back(wall_candidates[k].triangle);
-        mesh_contacts.clear();
-        sphere_mesh_contacts(std::get<MeshShape>(walls[w].shape).mesh, P.position[i] - wall_offset(w), P.radius[i],
-                             triangles, mesh_contacts);
-        for (const MeshContact& c : mesh_contacts) wall_contact(w, c.triangle, c.normal, P.radius[i] - c.distance);
+        wall_history[i].assign(new_history.begin(), new_history.end());
+        spheres.force[i] = force;
+        spheres.torque[i] = torque;
+        body_force += force;
+        body_torque += torque + S.arm[i].cross(force);
       }
-      wall_history[i].assign(new_history.begin(), new_history.end());
-      P.force[i] = force;
-      P.torque[i] = torque;
+      B.force[b] = body_force;
+      B.torque[b] = body_torque;
       if (finish_step) {
-        P.velocity[i] += force * (0.5 * dt / P.mass[i]);
-        P.angular_velocity[i] += torque * (0.5 * dt / P.inertia[i]);
+        B.velocity[b] += body_force * (0.5 * dt / B.mass[b]);
+        B.angular_momentum[b] += body_torque * (0.5 * dt);
+        B.angular_velocity[b] = B.clump_template[b] == kLoneSphere
+                                    ? Vec3(B.angular_momentum[b] / B.inertia[b].x())
+                                    : angular_velocity_of(B.orientation[b], B.inertia[b], B.angular_momentum[b]);
       }
     }
-    particle_tally[chunk] = tally;
+    body_tally[chunk] = tally;
   });
 
   // Reduce in chunk order.
@@ -487,13 +602,13 @@ void Simulation::Impl::compute_forces(bool finish_step) {
     if (t.worst.ratio > worst.ratio) worst = t.worst;
     contacts += t.contacts;
   }
-  for (const ChunkTally& t : particle_tally) {
+  for (const ChunkTally& t : body_tally) {
     if (t.worst.ratio > worst.ratio) worst = t.worst;
     contacts += t.contacts;
   }
   for (std::size_t w = 0; w < wall_count; ++w) {
     WallLoad total;
-    for (std::size_t chunk = 0; chunk < particle_chunks; ++chunk) {
+    for (std::size_t chunk = 0; chunk < body_chunks; ++chunk) {
       total.force += chunk_wall_loads[chunk * wall_count + w].force;
       total.torque += chunk_wall_loads[chunk * wall_count + w].torque;
     }
@@ -505,9 +620,9 @@ void Simulation::Impl::compute_forces(bool finish_step) {
 void Simulation::Impl::check_guard(const OverlapRecord& worst) const {
   if (worst.ratio <= guards.max_overlap_fraction) return;
   std::ostringstream s;
-  s << "particle " << particles.id[worst.particle] << " overlaps " << describe_partner(particles, worst.partner)
-    << " by " << worst.ratio * 100.0 << "% of its radius (limit " << guards.max_overlap_fraction * 100.0
-    << "%) at t = " << time << " s, step " << steps << ": ";
+  s << describe_sphere(worst.sphere) << " overlaps " << describe_partner(worst.partner) << " by "
+    << worst.ratio * 100.0 << "% of its radius (limit " << guards.max_overlap_fraction * 100.0 << "%) at t = " << time
+    << " s, step " << steps << ": ";
   if (steps == 0) {
     s << "the initial positions overlap";
   } else {
@@ -517,29 +632,45 @@ void Simulation::Impl::check_guard(const OverlapRecord& worst) const {
   throw SimulationError(s.str());
 }
 
-// The first velocity-Verlet half kick and the drift, fused in one pass; then the guards that need the new
-// positions (non-finite values, particles outside the domain) and the neighbour-list rebuild test.
+// The first velocity-Verlet half kick and the drift of every body, fused in one pass with moving its
+// spheres; then the guards that need the new positions (non-finite values, bodies outside the domain) and
+// the neighbour-list rebuild test. A clump's orientation advances by the midpoint rule: omega is taken at
+// the half rotation, with the angular momentum held, which keeps a free body's L exactly.
 void Simulation::Impl::kick_and_drift() {
-  const std::size_t n = particles.size();
-  const std::size_t chunks = (n + kParticleChunk - 1) / kParticleChunk;
+  const std::size_t n = bodies.size();
+  const std::size_t chunks = (n + kBodyChunk - 1) / kBodyChunk;
   std::vector<double> chunk_max_move(chunks, 0.0);
   std::vector<std::uint8_t> chunk_flag(chunks, 0);  // 1: non-finite, 2: outside the domain
+  ParticleArrays& B = bodies;
   pool->for_each_chunk(chunks, [&](std::size_t chunk) {
     double max_move = 0.0;
     std::uint8_t flag = 0;
-    const std::size_t end = std::min(n, (chunk + 1) * kParticleChunk);
-    for (std::size_t i = chunk * kParticleChunk; i < end; ++i) {
-      if (!particles.active[i]) continue;
-      particles.velocity[i] += particles.force[i] * (0.5 * dt / particles.mass[i]);
-      particles.angular_velocity[i] += particles.torque[i] * (0.5 * dt / particles.inertia[i]);
-      Vec3& x = particles.position[i];
-      x += particles.velocity[i] * dt;
-      if (!x.allFinite() || !particles.velocity[i].allFinite() || !particles.angular_velocity[i].allFinite()) {
+    const std::size_t end = std::min(n, (chunk + 1) * kBodyChunk);
+    for (std::size_t b = chunk * kBodyChunk; b < end; ++b) {
+      if (!B.active[b]) continue;
+      B.velocity[b] += B.force[b] * (0.5 * dt / B.mass[b]);
+      B.angular_momentum[b] += B.torque[b] * (0.5 * dt);
+      Vec3& x = B.position[b];
+      x += B.velocity[b] * dt;
+      if (B.clump_template[b] == kLoneSphere) {
+        B.angular_velocity[b] = B.angular_momentum[b] / B.inertia[b].x();
+      } else {
+        const Vec3& momentum = B.angular_momentum[b];
+        const Vec3 start = angular_velocity_of(B.orientation[b], B.inertia[b], momentum);
+        const Vec3 middle = angular_velocity_of(rotated(B.orientation[b], start, 0.5 * dt), B.inertia[b], momentum);
+        B.orientation[b] = rotated(B.orientation[b], middle, dt);
+        B.angular_velocity[b] = angular_velocity_of(B.orientation[b], B.inertia[b], momentum);
+      }
+      if (!x.allFinite() || !B.velocity[b].allFinite() || !B.angular_velocity[b].allFinite()) {
         flag |= 1;
         continue;
       }
       if ((x.array() < domain.min.array()).any() || (x.array() > domain.max.array()).any()) flag |= 2;
-      max_move = std::max(max_move, (x - position_at_build[i]).squaredNorm());
+      place_spheres(b);
+      const std::uint32_t first = B.first_sphere[b], last = first + B.sphere_count[b];
+      for (std::uint32_t s = first; s < last; ++s) {
+        max_move = std::max(max_move, (spheres.position[s] - position_at_build[s]).squaredNorm());
+      }
     }
     chunk_max_move[chunk] = max_move;
     chunk_flag[chunk] = flag;
@@ -554,32 +685,35 @@ void Simulation::Impl::kick_and_drift() {
   }
   max_move = std::sqrt(max_move);
   if (flags & 1) {
-    for (std::size_t i = 0; i < n; ++i) {
-      if (particles.active[i] && (!particles.position[i].allFinite() || !particles.velocity[i].allFinite() ||
-                                  !particles.angular_velocity[i].allFinite())) {
+    for (std::size_t b = 0; b < n; ++b) {
+      if (B.active[b] &&
+          (!B.position[b].allFinite() || !B.velocity[b].allFinite() || !B.angular_velocity[b].allFinite())) {
         std::ostringstream s;
-        s << "particle " << particles.id[i] << " has a non-finite position or velocity at t = " << time
-          << " s, step " << steps + 1 << ": the time step (" << dt << " s, " << dt / rayleigh
+        s << "particle " << B.id[b] << " has a non-finite position or velocity at t = " << time << " s, step "
+          << steps + 1 << ": the time step (" << dt << " s, " << dt / rayleigh
           << " Rayleigh times) is likely too large, or the initial positions overlap";
         throw SimulationError(s.str());
       }
     }
   }
   if (flags & 2) {
-    for (std::size_t i = 0; i < n; ++i) {
-      const Vec3& x = particles.position[i];
-      if (particles.active[i] && ((x.array() < domain.min.array()).any() || (x.array() > domain.max.array()).any())) {
-        particles.active[i] = 0;
-        lost.push_back({particles.id[i], time, x});
-        wall_history[i].clear();
+    for (std::size_t b = 0; b < n; ++b) {
+      const Vec3& x = B.position[b];
+      if (B.active[b] && ((x.array() < domain.min.array()).any() || (x.array() > domain.max.array()).any())) {
+        B.active[b] = 0;
+        lost.push_back({B.id[b], time, x});
+        for (std::uint32_t s = B.first_sphere[b]; s < B.first_sphere[b] + B.sphere_count[b]; ++s) {
+          spheres.active[s] = 0;
+          wall_history[s].clear();
+        }
       }
     }
     if (static_cast<double>(lost.size()) > domain.max_lost_fraction * static_cast<double>(initial_count)) {
       const LostParticle& last = lost.back();
       std::ostringstream s;
       s << lost.size() << " of " << initial_count << " particles left the domain box by t = " << time
-        << " s, more than domain.max_lost_fraction = " << domain.max_lost_fraction << "; the last, particle " << last.id
-        << ", at (" << last.position.x() << ", " << last.position.y() << ", " << last.position.z()
+        << " s, more than domain.max_lost_fraction = " << domain.max_lost_fraction << "; the last, particle "
+        << last.id << ", at (" << last.position.x() << ", " << last.position.y() << ", " << last.position.z()
         << "): check the domain box and that the walls hold the particles";
       throw SimulationError(s.str());
     }
@@ -589,7 +723,7 @@ void Simulation::Impl::kick_and_drift() {
   for (std::size_t w = 0; w < walls.size(); ++w) {
     max_wall_move = std::max(max_wall_move, (wall_offset(w) - wall_offset_at_build[w]).norm());
   }
-  // A pair can close by twice the largest particle move; a particle and a mesh by that move plus the wall's.
+  // A pair can close by twice the largest sphere move; a sphere and a wall by that move plus the wall's.
   if (2.0 * max_move >= skin || max_move + max_wall_move >= skin) rebuild_neighbors();
 }
 
@@ -610,7 +744,8 @@ void Simulation::advance_to(double end_time) {
 double Simulation::time() const { return impl_->time; }
 double Simulation::time_step() const { return impl_->dt; }
 std::uint64_t Simulation::steps() const { return impl_->steps; }
-const ParticleArrays& Simulation::particles() const { return impl_->particles; }
+const ParticleArrays& Simulation::particles() const { return impl_->bodies; }
+const SphereArrays& Simulation::spheres() const { return impl_->spheres; }
 const std::vector<WallLoad>& Simulation::wall_loads() const { return impl_->wall_loads; }
 Vec3 Simulation::wall_displacement(std::size_t wall) const { return impl_->wall_offset(wall); }
 const std::vector<LostParticle>& Simulation::lost_particles() const { return impl_->lost; }
@@ -621,11 +756,11 @@ const std::vector<std::string>& Simulation::warnings() const { return impl_->war
 double Simulation::rayleigh_time() const { return impl_->rayleigh; }
 
 double Simulation::kinetic_energy() const {
-  const ParticleArrays& p = impl_->particles;
+  const ParticleArrays& b = impl_->bodies;
   double energy = 0.0;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    if (!p.active[i]) continue;
-    energy += 0.5 * p.mass[i] * p.velocity[i].squaredNorm() + 0.5 * p.inertia[i] * p.angular_velocity[i].squaredNorm();
+  for (std::size_t i = 0; i < b.size(); ++i) {
+    if (!b.active[i]) continue;
+    energy += 0.5 * b.mass[i] * b.velocity[i].squaredNorm() + 0.5 * b.angular_velocity[i].dot(b.angular_momentum[i]);
   }
   return energy;
 }

@@ -44,13 +44,16 @@ class Simulation {
   double time() const;
   double time_step() const;
   std::uint64_t steps() const;
+  /// The bodies (lone spheres and clumps), in scene order.
   const ParticleArrays& particles() const;
+  /// The spheres of all bodies, contiguous per body.
+  const SphereArrays& spheres() const;
   /// Loads on each wall after the last step, in scene order.
   const std::vector<WallLoad>& wall_loads() const;
   /// Current position offset of each wall from its scene position (velocity x time).
   Vec3 wall_displacement(std::size_t wall) const;
   const std::vector<LostParticle>& lost_particles() const;
-  /// Translational plus rotational kinetic energy of active particles, J.
+  /// Translational plus rotational kinetic energy of active bodies, J.
   double kinetic_energy() const;
   /// Number of particle-particle and particle-wall contacts with positive overlap after the last step.
   std::size_t contact_count() const;

@@ -202,12 +202,12 @@ std::vector<engine::Interaction> read_interactions(const json& interactions, con
   return out;
 }
 
-std::vector<engine::SphereSpec> read_particles(const json& particles, const MaterialTable& materials) {
-  std::vector<engine::SphereSpec> out;
+std::vector<engine::ParticleSpec> read_particles(const json& particles, const MaterialTable& materials) {
+  std::vector<engine::ParticleSpec> out;
   out.reserve(particles.size());
   for (std::size_t i = 0; i < particles.size(); ++i) {
     const json& item = particles[i];
-    engine::SphereSpec sphere;
+    engine::ParticleSpec sphere;
     sphere.material = materials.index_of(item.at("material"), child_pointer("/particles", i) + "/material");
     sphere.radius = item.at("radius").get<double>();
     sphere.position = vec3(item.at("position"));

@@ -26,9 +26,9 @@ inline engine::Scene one_material_scene(double restitution, double static_fricti
   return s;
 }
 
-inline engine::SphereSpec sphere(const engine::Vec3& position, double radius,
+inline engine::ParticleSpec sphere(const engine::Vec3& position, double radius,
                                  const engine::Vec3& velocity = engine::Vec3::Zero()) {
-  engine::SphereSpec p;
+  engine::ParticleSpec p;
   p.radius = radius;
   p.position = position;
   p.velocity = velocity;

@@ -34,7 +34,9 @@ engine::RunResult sample_result() {
     particles.material.push_back(0);
     particles.radius.push_back(0.01);
     particles.mass.push_back(1.0);
-    particles.inertia.push_back(1.0);
+    particles.inertia.push_back(engine::Vec3::Constant(1.0));
+    particles.orientation.push_back(Eigen::Quaterniond::Identity());
+    particles.clump_template.push_back(engine::kLoneSphere);
     particles.position.push_back(engine::Vec3(id, 2, 3));
     particles.velocity.push_back(engine::Vec3(4, 5, 6));
     particles.angular_velocity.push_back(engine::Vec3(7, 8, 9));
