@@ -20,6 +20,11 @@ struct ParticleArrays {
   std::vector<Vec3> inertia;                 ///< principal moments, kg m^2 (a sphere: 2/5 m R^2 thrice)
   std::vector<Vec3> position;                ///< centre of mass, m
   std::vector<Eigen::Quaterniond> orientation;  ///< principal frame to world
+  std::vector<Eigen::Quaterniond> principal_frame;  ///< principal frame to the template's frame (clumps)
+  /// The orientation of body b's template frame in the world, the quantity a scene file gives.
+  Eigen::Quaterniond template_orientation(std::size_t b) const {
+    return (orientation[b] * principal_frame[b].conjugate()).normalized();
+  }
   std::vector<Vec3> velocity, angular_velocity;  ///< m/s, rad/s (world frame)
   std::vector<Vec3> angular_momentum;            ///< about the centre of mass, world frame, kg m^2/s
   std::vector<Vec3> force, torque;               ///< N, N m about the centre of mass

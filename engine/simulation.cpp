@@ -246,6 +246,7 @@ void Simulation::Impl::add_bodies(const Scene& scene) {
   b.inertia.resize(n);
   b.position.resize(n);
   b.orientation.assign(n, Eigen::Quaterniond::Identity());
+  b.principal_frame.assign(n, Eigen::Quaterniond::Identity());
   b.velocity.resize(n);
   b.angular_velocity.resize(n);
   b.angular_momentum.resize(n);
@@ -287,7 +288,8 @@ void Simulation::Impl::add_bodies(const Scene& scene) {
       b.mass[i] = m.density * mp.volume * k * k * k;
       b.inertia[i] = m.density * mp.principal_moments * std::pow(k, 5);
       // The body frame is the template's principal frame: principal -> template -> world.
-      b.orientation[i] = (s.orientation.normalized() * Eigen::Quaterniond(mp.principal_axes)).normalized();
+      b.principal_frame[i] = Eigen::Quaterniond(mp.principal_axes).normalized();
+      b.orientation[i] = (s.orientation.normalized() * b.principal_frame[i]).normalized();
       double bound = 0.0;
       for (const TemplateSphere& ts : scene.templates[static_cast<std::size_t>(s.clump_template)].spheres) {
         const Vec3 offset = mp.principal_axes.transpose() * (ts.centre - mp.centre_of_mass) * k;

@@ -58,10 +58,17 @@ json result_to_json(const engine::RunResult& result, const std::string& scene_sh
   json active = json::array();
   for (std::size_t i = 0; i < particles.size(); ++i) {
     if (!particles.active[i]) continue;
-    active.push_back({{"id", particles.id[i]},
-                      {"position", vec3_json(particles.position[i])},
-                      {"velocity", vec3_json(particles.velocity[i])},
-                      {"angular_velocity", vec3_json(particles.angular_velocity[i])}});
+    json particle = {{"id", particles.id[i]},
+                     {"position", vec3_json(particles.position[i])},
+                     {"velocity", vec3_json(particles.velocity[i])},
+                     {"angular_velocity", vec3_json(particles.angular_velocity[i])}};
+    if (particles.clump_template[i] != engine::kLoneSphere) {
+      // The engine's body frame is the template's principal frame; report the template frame's orientation,
+      // the quantity the scene file gives, so a result can seed a new scene.
+      const Eigen::Quaterniond q = particles.template_orientation(i);
+      particle["orientation"] = {q.w(), q.x(), q.y(), q.z()};
+    }
+    active.push_back(std::move(particle));
   }
 
   json wall_forces = json::array();

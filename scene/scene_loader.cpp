@@ -1,5 +1,6 @@
 #include "scene/scene_loader.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -202,18 +203,58 @@ std::vector<engine::Interaction> read_interactions(const json& interactions, con
   return out;
 }
 
-std::vector<engine::ParticleSpec> read_particles(const json& particles, const MaterialTable& materials) {
+/// Template names to their indices in Scene::templates (the JSON object's order).
+std::vector<engine::ClumpTemplate> read_templates(const json& templates) {
+  std::vector<engine::ClumpTemplate> out;
+  for (const auto& [name, item] : templates.items()) {
+    engine::ClumpTemplate t{name, {}};
+    for (const json& sphere : item.at("spheres")) {
+      t.spheres.push_back({vec3(sphere.at("centre")), sphere.at("radius").get<double>()});
+    }
+    out.push_back(std::move(t));
+  }
+  return out;
+}
+
+std::vector<engine::ParticleSpec> read_particles(const json& particles, const MaterialTable& materials,
+                                                 const std::vector<engine::ClumpTemplate>& templates) {
   std::vector<engine::ParticleSpec> out;
   out.reserve(particles.size());
   for (std::size_t i = 0; i < particles.size(); ++i) {
     const json& item = particles[i];
-    engine::ParticleSpec sphere;
-    sphere.material = materials.index_of(item.at("material"), child_pointer("/particles", i) + "/material");
-    sphere.radius = item.at("radius").get<double>();
-    sphere.position = vec3(item.at("position"));
-    read_optional(item, "velocity", sphere.velocity);
-    read_optional(item, "angular_velocity", sphere.angular_velocity);
-    out.push_back(sphere);
+    const std::string pointer = child_pointer("/particles", i);
+    engine::ParticleSpec particle;
+    particle.material = materials.index_of(item.at("material"), pointer + "/material");
+    const bool has_radius = item.contains("radius"), has_template = item.contains("template");
+    if (has_radius == has_template) {
+      throw SceneFileError(pointer, has_radius ? "give either 'radius' (a sphere) or 'template' (a clump), not both"
+                                               : "needs 'radius' (a sphere) or 'template' (a clump)");
+    }
+    if (has_radius) {
+      for (const char* clump_only : {"orientation", "scale"}) {
+        if (item.contains(clump_only)) {
+          throw SceneFileError(pointer + "/" + clump_only, "applies to clumps only; this particle is a sphere");
+        }
+      }
+      particle.radius = item.at("radius").get<double>();
+    } else {
+      const std::string name = item.at("template").get<std::string>();
+      const auto found = std::find_if(templates.begin(), templates.end(),
+                                      [&](const engine::ClumpTemplate& t) { return t.name == name; });
+      if (found == templates.end()) throw SceneFileError(pointer + "/template", "unknown template '" + name + "'");
+      particle.clump_template = static_cast<std::int32_t>(found - templates.begin());
+      read_optional(item, "scale", particle.scale);
+      if (const auto it = item.find("orientation"); it != item.end()) {
+        const Eigen::Quaterniond q((*it)[0].get<double>(), (*it)[1].get<double>(), (*it)[2].get<double>(),
+                                   (*it)[3].get<double>());
+        if (!(q.norm() > 0.0)) throw SceneFileError(pointer + "/orientation", "must be a non-zero quaternion");
+        particle.orientation = q.normalized();
+      }
+    }
+    particle.position = vec3(item.at("position"));
+    read_optional(item, "velocity", particle.velocity);
+    read_optional(item, "angular_velocity", particle.angular_velocity);
+    out.push_back(particle);
   }
   return out;
 }
@@ -320,7 +361,8 @@ engine::Scene parse_scene(const json& doc, const std::string& base_dir) {
   scene.materials = read_materials(doc.at("materials"));
   const MaterialTable materials(scene.materials);
   scene.interactions = read_interactions(doc.at("interactions"), materials);
-  scene.particles = read_particles(doc.at("particles"), materials);
+  if (const auto it = doc.find("templates"); it != doc.end()) scene.templates = read_templates(*it);
+  scene.particles = read_particles(doc.at("particles"), materials, scene.templates);
   if (const auto it = doc.find("walls"); it != doc.end()) scene.walls = read_walls(*it, materials, base_dir);
   scene.domain = read_domain(doc.at("domain"));
   scene.time = read_time(doc.at("time"));

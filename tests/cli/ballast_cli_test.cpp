@@ -168,3 +168,26 @@ TEST_CASE("usage errors print the usage and exit 2", "[cli]") {
     CHECK(outcome.out.empty());
   }
 }
+
+TEST_CASE("ballast run drops a clump that settles on the floor and reports its orientation", "[cli][clump]") {
+  // A two-sphere clump (spheres of 10 mm, centres 10 mm apart) released tilted 30 degrees, 20 mm up: after
+  // 0.6 s it lies with both spheres on the floor, its centre of mass one radius up and its axis horizontal.
+  TempDir temp;
+  const fs::path out = temp.path / "clump";
+  const Outcome o = run_ballast(temp, {"run", kData + "/clump_drop.json", "--out", out.string()});
+  INFO(o.err);
+  REQUIRE(o.exit_code == 0);
+  const json result = json::parse(read_text(out / "result.json"));
+  const json& particle = result.at("particles").at(0);
+  CHECK(particle.at("position")[2].get<double>() == Approx(0.01).epsilon(0.02));
+  const json& q = particle.at("orientation");
+  REQUIRE(q.size() == 4);
+  // The template's x axis (its line of centres) turned by q: its z component must be ~0 when lying flat.
+  const double w = q[0], x = q[1], y = q[2], z = q[3];
+  const double axis_z = 2 * (x * z - w * y);
+  CHECK(std::abs(axis_z) < 0.02);
+  // The floor carries the clump's weight: 2600 kg/m^3 x union volume 27/12 pi R^3 x 9.81 m/s^2.
+  const double weight = 2600 * 27.0 / 12.0 * M_PI * 1e-6 * 9.81;
+  const json& floor = result.at("wall_forces").at(0).at("force");
+  CHECK(-floor.back()[2].get<double>() == Approx(weight).epsilon(0.01));
+}

@@ -36,6 +36,7 @@ engine::RunResult sample_result() {
     particles.mass.push_back(1.0);
     particles.inertia.push_back(engine::Vec3::Constant(1.0));
     particles.orientation.push_back(Eigen::Quaterniond::Identity());
+    particles.principal_frame.push_back(Eigen::Quaterniond::Identity());
     particles.clump_template.push_back(engine::kLoneSphere);
     particles.position.push_back(engine::Vec3(id, 2, 3));
     particles.velocity.push_back(engine::Vec3(4, 5, 6));
