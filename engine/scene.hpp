@@ -80,6 +80,7 @@ struct TimeSettings {
 /// Neighbour search settings.
 struct NeighborSettings {
   double skin_fraction = 0.5;  ///< Verlet skin as a fraction of the smallest radius
+  std::optional<double> skin;  ///< m; overrides skin_fraction (for runs that add particles later)
 };
 
 /// Run guards.

@@ -131,8 +131,13 @@ struct Simulation::Impl {
     return "wall " + std::to_string(-partner - 2);
   }
 
+  std::vector<ClumpTemplate> templates;
+  std::vector<MassProperties> template_mass;  // unit density and scale
+  std::vector<Material> materials;
+
   void setup(const Scene& scene);
-  void add_bodies(const Scene& scene);
+  void check_interactions(const std::vector<ParticleSpec>& added) const;
+  void append_bodies(const std::vector<ParticleSpec>& added);
   void place_spheres(std::size_t body);
   void rebuild_neighbors();
   void compute_forces(bool finish_step);
@@ -163,31 +168,16 @@ void Simulation::Impl::setup(const Scene& scene) {
     pair_defined[a * material_count + b] = pair_defined[b * material_count + a] = 1;
   }
 
-  // Every pair of materials that can touch needs its own contact parameters; refuse the scene otherwise.
-  std::vector<std::uint8_t> particle_material(material_count, 0);
-  for (const ParticleSpec& s : scene.particles) {
-    if (s.material >= material_count) throw SceneError("particles: unknown material index");
-    particle_material[s.material] = 1;
+  materials = scene.materials;
+  templates = scene.templates;
+  template_mass.reserve(templates.size());
+  for (const ClumpTemplate& t : templates) {
+    if (t.spheres.empty()) throw SceneError("templates/" + t.name + ": a template needs at least one sphere");
+    template_mass.push_back(union_mass_properties(t.spheres));
   }
-  for (std::size_t a = 0; a < material_count; ++a) {
-    if (!particle_material[a]) continue;
-    for (std::size_t b = 0; b < material_count; ++b) {
-      if (particle_material[b] && !pair_defined[a * material_count + b]) {
-        throw SceneError("interactions: particles of '" + scene.materials[a].name + "' and '" +
-                         scene.materials[b].name + "' can touch but have no interaction entry");
-      }
-    }
-    for (std::size_t w = 0; w < walls.size(); ++w) {
-      if (walls[w].material >= material_count) throw SceneError("walls: unknown material index");
-      if (!pair_defined[a * material_count + walls[w].material]) {
-        throw SceneError("interactions: particles of '" + scene.materials[a].name + "' and wall " +
-                         std::to_string(w) + " of '" + scene.materials[walls[w].material].name +
-                         "' can touch but have no interaction entry");
-      }
-    }
-  }
-
-  add_bodies(scene);
+  rayleigh = std::numeric_limits<double>::max();
+  check_interactions(scene.particles);
+  append_bodies(scene.particles);
   const std::size_t sphere_total = spheres.size();
   double min_radius = std::numeric_limits<double>::max(), max_radius = 0.0;
   for (double r : spheres.radius) {
@@ -209,33 +199,53 @@ void Simulation::Impl::setup(const Scene& scene) {
     dt = scene.time.rayleigh_fraction * rayleigh;
   }
   if (!(dt > 0.0)) throw SceneError("time/time_step: must be > 0");
-  skin = scene.neighbor.skin_fraction * (sphere_total > 0 ? min_radius : 0.0);
+  skin = scene.neighbor.skin ? *scene.neighbor.skin
+                             : scene.neighbor.skin_fraction * (sphere_total > 0 ? min_radius : 0.0);
+  if (!(skin >= 0.0)) throw SceneError("neighbor/skin: must be >= 0");
 
   mesh_index.resize(walls.size());
   for (std::size_t w = 0; w < walls.size(); ++w) {
     if (const auto* mesh = std::get_if<MeshShape>(&walls[w].shape)) {
       if (mesh->mesh.triangles.empty()) throw SceneError("walls/" + std::to_string(w) + ": mesh has no triangles");
-      mesh_index[w] = MeshIndex(mesh->mesh, std::max(2.0 * max_radius + skin, 1e-6));
+      mesh_index[w] = MeshIndex(mesh->mesh, std::max({2.0 * max_radius + skin, 4.0 * skin, 1e-6}));
     }
   }
 
   wall_loads.assign(walls.size(), WallLoad{});
-  wall_history.assign(sphere_total, {});
   rebuild_neighbors();
   compute_forces(false);
 }
 
-void Simulation::Impl::add_bodies(const Scene& scene) {
-  // Mass properties of each template at unit density and scale, computed once.
-  std::vector<MassProperties> template_mass;
-  template_mass.reserve(scene.templates.size());
-  for (std::size_t t = 0; t < scene.templates.size(); ++t) {
-    if (scene.templates[t].spheres.empty())
-      throw SceneError("templates/" + scene.templates[t].name + ": a template needs at least one sphere");
-    template_mass.push_back(union_mass_properties(scene.templates[t].spheres));
+// Every pair of materials that can touch needs its own contact parameters; refuse the particles otherwise.
+void Simulation::Impl::check_interactions(const std::vector<ParticleSpec>& added) const {
+  std::vector<std::uint8_t> present(material_count, 0);
+  for (std::uint32_t m : bodies.material) present[m] = 1;
+  for (const ParticleSpec& s : added) {
+    if (s.material >= material_count) throw SceneError("particles: unknown material index");
+    present[s.material] = 1;
   }
+  for (std::size_t a = 0; a < material_count; ++a) {
+    if (!present[a]) continue;
+    for (std::size_t b = 0; b < material_count; ++b) {
+      if (present[b] && !pair_defined[a * material_count + b]) {
+        throw SceneError("interactions: particles of '" + materials[a].name + "' and '" + materials[b].name +
+                         "' can touch but have no interaction entry");
+      }
+    }
+    for (std::size_t w = 0; w < walls.size(); ++w) {
+      if (walls[w].material >= material_count) throw SceneError("walls: unknown material index");
+      if (!pair_defined[a * material_count + walls[w].material]) {
+        throw SceneError("interactions: particles of '" + materials[a].name + "' and wall " + std::to_string(w) +
+                         " of '" + materials[walls[w].material].name + "' can touch but have no interaction entry");
+      }
+    }
+  }
+}
 
-  const std::size_t n = scene.particles.size();
+// Appends bodies and their spheres; ids continue the scene's numbering.
+void Simulation::Impl::append_bodies(const std::vector<ParticleSpec>& added) {
+  const std::size_t start = bodies.size();
+  const std::size_t n = start + added.size();
   initial_count = n;
   ParticleArrays& b = bodies;
   b.id.resize(n);
@@ -245,29 +255,28 @@ void Simulation::Impl::add_bodies(const Scene& scene) {
   b.mass.resize(n);
   b.inertia.resize(n);
   b.position.resize(n);
-  b.orientation.assign(n, Eigen::Quaterniond::Identity());
-  b.principal_frame.assign(n, Eigen::Quaterniond::Identity());
+  b.orientation.resize(n, Eigen::Quaterniond::Identity());
+  b.principal_frame.resize(n, Eigen::Quaterniond::Identity());
   b.velocity.resize(n);
   b.angular_velocity.resize(n);
   b.angular_momentum.resize(n);
-  b.force.assign(n, Vec3::Zero());
-  b.torque.assign(n, Vec3::Zero());
+  b.force.resize(n, Vec3::Zero());
+  b.torque.resize(n, Vec3::Zero());
   b.first_sphere.resize(n);
   b.sphere_count.resize(n);
-  b.active.assign(n, 1);
+  b.active.resize(n, 1);
   smallest_inertia.resize(n);
-  rayleigh = std::numeric_limits<double>::max();
   auto add_sphere = [&](std::uint32_t body, std::uint32_t material, double radius, const Vec3& offset) {
     spheres.body.push_back(body);
     spheres.material.push_back(material);
     spheres.radius.push_back(radius);
     spheres.offset.push_back(offset);
-    rayleigh = std::min(rayleigh, engine::rayleigh_time(radius, scene.materials[material]));
+    rayleigh = std::min(rayleigh, engine::rayleigh_time(radius, materials[material]));
   };
-  for (std::size_t i = 0; i < n; ++i) {
-    const ParticleSpec& s = scene.particles[i];
+  for (std::size_t i = start; i < n; ++i) {
+    const ParticleSpec& s = added[i - start];
     const std::string where = "particles/" + std::to_string(i);
-    const Material& m = scene.materials[s.material];
+    const Material& m = materials[s.material];
     const auto body = static_cast<std::uint32_t>(i);
     b.id[i] = body;
     b.material[i] = s.material;
@@ -291,7 +300,7 @@ void Simulation::Impl::add_bodies(const Scene& scene) {
       b.principal_frame[i] = Eigen::Quaterniond(mp.principal_axes).normalized();
       b.orientation[i] = (s.orientation.normalized() * b.principal_frame[i]).normalized();
       double bound = 0.0;
-      for (const TemplateSphere& ts : scene.templates[static_cast<std::size_t>(s.clump_template)].spheres) {
+      for (const TemplateSphere& ts : templates[static_cast<std::size_t>(s.clump_template)].spheres) {
         const Vec3 offset = mp.principal_axes.transpose() * (ts.centre - mp.centre_of_mass) * k;
         add_sphere(body, s.material, ts.radius * k, offset);
         bound = std::max(bound, offset.norm() + ts.radius * k);
@@ -305,15 +314,17 @@ void Simulation::Impl::add_bodies(const Scene& scene) {
     b.angular_velocity[i] = s.angular_velocity;
     const Eigen::Matrix3d r = b.orientation[i].toRotationMatrix();
     b.angular_momentum[i] = r * (b.inertia[i].asDiagonal() * (r.transpose() * s.angular_velocity));
+    b.force[i] = b.mass[i] * gravity;  // placed apart from everything: gravity is its only load yet
   }
   const std::size_t count = spheres.body.size();
-  spheres.arm.assign(count, Vec3::Zero());
-  spheres.position.assign(count, Vec3::Zero());
-  spheres.velocity.assign(count, Vec3::Zero());
-  spheres.force.assign(count, Vec3::Zero());
-  spheres.torque.assign(count, Vec3::Zero());
-  spheres.active.assign(count, 1);
-  for (std::size_t i = 0; i < n; ++i) place_spheres(i);
+  spheres.arm.resize(count, Vec3::Zero());
+  spheres.position.resize(count, Vec3::Zero());
+  spheres.velocity.resize(count, Vec3::Zero());
+  spheres.force.resize(count, Vec3::Zero());
+  spheres.torque.resize(count, Vec3::Zero());
+  spheres.active.resize(count, 1);
+  wall_history.resize(count);
+  for (std::size_t i = start; i < n; ++i) place_spheres(i);
 }
 
 // Moves a body's spheres to follow it: world arm, centre and centre velocity.
@@ -737,6 +748,20 @@ void Simulation::step() {
   s.kick_and_drift();
   ++s.steps;
   s.compute_forces(true);
+}
+
+void Simulation::add_particles(const std::vector<ParticleSpec>& added) {
+  Impl& s = *impl_;
+  s.check_interactions(added);
+  const double rayleigh_before = s.rayleigh;
+  s.append_bodies(added);
+  if (s.rayleigh < rayleigh_before && s.dt > 0.3 * s.rayleigh) {
+    std::ostringstream w;
+    w << "added particles make the time step " << s.dt / s.rayleigh
+      << " Rayleigh times of the smallest sphere (above 0.3): the run may be unstable";
+    s.warnings.push_back(w.str());
+  }
+  s.rebuild_neighbors();
 }
 
 void Simulation::advance_to(double end_time) {

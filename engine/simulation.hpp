@@ -38,6 +38,9 @@ class Simulation {
 
   /// Advances one time step. Throws SimulationError when a guard trips.
   void step();
+  /// Adds particles between steps (rain filling). They should touch nothing (the overlap guard checks at
+  /// the next step); the time step stays, so a sphere smaller than it allows adds a warning.
+  void add_particles(const std::vector<ParticleSpec>& particles);
   /// Steps until the simulated time reaches `end_time` (s).
   void advance_to(double end_time);
 
