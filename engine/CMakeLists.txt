@@ -1,10 +1,12 @@
 # The DEM engine: contact laws, walls, neighbour search, integration. Knows no JSON, HTTP or SQLite.
 add_library(ballast_engine
+  ballast_shapes.cpp
   clump_template.cpp
   contact_law.cpp
   grading.cpp
   material.cpp
   neighbor_list.cpp
+  rain_fill.cpp
   simulation.cpp
   stl.cpp
   thread_pool.cpp

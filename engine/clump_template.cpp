@@ -4,6 +4,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <string>
 #include <utility>
@@ -268,6 +269,31 @@ MassProperties union_mass_properties(const std::vector<TemplateSphere>& spheres,
   for (const TemplateSphere& s : kept) per_sphere += 4.0 / 3.0 * kPi * s.radius * r_min * r_min / m.volume;
   out.relative_accuracy = std::min(1.0, kAccuracyConstant / (n_used * n_used) * std::min(1.0, per_sphere));
   return out;
+}
+
+}  // namespace ballast::engine
+
+namespace ballast::engine {
+
+Vec3 principal_extents(const std::vector<TemplateSphere>& spheres, const MassProperties& mass) {
+  Vec3 extents;
+  for (int axis = 0; axis < 3; ++axis) {
+    const Vec3 direction = mass.principal_axes.col(axis);
+    double low = std::numeric_limits<double>::max(), high = std::numeric_limits<double>::lowest();
+    for (const TemplateSphere& s : spheres) {
+      const double along = direction.dot(s.centre - mass.centre_of_mass);
+      low = std::min(low, along - s.radius);
+      high = std::max(high, along + s.radius);
+    }
+    extents[axis] = high - low;
+  }
+  return extents;
+}
+
+double sieve_size(const std::vector<TemplateSphere>& spheres, const MassProperties& mass) {
+  Vec3 e = principal_extents(spheres, mass);
+  std::sort(e.data(), e.data() + 3);
+  return e[1];
 }
 
 }  // namespace ballast::engine

@@ -42,3 +42,15 @@ struct MassProperties {
 MassProperties union_mass_properties(const std::vector<TemplateSphere>& spheres, int cells_per_diameter = 0);
 
 }  // namespace ballast::engine
+
+namespace ballast::engine {
+
+/// Extents of a template's spheres along its principal axes (the columns of `mass.principal_axes`), m.
+/// Sorted descending they are the shape's L >= I >= S; the second-largest, I, is the sieve size a grading
+/// sorts the shape by (a stone passes a square-hole sieve about as wide as its intermediate dimension).
+Vec3 principal_extents(const std::vector<TemplateSphere>& spheres, const MassProperties& mass);
+
+/// The sieve size of a template (its second-largest principal extent), m.
+double sieve_size(const std::vector<TemplateSphere>& spheres, const MassProperties& mass);
+
+}  // namespace ballast::engine

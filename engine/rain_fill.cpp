@@ -1,0 +1,252 @@
+#include "engine/rain_fill.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <random>
+#include <sstream>
+
+#include "engine/clump_template.hpp"
+#include "engine/errors.hpp"
+#include "engine/time_step.hpp"
+
+namespace ballast::engine {
+namespace {
+
+// Uniform doubles from the generator's bits, the same on every platform (see grading.cpp).
+double unit_uniform(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
+
+// A uniformly random rotation (Shoemake 1992, from three uniform numbers).
+Eigen::Quaterniond random_orientation(std::mt19937_64& rng) {
+  const double u1 = unit_uniform(rng), u2 = unit_uniform(rng), u3 = unit_uniform(rng);
+  const double a = std::sqrt(1.0 - u1), b = std::sqrt(u1);
+  const double tau = 2.0 * std::numbers::pi;
+  return Eigen::Quaterniond(b * std::cos(tau * u3), a * std::sin(tau * u2), a * std::cos(tau * u2),
+                            b * std::sin(tau * u3));
+}
+
+double region_area(const FillRegion& r) {
+  if (r.shape == FillRegion::Shape::Cylinder) return std::numbers::pi * r.radius * r.radius;
+  return (r.box_max.x() - r.box_min.x()) * (r.box_max.y() - r.box_min.y());
+}
+
+double region_base(const FillRegion& r) {
+  return r.shape == FillRegion::Shape::Cylinder ? r.base_centre.z() : r.box_min.z();
+}
+
+// A random horizontal position whose disc of radius `margin` lies inside the region, or false if none fits.
+bool random_spot(const FillRegion& r, double margin, std::mt19937_64& rng, double& x, double& y) {
+  if (r.shape == FillRegion::Shape::Cylinder) {
+    const double reach = r.radius - margin;
+    if (reach <= 0.0) return false;
+    const double rho = reach * std::sqrt(unit_uniform(rng)), phi = 2.0 * std::numbers::pi * unit_uniform(rng);
+    x = r.base_centre.x() + rho * std::cos(phi);
+    y = r.base_centre.y() + rho * std::sin(phi);
+    return true;
+  }
+  const double wx = r.box_max.x() - r.box_min.x() - 2.0 * margin, wy = r.box_max.y() - r.box_min.y() - 2.0 * margin;
+  if (wx <= 0.0 || wy <= 0.0) return false;
+  x = r.box_min.x() + margin + wx * unit_uniform(rng);
+  y = r.box_min.y() + margin + wy * unit_uniform(rng);
+  return true;
+}
+
+double smallest_size(const Grading& g) {
+  double s = std::numeric_limits<double>::max();
+  for (const auto& band : g.bands) s = std::min(s, band.smallest);
+  return s;
+}
+
+double largest_size(const Grading& g) {
+  double s = 0.0;
+  for (const auto& band : g.bands) s = std::max(s, band.largest);
+  return s;
+}
+
+}  // namespace
+
+FillShape fill_shape(const Scene& scene, const FillSpec& fill) {
+  FillShape shape;
+  if (fill.clump_template == kLoneSphere) {
+    shape.volume_per_cubed_size = std::numbers::pi / 6.0;  // size = diameter
+    return shape;
+  }
+  if (fill.clump_template < 0 || static_cast<std::size_t>(fill.clump_template) >= scene.templates.size())
+    throw SceneError("fill/template: unknown template index");
+  const auto& spheres = scene.templates[static_cast<std::size_t>(fill.clump_template)].spheres;
+  const MassProperties mass = union_mass_properties(spheres);
+  const double sieve = sieve_size(spheres, mass);
+  double smallest = std::numeric_limits<double>::max();
+  for (const TemplateSphere& s : spheres) smallest = std::min(smallest, s.radius);
+  shape.sieve_size_per_scale = sieve;
+  shape.smallest_sphere_per_size = smallest / sieve;
+  shape.volume_per_cubed_size = mass.volume / (sieve * sieve * sieve);
+  return shape;
+}
+
+void prepare_fill_scene(Scene& scene, const FillSpec& fill) {
+  if (fill.material >= scene.materials.size()) throw SceneError("fill/material: unknown material index");
+  const FillShape shape = fill_shape(scene, fill);
+  const double smallest_sphere = shape.smallest_sphere_per_size * smallest_size(fill.grading);
+  if (!scene.time.time_step) {
+    scene.time.time_step = scene.time.rayleigh_fraction * rayleigh_time(smallest_sphere, scene.materials[fill.material]);
+  }
+  if (!scene.neighbor.skin) scene.neighbor.skin = scene.neighbor.skin_fraction * smallest_sphere;
+}
+
+FillResult rain_fill(Simulation& sim, const Scene& scene, const FillSpec& fill, const ProgressCallback& progress) {
+  if ((fill.target_mass > 0.0) == (fill.target_height > 0.0))
+    throw SceneError("fill: give exactly one of target_mass and target_height (> 0)");
+  if (fill.grading.bands.empty()) throw SceneError("fill/grading: no band holds any mass");
+  if (!(region_area(fill.region) > 0.0)) throw SceneError("fill/region: the region has no area");
+  const FillShape shape = fill_shape(scene, fill);
+  const double density = scene.materials.at(fill.material).density;
+  const double mass_per_cubed_size = density * shape.volume_per_cubed_size;
+  const double largest = largest_size(fill.grading);
+  const double gravity = std::max(1e-9, -scene.gravity.z());
+
+  // Bounding radius per unit of sieve size, for placing particles apart.
+  double bound_per_size = 0.5;
+  if (fill.clump_template != kLoneSphere) {
+    const auto& spheres = scene.templates[static_cast<std::size_t>(fill.clump_template)].spheres;
+    const MassProperties mass = union_mass_properties(spheres);
+    double bound = 0.0;
+    for (const TemplateSphere& s : spheres) bound = std::max(bound, (s.centre - mass.centre_of_mass).norm() + s.radius);
+    bound_per_size = bound / shape.sieve_size_per_scale;
+  }
+
+  // Sizes come from one seeded sequence; a longer draw repeats a shorter one's start, so it can grow.
+  std::vector<double> sizes;
+  std::size_t next = 0;
+  auto next_size = [&]() {
+    if (next == sizes.size()) {
+      sizes = sample_sizes(fill.grading, std::max<std::size_t>(1024, 2 * sizes.size()), mass_per_cubed_size, fill.seed);
+    }
+    return sizes[next++];
+  };
+  std::mt19937_64 placement(fill.seed * 0x9E3779B97F4A7C15ull + 1);
+
+  const double base = region_base(fill.region);
+  const double slab_height = 2.0 * largest, gap = 0.5 * largest;
+  // Time for a particle to fall through the slab and the gap at the drop speed plus gravity.
+  const double fall = slab_height + gap;
+  const double fall_time =
+      (-fill.drop_speed + std::sqrt(fill.drop_speed * fill.drop_speed + 2.0 * gravity * fall)) / gravity;
+  double inserted_mass = 0.0;
+  std::vector<double> inserted_sizes;
+  bool inserting = true;
+  while (inserting) {
+    if (sim.time() > fill.max_duration) {
+      std::ostringstream s;
+      s << "fill: the target was not reached within " << fill.max_duration << " s (inserted " << inserted_mass
+        << " kg in " << inserted_sizes.size() << " particles): is the region closed at its bottom?";
+      throw SimulationError(s.str());
+    }
+    const ParticleArrays& bodies = sim.particles();
+    double top = base;
+    for (std::size_t b = 0; b < bodies.size(); ++b) {
+      if (bodies.active[b]) top = std::max(top, bodies.position[b].z() + bodies.radius[b]);
+    }
+    const double slab_bottom = top + gap;
+    std::vector<ParticleSpec> batch;
+    std::vector<double> batch_bound;
+    for (;;) {
+      const double size = next_size();
+      const double bound = bound_per_size * size;
+      bool placed = false;
+      ParticleSpec p;
+      for (int attempt = 0; attempt < 40 && !placed; ++attempt) {
+        double x = 0.0, y = 0.0;
+        if (!random_spot(fill.region, bound, placement, x, y)) break;
+        const double z = slab_bottom + bound + (slab_height - 2.0 * bound) * unit_uniform(placement);
+        const Vec3 at(x, y, z);
+        placed = std::none_of(batch.begin(), batch.end(), [&](const ParticleSpec& q) {
+          return (q.position - at).norm() < bound + batch_bound[static_cast<std::size_t>(&q - batch.data())];
+        });
+        p.position = at;
+      }
+      if (!placed) {
+        --next;  // this size waits for the next batch
+        break;
+      }
+      p.material = fill.material;
+      p.velocity = Vec3(0, 0, -fill.drop_speed);
+      if (fill.clump_template == kLoneSphere) {
+        p.radius = 0.5 * size;
+      } else {
+        p.clump_template = fill.clump_template;
+        p.scale = size / shape.sieve_size_per_scale;
+        p.orientation = random_orientation(placement);
+      }
+      batch.push_back(p);
+      batch_bound.push_back(bound);
+      inserted_sizes.push_back(size);
+      inserted_mass += mass_per_cubed_size * size * size * size;
+      if (fill.target_mass > 0.0 && inserted_mass >= fill.target_mass) {
+        inserting = false;
+        break;
+      }
+    }
+    if (batch.empty()) throw SceneError("fill/region: too narrow for the largest particle of the grading");
+    sim.add_particles(batch);
+    sim.advance_to(sim.time() + fall_time);
+    if (progress) progress(sim);
+    if (fill.target_height > 0.0) {
+      // The bed's height: the highest top among particles that have come to rest on it.
+      const ParticleArrays& now = sim.particles();
+      double bed = base;
+      for (std::size_t b = 0; b < now.size(); ++b) {
+        if (now.active[b] && now.velocity[b].norm() < 0.05) bed = std::max(bed, now.position[b].z() + now.radius[b]);
+      }
+      if (bed - base >= fill.target_height) inserting = false;
+    }
+  }
+
+  // Settle: kinetic energy per kilogram below the threshold.
+  double total_mass = 0.0;
+  for (std::size_t b = 0; b < sim.particles().size(); ++b) {
+    if (sim.particles().active[b]) total_mass += sim.particles().mass[b];
+  }
+  while (sim.kinetic_energy() / total_mass > fill.settle_kinetic_energy) {
+    if (sim.time() > fill.max_duration) {
+      std::ostringstream s;
+      s << "fill: the pack did not settle within " << fill.max_duration << " s (kinetic energy "
+        << sim.kinetic_energy() / total_mass << " J/kg, threshold " << fill.settle_kinetic_energy << ")";
+      throw SimulationError(s.str());
+    }
+    sim.advance_to(sim.time() + 0.01);
+    if (progress) progress(sim);
+  }
+
+  FillResult result;
+  const ParticleArrays& bodies = sim.particles();
+  double top = base;
+  for (std::size_t b = 0; b < bodies.size(); ++b) {
+    if (!bodies.active[b]) continue;
+    ++result.particles;
+    result.mass += bodies.mass[b];
+    top = std::max(top, bodies.position[b].z() + bodies.radius[b]);
+  }
+  result.fill_height = top - base;
+  result.bulk_density = result.mass / (region_area(fill.region) * result.fill_height);
+  result.settled_at = sim.time();
+  result.kinetic_energy_per_mass = sim.kinetic_energy() / result.mass;
+  result.sieve_sizes = fill.grading.sieve_sizes;
+  result.realised_passing_pct = passing_percent(fill.grading, inserted_sizes, mass_per_cubed_size);
+  // The target curve at the grading's sieves, from its bands.
+  for (double sieve : fill.grading.sieve_sizes) {
+    double passing = 0.0;
+    for (const auto& band : fill.grading.bands) {
+      if (band.largest <= sieve * (1.0 + 1e-12)) {
+        passing += band.mass_fraction;
+      } else if (band.smallest < sieve) {
+        passing += band.mass_fraction * (sieve - band.smallest) / (band.largest - band.smallest);
+      }
+    }
+    result.target_passing_pct.push_back(100.0 * passing);
+  }
+  return result;
+}
+
+}  // namespace ballast::engine
