@@ -7,6 +7,7 @@ add_library(ballast_engine
   material.cpp
   neighbor_list.cpp
   rain_fill.cpp
+  run_scene.cpp
   simulation.cpp
   stl.cpp
   thread_pool.cpp

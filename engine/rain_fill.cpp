@@ -232,6 +232,7 @@ FillResult rain_fill(Simulation& sim, const Scene& scene, const FillSpec& fill, 
   result.bulk_density = result.mass / (region_area(fill.region) * result.fill_height);
   result.settled_at = sim.time();
   result.kinetic_energy_per_mass = sim.kinetic_energy() / result.mass;
+  result.settle_kinetic_energy = fill.settle_kinetic_energy;
   result.sieve_sizes = fill.grading.sieve_sizes;
   result.realised_passing_pct = passing_percent(fill.grading, inserted_sizes, mass_per_cubed_size);
   // The target curve at the grading's sieves, from its bands.

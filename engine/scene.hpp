@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "engine/clump_template.hpp"
+#include "engine/fill_spec.hpp"
 #include "engine/material.hpp"
 #include "engine/triangle_mesh.hpp"
 #include "engine/vec.hpp"
@@ -18,9 +19,6 @@ struct ClumpTemplate {
   std::string name;
   std::vector<TemplateSphere> spheres;
 };
-
-/// Marks a particle that is a lone sphere rather than a clump.
-inline constexpr std::int32_t kLoneSphere = -1;
 
 /// One particle at the start of a run: a lone sphere, or a clump of a template scaled by `scale`.
 struct ParticleSpec {
@@ -97,6 +95,7 @@ struct Scene {
   std::vector<ClumpTemplate> templates;
   std::vector<ParticleSpec> particles;
   std::vector<WallSpec> walls;
+  std::optional<FillSpec> fill;  ///< rain particles in before the timed run
   Domain domain;
   TimeSettings time;
   NeighborSettings neighbor;

@@ -792,39 +792,6 @@ double Simulation::kinetic_energy() const {
   return energy;
 }
 
-RunResult run_scene(const Scene& scene, const ProgressCallback& progress) {
-  const auto start = std::chrono::steady_clock::now();
-  Simulation sim(scene);
-  RunResult result;
-  result.time_step = sim.time_step();
-  result.warnings = sim.warnings();
-  result.wall_loads.resize(scene.walls.size());
-  auto sample = [&] {
-    result.kinetic_energy_time.push_back(sim.time());
-    result.kinetic_energy.push_back(sim.kinetic_energy());
-    for (std::size_t w = 0; w < scene.walls.size(); ++w) {
-      result.wall_loads[w].time.push_back(sim.time());
-      result.wall_loads[w].force.push_back(sim.wall_loads()[w].force);
-      result.wall_loads[w].torque.push_back(sim.wall_loads()[w].torque);
-    }
-    if (progress) progress(sim);
-  };
-  const auto total_steps = static_cast<std::uint64_t>(std::ceil(scene.time.duration / sim.time_step() - 1e-9));
-  const auto output_every =
-      std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(scene.time.output_interval / sim.time_step())));
-  sample();
-  while (sim.steps() < total_steps) {
-    sim.step();
-    if (sim.steps() % output_every == 0 || sim.steps() == total_steps) sample();
-  }
-  result.steps = sim.steps();
-  result.simulated_time = sim.time();
-  result.lost_particles = sim.lost_particles();
-  result.final_particles = sim.particles();
-  result.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return result;
-}
-
 const char* engine_version() { return BALLAST_ENGINE_VERSION; }
 
 }  // namespace ballast::engine

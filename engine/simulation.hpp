@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -91,12 +92,14 @@ struct RunResult {
   std::vector<WallLoadSeries> wall_loads;
   std::vector<double> kinetic_energy_time, kinetic_energy;  ///< s, J
   std::vector<std::string> warnings;
+  std::optional<FillResult> fill;  ///< what the scene's fill produced, if it had one
 };
 
 /// Called at every output sample with the simulated time and the duration; for progress reports.
 using ProgressCallback = std::function<void(const Simulation&)>;
 
-/// Runs a scene for its duration, sampling kinetic energy and wall loads every output interval.
+/// Runs a scene: first its rain fill if it has one, then `time.duration` more, sampling kinetic energy and
+/// wall loads every output interval.
 RunResult run_scene(const Scene& scene, const ProgressCallback& progress = {});
 
 /// The engine's version, stored beside every result.

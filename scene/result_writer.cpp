@@ -80,7 +80,7 @@ json result_to_json(const engine::RunResult& result, const std::string& scene_sh
                            {"torque", vec3_list(series.torque)}});
   }
 
-  return {{"engine_version", engine::engine_version()},
+  json out = {{"engine_version", engine::engine_version()},
           {"scene_sha256", scene_sha256},
           {"steps", result.steps},
           {"time_step", result.time_step},
@@ -92,6 +92,20 @@ json result_to_json(const engine::RunResult& result, const std::string& scene_sh
           {"wall_forces", std::move(wall_forces)},
           {"kinetic_energy", {{"time", result.kinetic_energy_time}, {"value", result.kinetic_energy}}},
           {"warnings", result.warnings}};
+  if (result.fill) {
+    const engine::FillResult& f = *result.fill;
+    out["fill"] = {{"particles", f.particles},
+                   {"mass", f.mass},
+                   {"fill_height", f.fill_height},
+                   {"bulk_density", f.bulk_density},
+                   {"settled_at", f.settled_at},
+                   {"kinetic_energy_per_mass", f.kinetic_energy_per_mass},
+                   {"settle_kinetic_energy", f.settle_kinetic_energy},
+                   {"grading", {{"sieve_sizes", f.sieve_sizes},
+                                {"target_passing_pct", f.target_passing_pct},
+                                {"realised_passing_pct", f.realised_passing_pct}}}};
+  }
+  return out;
 }
 
 void write_result(const std::string& dir, const engine::RunResult& result, const std::string& scene_sha256) {

@@ -16,6 +16,7 @@
 #include <valijson/validator.hpp>
 
 #include "engine/errors.hpp"
+#include "engine/grading.hpp"
 #include "scene/scene_schema.hpp"
 
 namespace ballast::scene {
@@ -305,6 +306,68 @@ std::vector<engine::WallSpec> read_walls(const json& walls, const MaterialTable&
   return out;
 }
 
+std::vector<double> numbers(const json& array) { return array.get<std::vector<double>>(); }
+
+engine::Grading read_grading(const json& item) {
+  const bool curve = item.contains("sieve_sizes") || item.contains("passing_pct");
+  const bool classes = item.contains("sizes") || item.contains("mass_fractions");
+  if (curve == classes) {
+    throw SceneFileError("/grading", "give either sieve_sizes with passing_pct, or sizes with mass_fractions");
+  }
+  const std::string source = item.value("source", std::string("scene file"));
+  try {
+    if (curve) {
+      if (!item.contains("sieve_sizes") || !item.contains("passing_pct"))
+        throw SceneFileError("/grading", "a sieve curve needs both sieve_sizes and passing_pct");
+      return engine::grading_from_sieve_curve(numbers(item.at("sieve_sizes")), numbers(item.at("passing_pct")), source);
+    }
+    if (!item.contains("sizes") || !item.contains("mass_fractions"))
+      throw SceneFileError("/grading", "size classes need both sizes and mass_fractions");
+    return engine::grading_from_size_classes(numbers(item.at("sizes")), numbers(item.at("mass_fractions")), source);
+  } catch (const engine::SceneError& error) {
+    throw SceneFileError("/grading", error.what());
+  }
+}
+
+engine::FillSpec read_fill(const json& item, const MaterialTable& materials,
+                           const std::vector<engine::ClumpTemplate>& templates, const engine::Grading& grading) {
+  engine::FillSpec fill;
+  fill.grading = grading;
+  fill.material = materials.index_of(item.at("material"), "/fill/material");
+  if (const auto it = item.find("template"); it != item.end()) {
+    const std::string name = it->get<std::string>();
+    const auto found = std::find_if(templates.begin(), templates.end(),
+                                    [&](const engine::ClumpTemplate& t) { return t.name == name; });
+    if (found == templates.end()) throw SceneFileError("/fill/template", "unknown template '" + name + "'");
+    fill.clump_template = static_cast<std::int32_t>(found - templates.begin());
+  }
+  const json& region = item.at("region");
+  if (region.at("type") == "cylinder") {
+    fill.region.shape = engine::FillRegion::Shape::Cylinder;
+    if (!region.contains("base_centre") || !region.contains("radius"))
+      throw SceneFileError("/fill/region", "a cylinder region needs base_centre and radius");
+    fill.region.base_centre = vec3(region.at("base_centre"));
+    fill.region.radius = region.at("radius").get<double>();
+  } else {
+    fill.region.shape = engine::FillRegion::Shape::Box;
+    if (!region.contains("min") || !region.contains("max"))
+      throw SceneFileError("/fill/region", "a box region needs min and max");
+    fill.region.box_min = vec3(region.at("min"));
+    fill.region.box_max = vec3(region.at("max"));
+    if (!((fill.region.box_max - fill.region.box_min).array() > 0.0).all())
+      throw SceneFileError("/fill/region/max", "must exceed min in every component");
+  }
+  const bool by_mass = item.contains("target_mass"), by_height = item.contains("target_height");
+  if (by_mass == by_height) throw SceneFileError("/fill", "give exactly one of target_mass and target_height");
+  read_optional(item, "target_mass", fill.target_mass);
+  read_optional(item, "target_height", fill.target_height);
+  if (const auto it = item.find("seed"); it != item.end()) fill.seed = it->get<std::uint64_t>();
+  read_optional(item, "settle_kinetic_energy", fill.settle_kinetic_energy);
+  read_optional(item, "max_duration", fill.max_duration);
+  read_optional(item, "drop_speed", fill.drop_speed);
+  return fill;
+}
+
 engine::Domain read_domain(const json& item) {
   engine::Domain domain;
   domain.min = vec3(item.at("min"));
@@ -362,7 +425,16 @@ engine::Scene parse_scene(const json& doc, const std::string& base_dir) {
   const MaterialTable materials(scene.materials);
   scene.interactions = read_interactions(doc.at("interactions"), materials);
   if (const auto it = doc.find("templates"); it != doc.end()) scene.templates = read_templates(*it);
-  scene.particles = read_particles(doc.at("particles"), materials, scene.templates);
+  if (const auto it = doc.find("particles"); it != doc.end()) {
+    scene.particles = read_particles(*it, materials, scene.templates);
+  }
+  if (const auto it = doc.find("fill"); it != doc.end()) {
+    const engine::Grading grading =
+        doc.contains("grading") ? read_grading(doc.at("grading")) : engine::special_grade_ballast();
+    scene.fill = read_fill(*it, materials, scene.templates, grading);
+  } else if (doc.contains("grading")) {
+    throw SceneFileError("/grading", "a grading is used by 'fill', and this scene has none");
+  }
   if (const auto it = doc.find("walls"); it != doc.end()) scene.walls = read_walls(*it, materials, base_dir);
   scene.domain = read_domain(doc.at("domain"));
   scene.time = read_time(doc.at("time"));

@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -190,4 +191,25 @@ TEST_CASE("ballast run drops a clump that settles on the floor and reports its o
   const double weight = 2600 * 27.0 / 12.0 * M_PI * 1e-6 * 9.81;
   const json& floor = result.at("wall_forces").at(0).at("force");
   CHECK(-floor.back()[2].get<double>() == Approx(weight).epsilon(0.01));
+}
+
+TEST_CASE("ballast run rains a fill into a tube and reports it", "[cli][fill]") {
+  // 0.3 kg of two-sphere clumps (10-16 mm sieve sizes) rained into a 100 mm tube: the result reports the
+  // fill (count, mass within one particle of the target, settled below the stated threshold) and every
+  // clump with its orientation.
+  TempDir temp;
+  const fs::path out = temp.path / "fill";
+  const Outcome o = run_ballast(temp, {"run", kData + "/fill_tube.json", "--out", out.string()});
+  INFO(o.err);
+  REQUIRE(o.exit_code == 0);
+  const json result = json::parse(read_text(out / "result.json"));
+  const json& fill = result.at("fill");
+  CHECK(fill.at("mass").get<double>() >= 0.3);
+  CHECK(fill.at("mass").get<double>() < 0.3 + 2600 * 2 * std::pow(0.016, 3));
+  CHECK(fill.at("kinetic_energy_per_mass").get<double>() <= fill.at("settle_kinetic_energy").get<double>());
+  CHECK(fill.at("particles").get<std::size_t>() == result.at("particles").size());
+  CHECK(result.at("particles").at(0).contains("orientation"));
+  CHECK(fill.at("bulk_density").get<double>() > 0.3 * 2600);
+  CHECK(fill.at("bulk_density").get<double>() < 0.64 * 2600);
+  CHECK(result.at("lost_particle_count") == 0);
 }
