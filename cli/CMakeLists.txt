@@ -2,5 +2,6 @@
 add_executable(ballast
   main.cpp
   run_command.cpp
+  shapes_command.cpp
 )
 target_link_libraries(ballast PRIVATE ballast_scene)

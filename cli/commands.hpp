@@ -34,5 +34,6 @@ using CommandFunction = int (*)(const std::vector<std::string>& args);
 
 /// `ballast run SCENE.json [--out DIR]`.
 int run_command(const std::vector<std::string>& args);
+int shapes_command(const std::vector<std::string>& args);  ///< `ballast shapes`: the shape table.
 
 }  // namespace ballast::cli

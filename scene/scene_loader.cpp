@@ -204,7 +204,7 @@ std::vector<engine::Interaction> read_interactions(const json& interactions, con
   return out;
 }
 
-/// Template names to their indices in Scene::templates (the JSON object's order).
+/// The templates, in the JSON object's order (their indices in Scene::templates).
 std::vector<engine::ClumpTemplate> read_templates(const json& templates) {
   std::vector<engine::ClumpTemplate> out;
   for (const auto& [name, item] : templates.items()) {
@@ -215,6 +215,16 @@ std::vector<engine::ClumpTemplate> read_templates(const json& templates) {
     out.push_back(std::move(t));
   }
   return out;
+}
+
+/// The index of the template a name refers to, or a refusal at `pointer`.
+std::int32_t template_index(const json& name_value, const std::vector<engine::ClumpTemplate>& templates,
+                            const std::string& pointer) {
+  const std::string name = name_value.get<std::string>();
+  const auto found = std::find_if(templates.begin(), templates.end(),
+                                  [&](const engine::ClumpTemplate& t) { return t.name == name; });
+  if (found == templates.end()) throw SceneFileError(pointer, "unknown template '" + name + "'");
+  return static_cast<std::int32_t>(found - templates.begin());
 }
 
 std::vector<engine::ParticleSpec> read_particles(const json& particles, const MaterialTable& materials,
@@ -239,11 +249,7 @@ std::vector<engine::ParticleSpec> read_particles(const json& particles, const Ma
       }
       particle.radius = item.at("radius").get<double>();
     } else {
-      const std::string name = item.at("template").get<std::string>();
-      const auto found = std::find_if(templates.begin(), templates.end(),
-                                      [&](const engine::ClumpTemplate& t) { return t.name == name; });
-      if (found == templates.end()) throw SceneFileError(pointer + "/template", "unknown template '" + name + "'");
-      particle.clump_template = static_cast<std::int32_t>(found - templates.begin());
+      particle.clump_template = template_index(item.at("template"), templates, pointer + "/template");
       read_optional(item, "scale", particle.scale);
       if (const auto it = item.find("orientation"); it != item.end()) {
         const Eigen::Quaterniond q((*it)[0].get<double>(), (*it)[1].get<double>(), (*it)[2].get<double>(),
@@ -335,11 +341,7 @@ engine::FillSpec read_fill(const json& item, const MaterialTable& materials,
   fill.grading = grading;
   fill.material = materials.index_of(item.at("material"), "/fill/material");
   if (const auto it = item.find("template"); it != item.end()) {
-    const std::string name = it->get<std::string>();
-    const auto found = std::find_if(templates.begin(), templates.end(),
-                                    [&](const engine::ClumpTemplate& t) { return t.name == name; });
-    if (found == templates.end()) throw SceneFileError("/fill/template", "unknown template '" + name + "'");
-    fill.clump_template = static_cast<std::int32_t>(found - templates.begin());
+    fill.clump_template = template_index(*it, templates, "/fill/template");
   }
   const json& region = item.at("region");
   if (region.at("type") == "cylinder") {

@@ -3,11 +3,13 @@
 #include <fstream>
 
 #include "scene/scene_loader.hpp"
+#include "scene_test_support.hpp"
 
 using ballast::scene::parse_scene;
 using ballast::scene::SceneFileError;
 using nlohmann::json;
 namespace engine = ballast::engine;
+using ballast::test::refusal;
 
 namespace {
 
@@ -26,14 +28,6 @@ json clump_doc() {
   })");
 }
 
-std::string refusal(const json& doc) {
-  try {
-    parse_scene(doc, ".");
-  } catch (const SceneFileError& error) {
-    return error.what();
-  }
-  return "accepted";
-}
 
 }  // namespace
 

@@ -3,11 +3,13 @@
 #include <fstream>
 
 #include "scene/scene_loader.hpp"
+#include "scene_test_support.hpp"
 
 using ballast::scene::parse_scene;
 using ballast::scene::SceneFileError;
 using nlohmann::json;
 namespace engine = ballast::engine;
+using ballast::test::refusal;
 
 namespace {
 
@@ -16,14 +18,6 @@ json fill_doc() {
   return json::parse(in);
 }
 
-std::string refusal(const json& doc) {
-  try {
-    parse_scene(doc, ".");
-  } catch (const SceneFileError& error) {
-    return error.what();
-  }
-  return "accepted";
-}
 
 }  // namespace
 
