@@ -15,6 +15,7 @@
 #include <valijson/validation_results.hpp>
 #include <valijson/validator.hpp>
 
+#include "engine/ballast_shapes.hpp"
 #include "engine/errors.hpp"
 #include "engine/grading.hpp"
 #include "scene/scene_schema.hpp"
@@ -204,15 +205,44 @@ std::vector<engine::Interaction> read_interactions(const json& interactions, con
   return out;
 }
 
-/// The templates, in the JSON object's order (their indices in Scene::templates).
-std::vector<engine::ClumpTemplate> read_templates(const json& templates) {
+/// The templates, in the JSON object's order (their indices in Scene::templates): given as spheres, or
+/// as a stone mesh or built-in shape filled with spheres here.
+std::vector<engine::ClumpTemplate> read_templates(const json& templates, const std::string& base_dir) {
   std::vector<engine::ClumpTemplate> out;
   for (const auto& [name, item] : templates.items()) {
-    engine::ClumpTemplate t{name, {}};
-    for (const json& sphere : item.at("spheres")) {
-      t.spheres.push_back({vec3(sphere.at("centre")), sphere.at("radius").get<double>()});
+    const std::string pointer = child_pointer("/templates", name);
+    const int forms = int(item.contains("spheres")) + int(item.contains("stl")) + int(item.contains("builtin"));
+    if (forms != 1) throw SceneFileError(pointer, "give exactly one of 'spheres', 'stl' and 'builtin'");
+    if (item.contains("spheres")) {
+      for (const char* mesh_only : {"scale", "fill_spheres"}) {
+        if (item.contains(mesh_only)) throw SceneFileError(pointer + "/" + mesh_only, "applies to 'stl' or 'builtin' only");
+      }
+      engine::ClumpTemplate t{name, {}};
+      for (const json& sphere : item.at("spheres")) {
+        t.spheres.push_back({vec3(sphere.at("centre")), sphere.at("radius").get<double>()});
+      }
+      out.push_back(std::move(t));
+      continue;
     }
-    out.push_back(std::move(t));
+    engine::ShapeFillSettings settings;
+    if (const auto it = item.find("fill_spheres"); it != item.end()) settings.spheres = it->get<int>();
+    try {
+      engine::FilledShape shape;
+      if (item.contains("builtin")) {
+        if (item.contains("scale")) throw SceneFileError(pointer + "/scale", "applies to 'stl' only");
+        shape = engine::builtin_shape(item.at("builtin").get<std::string>(), settings);
+      } else {
+        std::filesystem::path stl = item.at("stl").get<std::string>();
+        if (stl.is_relative()) stl = std::filesystem::path(base_dir) / stl;
+        double scale = 1.0;
+        read_optional(item, "scale", scale);
+        shape = engine::fill_with_spheres(engine::read_stl(stl.string(), scale), name, settings);
+      }
+      shape.clump.name = name;
+      out.push_back(std::move(shape.clump));
+    } catch (const engine::SceneError& error) {
+      throw SceneFileError(pointer, error.what());
+    }
   }
   return out;
 }
@@ -426,7 +456,7 @@ engine::Scene parse_scene(const json& doc, const std::string& base_dir) {
   scene.materials = read_materials(doc.at("materials"));
   const MaterialTable materials(scene.materials);
   scene.interactions = read_interactions(doc.at("interactions"), materials);
-  if (const auto it = doc.find("templates"); it != doc.end()) scene.templates = read_templates(*it);
+  if (const auto it = doc.find("templates"); it != doc.end()) scene.templates = read_templates(*it, base_dir);
   if (const auto it = doc.find("particles"); it != doc.end()) {
     scene.particles = read_particles(*it, materials, scene.templates);
   }

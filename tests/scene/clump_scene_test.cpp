@@ -69,3 +69,21 @@ TEST_CASE("clump particles are refused with the field named", "[scene][clump]") 
   doc["templates"]["pair"]["spheres"] = json::array();
   CHECK_THAT(refusal(doc), Catch::Matchers::Contains("/templates/pair/spheres"));
 }
+
+TEST_CASE("templates may be built-in shapes or stone meshes filled with spheres", "[scene][clump]") {
+  json doc = clump_doc();
+  doc["templates"]["stone"] = {{"builtin", "ballast_blocky"}, {"fill_spheres", 8}};
+  doc["templates"]["block"] = {{"stl", "sleeper.stl"}, {"scale", 0.1}, {"fill_spheres", 5}};
+  const engine::Scene s = parse_scene(doc, BALLAST_TEST_DATA);
+  REQUIRE(s.templates.size() == 3);
+  for (const auto& t : s.templates) {
+    if (t.name == "stone") CHECK(t.spheres.size() == 8);
+    if (t.name == "block") CHECK(t.spheres.size() <= 5);
+  }
+  doc["templates"]["both"] = {{"builtin", "sphere"}, {"stl", "sleeper.stl"}};
+  CHECK_THAT(refusal(doc, BALLAST_TEST_DATA), Catch::Matchers::Contains("/templates/both") &&
+                                                  Catch::Matchers::Contains("exactly one"));
+  doc["templates"].erase("both");
+  doc["templates"]["lost"] = {{"stl", "missing.stl"}};
+  CHECK_THAT(refusal(doc, BALLAST_TEST_DATA), Catch::Matchers::Contains("/templates/lost"));
+}
