@@ -36,9 +36,10 @@ struct FillSpec {
 
 /// What a fill produced.
 struct FillResult {
-  std::size_t particles = 0;
-  double mass = 0.0;              ///< kg
-  double fill_height = 0.0;       ///< m: the highest particle top above the base, once settled
+  std::size_t particles = 0;      ///< inside the region (centre of mass over its cross-section)
+  std::size_t spilled = 0;        ///< particles that ended outside the region (over a rim, say)
+  double mass = 0.0;              ///< kg, of the particles inside the region
+  double fill_height = 0.0;       ///< m: the highest top of a particle inside the region, above its base
   double bulk_density = 0.0;      ///< kg/m^3: mass over the region's cross-section times fill_height
   double settled_at = 0.0;        ///< s of simulated time when the settle criterion was met
   double kinetic_energy_per_mass = 0.0;  ///< J/kg at the end

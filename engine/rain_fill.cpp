@@ -35,6 +35,15 @@ double region_base(const FillRegion& r) {
   return r.shape == FillRegion::Shape::Cylinder ? r.base_centre.z() : r.box_min.z();
 }
 
+// Whether a point lies over the region's cross-section and above its base.
+bool inside(const FillRegion& r, const Vec3& p) {
+  if (p.z() < region_base(r)) return false;
+  if (r.shape == FillRegion::Shape::Cylinder) {
+    return std::hypot(p.x() - r.base_centre.x(), p.y() - r.base_centre.y()) <= r.radius;
+  }
+  return p.x() >= r.box_min.x() && p.x() <= r.box_max.x() && p.y() >= r.box_min.y() && p.y() <= r.box_max.y();
+}
+
 // A random horizontal position whose disc of radius `margin` lies inside the region, or false if none fits.
 bool random_spot(const FillRegion& r, double margin, std::mt19937_64& rng, double& x, double& y) {
   if (r.shape == FillRegion::Shape::Cylinder) {
@@ -224,6 +233,10 @@ FillResult rain_fill(Simulation& sim, const Scene& scene, const FillSpec& fill, 
   double top = base;
   for (std::size_t b = 0; b < bodies.size(); ++b) {
     if (!bodies.active[b]) continue;
+    if (!inside(fill.region, bodies.position[b])) {
+      ++result.spilled;  // over the rim: neither part of the fill's mass nor of its height
+      continue;
+    }
     ++result.particles;
     result.mass += bodies.mass[b];
     top = std::max(top, bodies.position[b].z() + bodies.radius[b]);

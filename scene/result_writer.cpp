@@ -95,6 +95,7 @@ json result_to_json(const engine::RunResult& result, const std::string& scene_sh
   if (result.fill) {
     const engine::FillResult& f = *result.fill;
     out["fill"] = {{"particles", f.particles},
+                   {"spilled", f.spilled},
                    {"mass", f.mass},
                    {"fill_height", f.fill_height},
                    {"bulk_density", f.bulk_density},

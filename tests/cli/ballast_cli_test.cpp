@@ -207,7 +207,8 @@ TEST_CASE("ballast run rains a fill into a tube and reports it", "[cli][fill]") 
   CHECK(fill.at("mass").get<double>() >= 0.3);
   CHECK(fill.at("mass").get<double>() < 0.3 + 2600 * 2 * std::pow(0.016, 3));
   CHECK(fill.at("kinetic_energy_per_mass").get<double>() <= fill.at("settle_kinetic_energy").get<double>());
-  CHECK(fill.at("particles").get<std::size_t>() == result.at("particles").size());
+  CHECK(fill.at("particles").get<std::size_t>() + fill.at("spilled").get<std::size_t>() ==
+        result.at("particles").size());
   CHECK(result.at("particles").at(0).contains("orientation"));
   CHECK(fill.at("bulk_density").get<double>() > 0.3 * 2600);
   CHECK(fill.at("bulk_density").get<double>() < 0.64 * 2600);
