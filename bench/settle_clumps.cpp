@@ -108,6 +108,11 @@ int main(int argc, char** argv) {
     const double body_rate = static_cast<double>(o.clumps) * o.steps / seconds;
     const double sphere_rate = spheres * o.steps / seconds;
     if (threads == 1) single = sphere_rate;
+    if (static_cast<double>(sim.contact_count()) < spheres / 3.0) {
+      std::printf("warning: the pack reached only %.2f contacts per sphere: these are mostly free-flight figures, "
+                  "not a settling pack's\n",
+                  static_cast<double>(sim.contact_count()) / spheres);
+    }
     std::printf("threads %d  (after %llu steps)  %7.2f s  %6.3f M body-steps/s  %6.2f M sphere-steps/s  %5.0f ns/sphere-step  "
                 "contacts/sphere %.2f  speed-up %.2f\n",
                 threads, static_cast<unsigned long long>(sim.steps()), seconds, body_rate / 1e6, sphere_rate / 1e6, 1e9 / sphere_rate,
