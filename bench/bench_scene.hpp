@@ -1,5 +1,9 @@
 #pragma once
-// Scene pieces shared by the benchmarks: the box and the materials.
+// Pieces shared by the benchmarks: the box, the materials, and command-line flags.
+#include <cstdio>
+#include <cstdlib>
+#include <initializer_list>
+#include <string>
 #include <vector>
 
 #include "engine/scene.hpp"
@@ -61,6 +65,47 @@ inline Scene base_scene() {
   s.domain.max = Vec3(2, 2, 4);
   s.time.duration = 1.0;
   return s;
+}
+
+/// One "--name value" flag: a positive whole number, or (when `text` is set) any text.
+struct Flag {
+  const char* name;
+  long* number = nullptr;
+  std::string* text = nullptr;
+};
+
+/// Reads "--name value" pairs into the flags' slots. Prints why and returns false for an unknown flag, a
+/// missing value, or a number that is not a positive whole number.
+inline bool parse_flags(int argc, char** argv, std::initializer_list<Flag> flags) {
+  for (int a = 1; a < argc; a += 2) {
+    const std::string name = argv[a];
+    const Flag* flag = nullptr;
+    for (const Flag& f : flags) {
+      if (name == f.name) flag = &f;
+    }
+    if (!flag) {
+      std::fprintf(stderr, "unknown option %s; options:", name.c_str());
+      for (const Flag& f : flags) std::fprintf(stderr, " %s", f.name);
+      std::fprintf(stderr, "\n");
+      return false;
+    }
+    if (a + 1 >= argc) {
+      std::fprintf(stderr, "%s needs a value\n", name.c_str());
+      return false;
+    }
+    if (flag->text) {
+      *flag->text = argv[a + 1];
+      continue;
+    }
+    char* end = nullptr;
+    const long value = std::strtol(argv[a + 1], &end, 10);
+    if (value <= 0 || *end != '\0') {
+      std::fprintf(stderr, "%s needs a positive whole number, not '%s'\n", name.c_str(), argv[a + 1]);
+      return false;
+    }
+    *flag->number = value;
+  }
+  return true;
 }
 
 }  // namespace ballast::bench

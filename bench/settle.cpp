@@ -22,9 +22,9 @@ using namespace ballast::bench;
 namespace {
 
 struct Options {
-  std::size_t spheres = 20000;
-  int steps = 2000;
-  int warmup = 200;
+  long spheres = 20000;
+  long steps = 2000;
+  long warmup = 200;
 };
 
 constexpr double kHalfWidth = 1.2;
@@ -42,7 +42,7 @@ ParticleArrays prepare_pack(const Options& o) {
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   const double spacing = 2.0 * r_max * 1.02;
   const int per_row = static_cast<int>(2.0 * (kHalfWidth - r_max) / spacing);
-  for (std::size_t k = 0; k < o.spheres; ++k) {
+  for (long k = 0; k < o.spheres; ++k) {
     const int layer = static_cast<int>(k / (per_row * per_row));
     const int in_layer = static_cast<int>(k % (per_row * per_row));
     ParticleSpec p;
@@ -103,22 +103,8 @@ void measure(const Options& o, const ParticleArrays& pack, bool mesh_walls) {
 
 int main(int argc, char** argv) {
   Options o;
-  for (int a = 1; a + 1 < argc; a += 2) {
-    const std::string flag = argv[a];
-    const long value = std::strtol(argv[a + 1], nullptr, 10);
-    if (value <= 0) {
-      std::fprintf(stderr, "%s: needs a positive whole number\n", flag.c_str());
-      return 2;
-    }
-    if (flag == "--spheres") o.spheres = static_cast<std::size_t>(value);
-    else if (flag == "--steps") o.steps = static_cast<int>(value);
-    else if (flag == "--warmup") o.warmup = static_cast<int>(value);
-    else {
-      std::fprintf(stderr, "unknown option %s (use --spheres, --steps, --warmup)\n", flag.c_str());
-      return 2;
-    }
-  }
-  std::printf("settle benchmark: %zu spheres, %d warm-up + %d timed steps, Hertz-Mindlin + CDT rolling friction\n",
+  if (!parse_flags(argc, argv, {{"--spheres", &o.spheres}, {"--steps", &o.steps}, {"--warmup", &o.warmup}})) return 2;
+  std::printf("settle benchmark: %ld spheres, %ld warm-up + %ld timed steps, Hertz-Mindlin + CDT rolling friction\n",
               o.spheres, o.warmup, o.steps);
   const ParticleArrays pack = prepare_pack(o);
   measure(o, pack, false);

@@ -22,16 +22,16 @@ using namespace ballast::bench;
 namespace {
 
 struct Options {
-  std::size_t clumps = 5000;
-  int steps = 300;
-  int warmup = 100;
+  long clumps = 5000;
+  long steps = 300;
+  long warmup = 100;
   std::string shape = "ballast_blocky";
-  int spheres_per_clump = 20;
+  long spheres_per_clump = 20;
 };
 
 Scene clump_scene(const Options& o, int threads) {
   Scene s = base_scene();
-  const FilledShape shape = builtin_shape(o.shape, ShapeFillSettings{o.spheres_per_clump});
+  const FilledShape shape = builtin_shape(o.shape, ShapeFillSettings{static_cast<int>(o.spheres_per_clump)});
   s.templates = {shape.clump};
   const double density = s.materials[0].density;
   const std::vector<double> sizes =
@@ -45,7 +45,7 @@ Scene clump_scene(const Options& o, int threads) {
   // A cubic block of clumps in a box just wider than it.
   const int per_row = static_cast<int>(std::ceil(std::cbrt(static_cast<double>(o.clumps))));
   const double half_width = 0.5 * spacing * (per_row + 1);
-  for (std::size_t k = 0; k < o.clumps; ++k) {
+  for (long k = 0; k < o.clumps; ++k) {
     const int layer = static_cast<int>(k / (per_row * per_row));
     const int in_layer = static_cast<int>(k % (per_row * per_row));
     ParticleSpec p;
@@ -68,33 +68,18 @@ Scene clump_scene(const Options& o, int threads) {
 
 int main(int argc, char** argv) {
   Options o;
-  for (int a = 1; a + 1 < argc; a += 2) {
-    const std::string flag = argv[a], value = argv[a + 1];
-    if (flag == "--template") {
-      o.shape = value;
-      continue;
-    }
-    const long number = std::strtol(value.c_str(), nullptr, 10);
-    if (number <= 0) {
-      std::fprintf(stderr, "%s: needs a positive whole number\n", flag.c_str());
-      return 2;
-    }
-    if (flag == "--clumps") o.clumps = static_cast<std::size_t>(number);
-    else if (flag == "--steps") o.steps = static_cast<int>(number);
-    else if (flag == "--warmup") o.warmup = static_cast<int>(number);
-    else if (flag == "--spheres-per-clump") o.spheres_per_clump = static_cast<int>(number);
-    else {
-      std::fprintf(stderr, "unknown option %s\n", flag.c_str());
-      return 2;
-    }
+  if (!parse_flags(argc, argv,
+                   {{"--clumps", &o.clumps}, {"--steps", &o.steps}, {"--warmup", &o.warmup},
+                    {"--template", nullptr, &o.shape}, {"--spheres-per-clump", &o.spheres_per_clump}})) {
+    return 2;
   }
   double single = 0.0;
   for (int threads : {1, 2}) {
     Simulation sim(clump_scene(o, threads));
     const double spheres = static_cast<double>(sim.spheres().size());
     if (threads == 1) {
-      std::printf("clump benchmark: %zu clumps of %s (%.0f spheres in all), time step %.3g s; warm-up until in "
-                  "contact, then %d + %d timed steps\n",
+      std::printf("clump benchmark: %ld clumps of %s (%.0f spheres in all), time step %.3g s; warm-up until in "
+                  "contact, then %ld + %ld timed steps\n",
                   o.clumps, o.shape.c_str(), spheres, sim.time_step(), o.warmup, o.steps);
     }
     // Warm up until the pack is in contact (a third of a contact per sphere), then the fixed extra steps.
