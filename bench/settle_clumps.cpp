@@ -55,8 +55,9 @@ Scene clump_scene(const Options& o, int threads) {
                       spacing * (layer + 0.6));
     p.orientation = Eigen::Quaterniond(unit(rng) - 0.5, unit(rng) - 0.5, unit(rng) - 0.5, unit(rng) - 0.5).normalized();
     p.velocity = Vec3(unit(rng) - 0.5, unit(rng) - 0.5, unit(rng) - 0.5);
-    // Converging on the block's centre at 1 m/s, so neighbours meet within a few thousand steps.
-    p.velocity -= (p.position - Vec3(0, 0, 0.5 * spacing * per_row)).normalized();
+    // A uniform compression of the block toward its centre (neighbours close at 8 spacings per second,
+    // about 0.6 m/s), so the lattice turns into a contacting pack within a few thousand steps.
+    p.velocity -= 8.0 * (p.position - Vec3(0, 0, 0.5 * spacing * per_row));
     s.particles.push_back(p);
   }
   add_box(s, half_width, s.particles.back().position.z() + spacing, false);
@@ -83,7 +84,7 @@ int main(int argc, char** argv) {
                   o.clumps, o.shape.c_str(), spheres, sim.time_step(), o.warmup, o.steps);
     }
     // Warm up until the pack is in contact (a third of a contact per sphere), then the fixed extra steps.
-    while (static_cast<double>(sim.contact_count()) < spheres / 3.0 && sim.steps() < 5000) {
+    while (static_cast<double>(sim.contact_count()) < spheres / 3.0 && sim.steps() < 20000) {
       for (int k = 0; k < 100; ++k) sim.step();
     }
     for (int k = 0; k < o.warmup; ++k) sim.step();
