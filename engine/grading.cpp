@@ -110,6 +110,22 @@ std::vector<double> sample_sizes(const Grading& grading, std::size_t count, doub
   return sizes;
 }
 
+std::vector<double> target_passing_percent(const Grading& grading) {
+  std::vector<double> passing;
+  for (double sieve : grading.sieve_sizes) {
+    double fraction = 0.0;
+    for (const Grading::Band& band : grading.bands) {
+      if (band.largest <= sieve * (1.0 + 1e-12)) {
+        fraction += band.mass_fraction;
+      } else if (band.smallest < sieve) {  // mass spread evenly over the band's sizes
+        fraction += band.mass_fraction * (sieve - band.smallest) / (band.largest - band.smallest);
+      }
+    }
+    passing.push_back(100.0 * fraction);
+  }
+  return passing;
+}
+
 std::vector<double> passing_percent(const Grading& grading, const std::vector<double>& sizes,
                                     double mass_per_cubed_size) {
   std::vector<double> passing(grading.sieve_sizes.size(), 0.0);

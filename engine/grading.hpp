@@ -43,6 +43,9 @@ Grading special_grade_ballast();
 std::vector<double> sample_sizes(const Grading& grading, std::size_t count, double mass_per_cubed_size,
                                  std::uint64_t seed);
 
+/// The target curve: percent of mass passing each of the grading's sieves, from its bands.
+std::vector<double> target_passing_percent(const Grading& grading);
+
 /// The realised curve: percent of the sample's mass passing each of the grading's sieves.
 std::vector<double> passing_percent(const Grading& grading, const std::vector<double>& sizes,
                                     double mass_per_cubed_size);

@@ -86,11 +86,15 @@ FillShape fill_shape(const Scene& scene, const FillSpec& fill) {
   const auto& spheres = scene.templates[static_cast<std::size_t>(fill.clump_template)].spheres;
   const MassProperties mass = union_mass_properties(spheres);
   const double sieve = sieve_size(spheres, mass);
-  double smallest = std::numeric_limits<double>::max();
-  for (const TemplateSphere& s : spheres) smallest = std::min(smallest, s.radius);
+  double smallest = std::numeric_limits<double>::max(), bound = 0.0;
+  for (const TemplateSphere& s : spheres) {
+    smallest = std::min(smallest, s.radius);
+    bound = std::max(bound, (s.centre - mass.centre_of_mass).norm() + s.radius);
+  }
   shape.sieve_size_per_scale = sieve;
   shape.smallest_sphere_per_size = smallest / sieve;
   shape.volume_per_cubed_size = mass.volume / (sieve * sieve * sieve);
+  shape.bound_per_size = bound / sieve;
   return shape;
 }
 
@@ -114,16 +118,6 @@ FillResult rain_fill(Simulation& sim, const Scene& scene, const FillSpec& fill, 
   const double mass_per_cubed_size = density * shape.volume_per_cubed_size;
   const double largest = largest_size(fill.grading);
   const double gravity = std::max(1e-9, -scene.gravity.z());
-
-  // Bounding radius per unit of sieve size, for placing particles apart.
-  double bound_per_size = 0.5;
-  if (fill.clump_template != kLoneSphere) {
-    const auto& spheres = scene.templates[static_cast<std::size_t>(fill.clump_template)].spheres;
-    const MassProperties mass = union_mass_properties(spheres);
-    double bound = 0.0;
-    for (const TemplateSphere& s : spheres) bound = std::max(bound, (s.centre - mass.centre_of_mass).norm() + s.radius);
-    bound_per_size = bound / shape.sieve_size_per_scale;
-  }
 
   // Sizes come from one seeded sequence; a longer draw repeats a shorter one's start, so it can grow.
   std::vector<double> sizes;
@@ -162,7 +156,7 @@ FillResult rain_fill(Simulation& sim, const Scene& scene, const FillSpec& fill, 
     std::vector<double> batch_bound;
     for (;;) {
       const double size = next_size();
-      const double bound = bound_per_size * size;
+      const double bound = shape.bound_per_size * size;
       bool placed = false;
       ParticleSpec p;
       for (int attempt = 0; attempt < 40 && !placed; ++attempt) {
@@ -248,18 +242,7 @@ FillResult rain_fill(Simulation& sim, const Scene& scene, const FillSpec& fill, 
   result.settle_kinetic_energy = fill.settle_kinetic_energy;
   result.sieve_sizes = fill.grading.sieve_sizes;
   result.realised_passing_pct = passing_percent(fill.grading, inserted_sizes, mass_per_cubed_size);
-  // The target curve at the grading's sieves, from its bands.
-  for (double sieve : fill.grading.sieve_sizes) {
-    double passing = 0.0;
-    for (const auto& band : fill.grading.bands) {
-      if (band.largest <= sieve * (1.0 + 1e-12)) {
-        passing += band.mass_fraction;
-      } else if (band.smallest < sieve) {
-        passing += band.mass_fraction * (sieve - band.smallest) / (band.largest - band.smallest);
-      }
-    }
-    result.target_passing_pct.push_back(100.0 * passing);
-  }
+  result.target_passing_pct = target_passing_percent(fill.grading);
   return result;
 }
 

@@ -15,6 +15,7 @@ struct FillShape {
   double sieve_size_per_scale = 1.0;  ///< m of sieve size per unit of scale (spheres: diameter per diameter)
   double smallest_sphere_per_size = 0.5;  ///< radius of the shape's smallest sphere per unit of sieve size
   double volume_per_cubed_size = 0.0;     ///< particle volume per sieve size cubed
+  double bound_per_size = 0.5;            ///< bounding radius about the centre of mass per unit of sieve size
 };
 FillShape fill_shape(const Scene& scene, const FillSpec& fill);
 

@@ -35,6 +35,16 @@ inline engine::ParticleSpec sphere(const engine::Vec3& position, double radius,
   return p;
 }
 
+/// A clump of template `template_index` with its centre of mass at `position`.
+inline engine::ParticleSpec clump(std::int32_t template_index, const engine::Vec3& position,
+                                  const Eigen::Quaterniond& orientation = Eigen::Quaterniond::Identity()) {
+  engine::ParticleSpec p;
+  p.clump_template = template_index;
+  p.position = position;
+  p.orientation = orientation;
+  return p;
+}
+
 /// A floor plane z = 0 of the scene's first material (ballast on ballast, the same interaction).
 inline engine::WallSpec floor_plane() {
   engine::WallSpec w;

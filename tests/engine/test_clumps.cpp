@@ -10,14 +10,6 @@ using engine::Vec3;
 
 namespace {
 
-engine::ParticleSpec clump(std::int32_t template_index, const Vec3& position,
-                           const Eigen::Quaterniond& orientation = Eigen::Quaterniond::Identity()) {
-  engine::ParticleSpec p;
-  p.clump_template = template_index;
-  p.position = position;
-  p.orientation = orientation;
-  return p;
-}
 
 // A flat 3 x 3 slab of spheres of radius r spaced 1.5 r (overlapping), one layer thick.
 engine::ClumpTemplate slab(double r) {
@@ -37,7 +29,7 @@ TEST_CASE("a two-sphere clump has the mass and inertia of the union", "[clump][b
   const double r = 0.01, rho = 2600.0;
   engine::Scene s = test::one_material_scene(0.5, 0.5, 0.0);
   s.templates = {{"pair", {{Vec3(-0.5 * r, 0, 0), r}, {Vec3(0.5 * r, 0, 0), r}}}};
-  s.particles = {clump(0, Vec3::Zero())};
+  s.particles = {test::clump(0, Vec3::Zero())};
   engine::Simulation sim(s);
   const auto& b = sim.particles();
   const double volume = 27.0 / 12.0 * M_PI * r * r * r;
@@ -67,7 +59,7 @@ TEST_CASE("a one-sphere clump moves as the lone sphere does", "[clump][bodies]")
     engine::ParticleSpec p;
     if (as_clump) {
       s.templates = {{"one", {{Vec3::Zero(), 0.01}}}};
-      p = clump(0, Vec3(0, 0, 0.03));
+      p = test::clump(0, Vec3(0, 0, 0.03));
     } else {
       p = test::sphere(Vec3(0, 0, 0.03), 0.01);
     }
@@ -90,7 +82,7 @@ TEST_CASE("a freely spinning clump keeps its angular momentum and energy", "[clu
   // over 1e4 steps (issue 3).
   engine::Scene s = test::one_material_scene(0.5, 0.5, 0.0);
   s.templates = {{"three", {{Vec3(0, 0, 0), 0.01}, {Vec3(0.012, 0, 0), 0.008}, {Vec3(0, 0.009, 0.004), 0.006}}}};
-  engine::ParticleSpec p = clump(0, Vec3::Zero(), Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Vec3(1, 2, 3).normalized())));
+  engine::ParticleSpec p = test::clump(0, Vec3::Zero(), Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Vec3(1, 2, 3).normalized())));
   p.angular_velocity = Vec3(3.0, 40.0, 1.0);
   s.particles = {p};
   engine::Simulation sim(s);
@@ -114,7 +106,7 @@ TEST_CASE("a slab-shaped clump dropped tilted comes to rest lying flat", "[clump
   s.gravity = Vec3(0, 0, -9.81);
   s.walls = {test::floor_plane()};
   s.templates = {slab(r)};
-  s.particles = {clump(0, Vec3(0, 0, 0.01 + r + 1.5 * r * std::sin(20 * M_PI / 180)),
+  s.particles = {test::clump(0, Vec3(0, 0, 0.01 + r + 1.5 * r * std::sin(20 * M_PI / 180)),
                        Eigen::Quaterniond(Eigen::AngleAxisd(20 * M_PI / 180, Vec3::UnitX())))};
   engine::Simulation sim(s);
   const double drop_energy = sim.particles().mass[0] * 9.81 * sim.particles().position[0].z();

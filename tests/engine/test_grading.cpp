@@ -62,3 +62,14 @@ TEST_CASE("a bad grading is refused naming the entry", "[grading]") {
   CHECK_THROWS_WITH(grading_from_sieve_curve({0.01, 0.02}, {0.0}), Contains("entries"));
   CHECK_THROWS_WITH(grading_from_size_classes({0.01, 0.02}, {0.5, 0.6}), Contains("sum to 1"));
 }
+
+TEST_CASE("the target curve at the sieves is the curve the grading was built from", "[grading]") {
+  // shared/reference/seed-paper.json grading.default_curve_passing_pct; and a band split at its middle
+  // holds half its mass below the middle (mass spread evenly over sizes).
+  const auto target = target_passing_percent(special_grade_ballast());
+  const std::vector<double> expected = {0.0, 11.7, 46.7, 84.3, 100.0};
+  for (std::size_t k = 0; k < expected.size(); ++k) CHECK(target[k] == Approx(expected[k]));
+  Grading one_band = grading_from_sieve_curve({0.02, 0.04}, {0.0, 100.0});
+  one_band.sieve_sizes = {0.02, 0.03, 0.04};
+  CHECK(target_passing_percent(one_band)[1] == Approx(50.0));
+}
