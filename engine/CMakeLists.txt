@@ -4,9 +4,11 @@ add_library(ballast_engine
   clump_template.cpp
   contact_law.cpp
   grading.cpp
+  heap_measurement.cpp
   material.cpp
   neighbor_list.cpp
   rain_fill.cpp
+  repose_test.cpp
   run_scene.cpp
   simulation.cpp
   stl.cpp

@@ -55,7 +55,7 @@ struct MeshShape {
 /// A wall: a shape, a material, and a prescribed translation velocity.
 struct WallSpec {
   std::uint32_t material = 0;
-  Vec3 velocity = Vec3::Zero();      ///< m/s, constant
+  Vec3 velocity = Vec3::Zero();      ///< m/s; constant unless a test driver changes it between steps
   Vec3 torque_point = Vec3::Zero();  ///< point (at t = 0, moving with the wall) about which torque is reported
   std::variant<PlaneShape, CylinderShape, MeshShape> shape;
 };

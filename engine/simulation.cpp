@@ -116,7 +116,10 @@ struct Simulation::Impl {
   const PairParameters& pair(std::uint32_t a, std::uint32_t b) const {
     return pair_table[a * material_count + b];
   }
-  Vec3 wall_offset(std::size_t w) const { return walls[w].velocity * time; }
+  // Each wall's translation from its scene position; walls[w].velocity is its current velocity, which a
+  // test driver may change between steps (a cylinder lifted after the fill), so the offset is integrated.
+  std::vector<Vec3> wall_offsets;
+  Vec3 wall_offset(std::size_t w) const { return wall_offsets[w]; }
   /// Closest point of analytic wall w to `x` (planes and cylinders only).
   WallPoint analytic_wall_point(std::size_t w, const Vec3& x) const {
     if (const auto* plane = std::get_if<PlaneShape>(&walls[w].shape)) return closest_point(*plane, wall_offset(w), x);
@@ -151,6 +154,7 @@ void Simulation::Impl::setup(const Scene& scene) {
   guards = scene.guards;
   pool = std::make_unique<ThreadPool>(std::max(1, scene.threads));
   walls = scene.walls;
+  wall_offsets.assign(walls.size(), Vec3::Zero());
   material_count = scene.materials.size();
   if (material_count == 0) throw SceneError("materials: at least one material is needed");
 
@@ -689,6 +693,7 @@ void Simulation::Impl::kick_and_drift() {
     chunk_flag[chunk] = flag;
   });
   time = static_cast<double>(steps + 1) * dt;
+  for (std::size_t w = 0; w < walls.size(); ++w) wall_offsets[w] += walls[w].velocity * dt;
 
   std::uint8_t flags = 0;
   double max_move = 0.0;
@@ -764,6 +769,23 @@ void Simulation::add_particles(const std::vector<ParticleSpec>& added) {
   s.rebuild_neighbors();
 }
 
+void Simulation::remove_bodies(const std::vector<std::uint32_t>& removed) {
+  Impl& s = *impl_;
+  for (std::uint32_t b : removed) {
+    if (b >= s.bodies.size()) throw SceneError("remove_bodies: no body " + std::to_string(b));
+  }
+  for (std::uint32_t b : removed) {
+    s.bodies.active[b] = 0;
+    for (std::uint32_t k = s.bodies.first_sphere[b]; k < s.bodies.first_sphere[b] + s.bodies.sphere_count[b]; ++k) {
+      s.spheres.active[k] = 0;
+      s.wall_history[k].clear();
+    }
+  }
+  // Their pairs leave the neighbour list at once. The forces already summed for the next half kick keep
+  // their pushes for that half step: recomputing them here would advance the tangential springs twice.
+  s.rebuild_neighbors();
+}
+
 void Simulation::advance_to(double end_time) {
   while (impl_->time + 0.5 * impl_->dt < end_time) step();
 }
@@ -775,6 +797,12 @@ const ParticleArrays& Simulation::particles() const { return impl_->bodies; }
 const SphereArrays& Simulation::spheres() const { return impl_->spheres; }
 const std::vector<WallLoad>& Simulation::wall_loads() const { return impl_->wall_loads; }
 Vec3 Simulation::wall_displacement(std::size_t wall) const { return impl_->wall_offset(wall); }
+Vec3 Simulation::wall_velocity(std::size_t wall) const { return impl_->walls.at(wall).velocity; }
+void Simulation::set_wall_velocity(std::size_t wall, const Vec3& velocity) {
+  if (wall >= impl_->walls.size()) throw SceneError("set_wall_velocity: no wall " + std::to_string(wall));
+  if (!velocity.allFinite()) throw SceneError("set_wall_velocity: velocity must be finite");
+  impl_->walls[wall].velocity = velocity;
+}
 const std::vector<LostParticle>& Simulation::lost_particles() const { return impl_->lost; }
 std::size_t Simulation::contact_count() const { return impl_->contacts; }
 std::uint64_t Simulation::neighbor_rebuilds() const { return impl_->rebuilds; }

@@ -42,6 +42,10 @@ class Simulation {
   /// Adds particles between steps (rain filling). They should touch nothing (the overlap guard checks at
   /// the next step); the time step stays, so a sphere smaller than it allows adds a warning.
   void add_particles(const std::vector<ParticleSpec>& particles);
+  /// Takes bodies (indices into particles()) out of the run between steps, as a lab strikes off the
+  /// excess over a filled cylinder's rim; they stay in the arrays with active == 0 and are not counted as
+  /// lost. Throws SceneError for an index out of range.
+  void remove_bodies(const std::vector<std::uint32_t>& bodies);
   /// Steps until the simulated time reaches `end_time` (s).
   void advance_to(double end_time);
 
@@ -54,8 +58,13 @@ class Simulation {
   const SphereArrays& spheres() const;
   /// Loads on each wall after the last step, in scene order.
   const std::vector<WallLoad>& wall_loads() const;
-  /// Current position offset of each wall from its scene position (velocity x time).
+  /// Current position offset of a wall from its scene position (its velocity integrated over time), m.
   Vec3 wall_displacement(std::size_t wall) const;
+  /// A wall's current velocity, m/s.
+  Vec3 wall_velocity(std::size_t wall) const;
+  /// Changes a wall's velocity from the next step on (a test's motion schedule: lift the cylinder once it
+  /// is filled). Throws SceneError for an unknown wall or a non-finite velocity.
+  void set_wall_velocity(std::size_t wall, const Vec3& velocity);
   const std::vector<LostParticle>& lost_particles() const;
   /// Translational plus rotational kinetic energy of active bodies, J.
   double kinetic_energy() const;

@@ -1,0 +1,225 @@
+#include "engine/repose_test.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "engine/errors.hpp"
+#include "engine/rain_fill.hpp"
+
+namespace ballast::engine {
+namespace {
+
+constexpr std::size_t kFloorWall = 0, kCylinderWall = 1;
+// How often (s simulated) the lift and settle loops look at the heap: short against the 0.1 s a particle
+// needs to move a diameter at the lift speed, long against the time step.
+constexpr double kCheckInterval = 0.01;
+
+void check(const ReposeTest& t) {
+  auto positive = [](double v, const char* name) {
+    if (!(v > 0.0) || !std::isfinite(v)) throw SceneError(std::string(name) + " must be > 0");
+  };
+  positive(t.cylinder_diameter, "cylinder/diameter");
+  positive(t.cylinder_height, "cylinder/height");
+  positive(t.lift_speed, "cylinder/lift_speed");
+  positive(t.rayleigh_fraction, "rayleigh_fraction");
+  positive(t.fill_settle_kinetic_energy, "fill_settle_kinetic_energy");
+  positive(t.static_kinetic_energy, "static_kinetic_energy");
+  positive(t.max_fill_time, "max_fill_time");
+  positive(t.max_settle_time, "max_settle_time");
+  if (t.materials.size() != 3) throw SceneError("materials: the repose test needs ballast, floor and cylinder");
+  if (t.threads < 1) throw SceneError("threads must be >= 1");
+}
+
+double active_mass(const ParticleArrays& b) {
+  double mass = 0.0;
+  for (std::size_t i = 0; i < b.size(); ++i) {
+    if (b.active[i]) mass += b.mass[i];
+  }
+  return mass;
+}
+
+std::size_t active_count(const std::vector<std::uint8_t>& active) {
+  return static_cast<std::size_t>(std::count(active.begin(), active.end(), std::uint8_t{1}));
+}
+
+// The highest sphere top inside the cylinder's (lifted) reach: the cylinder is clear once its lower rim is
+// above it.
+double highest_top_under_cylinder(const SphereArrays& s, double cylinder_radius) {
+  double top = -1e300;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (!s.active[i]) continue;
+    if (std::hypot(s.position[i].x(), s.position[i].y()) < cylinder_radius + s.radius[i]) {
+      top = std::max(top, s.position[i].z() + s.radius[i]);
+    }
+  }
+  return top;
+}
+
+}  // namespace
+
+const char* phase_name(ReposePhase phase) {
+  switch (phase) {
+    case ReposePhase::Fill: return "fill";
+    case ReposePhase::Lift: return "lift";
+    case ReposePhase::Settle: return "settle";
+  }
+  return "?";
+}
+
+std::size_t moving_bodies(const Simulation& sim, double speed) {
+  const ParticleArrays& b = sim.particles();
+  std::size_t moving = 0;
+  for (std::size_t i = 0; i < b.size(); ++i) {
+    if (b.active[i] && b.velocity[i].squaredNorm() > speed * speed) ++moving;
+  }
+  return moving;
+}
+
+Scene repose_scene(const ReposeTest& t) {
+  check(t);
+  Scene s;
+  s.seed = t.seed;
+  s.materials = t.materials;
+  s.interactions = t.interactions;
+  s.templates = t.templates;
+  s.threads = t.threads;
+  s.time.rayleigh_fraction = t.rayleigh_fraction;
+  const double radius = 0.5 * t.cylinder_diameter;
+
+  WallSpec floor;
+  floor.material = kReposeFloor;
+  floor.shape = PlaneShape{Vec3::Zero(), Vec3::UnitZ()};
+  WallSpec cylinder;
+  cylinder.material = kReposeCylinder;
+  cylinder.shape = CylinderShape{Vec3::Zero(), Vec3::UnitZ(), radius, t.cylinder_height};
+  s.walls = {floor, cylinder};
+
+  FillSpec fill;
+  fill.region.shape = FillRegion::Shape::Cylinder;
+  fill.region.radius = radius;
+  fill.material = kReposeBallast;
+  fill.clump_template = t.clump_template;
+  fill.grading = t.grading;
+  fill.target_height = t.cylinder_height;
+  fill.seed = t.seed;
+  fill.settle_kinetic_energy = t.fill_settle_kinetic_energy;
+  fill.max_duration = t.max_fill_time;
+  s.fill = fill;
+
+  // A heap spreads to a few times the cylinder's height; particles that roll beyond this box are lost
+  // (reported), not a reason to stop: the measurement leaves strays out anyway.
+  const double reach = 4.0 * t.cylinder_height + radius;
+  s.domain.min = Vec3(-reach, -reach, -0.1 * t.cylinder_height);
+  s.domain.max = Vec3(reach, reach, 2.5 * t.cylinder_height + 0.5);
+  s.domain.max_lost_fraction = 1.0;
+  prepare_fill_scene(s, fill);
+  return s;
+}
+
+ReposeResult run_repose_test(const ReposeTest& t, const ReposeProgress& progress) {
+  const auto start = std::chrono::steady_clock::now();
+  const Scene scene = repose_scene(t);
+  Simulation sim(scene);
+  ReposeResult r;
+  double sphere_steps = 0.0;
+  auto advance = [&](double duration) {
+    const std::uint64_t before = sim.steps();
+    sim.advance_to(sim.time() + duration);
+    sphere_steps += static_cast<double>(sim.steps() - before) * static_cast<double>(active_count(sim.spheres().active));
+  };
+
+  // 1. Fill to the rim. rain_fill reports after each batch has fallen and during its settle, with the
+  //    particles of that stretch all present, so the sphere-steps are counted exactly there.
+  std::uint64_t counted = sim.steps();
+  r.fill = rain_fill(sim, scene, *scene.fill, [&](const Simulation& s) {
+    sphere_steps += static_cast<double>(s.steps() - counted) * static_cast<double>(active_count(s.spheres().active));
+    counted = s.steps();
+    if (progress) progress(ReposePhase::Fill, s);
+  });
+  r.fill_end_time = sim.time();
+
+  // 2. Strike off what lies above the rim or outside the cylinder, as the lab levels the fill.
+  const double radius = 0.5 * t.cylinder_diameter;
+  std::vector<std::uint32_t> excess;
+  const ParticleArrays& filled = sim.particles();
+  for (std::uint32_t b = 0; b < filled.size(); ++b) {
+    if (!filled.active[b]) continue;
+    const Vec3& x = filled.position[b];
+    if (x.z() > t.cylinder_height || std::hypot(x.x(), x.y()) > radius) excess.push_back(b);
+  }
+  sim.remove_bodies(excess);
+  r.struck_off = excess.size();
+  r.body_count = active_count(sim.particles().active);
+  r.sphere_count = active_count(sim.spheres().active);
+  r.mass = active_mass(sim.particles());
+  if (r.body_count == 0) throw SceneError("cylinder: the fill left no particle inside the cylinder");
+
+  // 3. Lift until the cylinder's lower rim clears every particle, then stop it there.
+  r.lift_start_time = sim.time();
+  sim.set_wall_velocity(kCylinderWall, Vec3(0, 0, t.lift_speed));
+  const double lift_limit = r.lift_start_time + (t.cylinder_height + 0.5 * t.cylinder_diameter) / t.lift_speed;
+  for (;;) {
+    advance(kCheckInterval);
+    if (progress) progress(ReposePhase::Lift, sim);
+    const double rim = sim.wall_displacement(kCylinderWall).z();
+    if (rim > highest_top_under_cylinder(sim.spheres(), radius)) break;
+    if (sim.time() > lift_limit) {
+      r.warnings.push_back("the cylinder was lifted by its height plus its radius and particles still reach into it");
+      break;
+    }
+  }
+  sim.set_wall_velocity(kCylinderWall, Vec3::Zero());
+  r.cylinder_clear_time = sim.time();
+
+  // 4. Leave the heap until it is static: kinetic energy per kilogram below the threshold.
+  const double settle_limit = sim.time() + t.max_settle_time;
+  for (;;) {
+    const double mass = active_mass(sim.particles());
+    r.final_kinetic_energy_per_mass = mass > 0.0 ? sim.kinetic_energy() / mass : 0.0;
+    if (r.final_kinetic_energy_per_mass < t.static_kinetic_energy) {
+      r.static_reached = true;
+      break;
+    }
+    if (sim.time() > settle_limit) break;
+    advance(kCheckInterval);
+    if (progress) progress(ReposePhase::Settle, sim);
+  }
+  if (!r.static_reached) {
+    std::ostringstream w;
+    w << "the heap was not static " << t.max_settle_time << " s after the cylinder cleared (kinetic energy "
+      << r.final_kinetic_energy_per_mass << " J/kg, threshold " << t.static_kinetic_energy
+      << "): measured as it stood";
+    r.warnings.push_back(w.str());
+  }
+
+  // 5. Measure: every active sphere, each body sized by its sieve size (from its mass and the shape).
+  const ParticleArrays& bodies = sim.particles();
+  const SphereArrays& spheres = sim.spheres();
+  const FillShape shape = fill_shape(scene, *scene.fill);
+  const double mass_per_cubed_size = t.materials[kReposeBallast].density * shape.volume_per_cubed_size;
+  HeapInput in;
+  in.cylinder_radius = radius;
+  in.body_sizes.resize(bodies.size());
+  for (std::size_t b = 0; b < bodies.size(); ++b) in.body_sizes[b] = std::cbrt(bodies.mass[b] / mass_per_cubed_size);
+  for (std::size_t k = 0; k < spheres.size(); ++k) {
+    if (!spheres.active[k]) continue;
+    in.centres.push_back(spheres.position[k]);
+    in.radii.push_back(spheres.radius[k]);
+    in.body.push_back(spheres.body[k]);
+  }
+  r.heap = measure_heap(in, t.heap_rule);
+
+  r.final_particles = bodies;
+  r.lost_particles = sim.lost_particles();
+  r.time_step = sim.time_step();
+  r.steps = sim.steps();
+  r.sphere_steps = sphere_steps;
+  r.simulated_time = sim.time();
+  for (const std::string& w : sim.warnings()) r.warnings.push_back(w);
+  r.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return r;
+}
+
+}  // namespace ballast::engine
