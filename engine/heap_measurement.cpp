@@ -139,6 +139,7 @@ HeapMeasurement measure_heap(const HeapInput& in, const HeapRule& rule) {
     if (!has_sphere[b]) continue;
     (member[b] ? m.heap_bodies : m.stray_bodies) += 1;
   }
+  m.stray_bodies += in.absent_bodies;
 
   const int n = rule.directions;
   const double strip = rule.strip_half_width_diameters * unit;

@@ -35,6 +35,8 @@ struct HeapInput {
   Vec3 axis_point = Vec3::Zero();      ///< a point on the cylinder's axis (vertical); the heap's centre, m
   double cylinder_radius = 0.125;      ///< m: the disc the heap is grown from
   double floor_z = 0.0;                ///< m
+  /// Bodies no longer there to measure (they rolled out of the domain): strays for the heap fraction.
+  std::size_t absent_bodies = 0;
 };
 
 /// The measured heap.
@@ -49,7 +51,7 @@ struct HeapMeasurement {
   /// one-layer toe left out), and their mean; NaN for a direction with under three surface points.
   std::vector<double> slope_fit_angles_deg;
   double slope_fit_angle_deg = 0.0;
-  std::size_t heap_bodies = 0, stray_bodies = 0;  ///< bodies in the heap, and left out as strays
+  std::size_t heap_bodies = 0, stray_bodies = 0;  ///< bodies in the heap, and left out as strays (absent ones too)
   double mean_size = 0.0;                         ///< m: mean particle size, the rule's length unit
 };
 

@@ -150,7 +150,8 @@ ReposeResult run_repose_test(const ReposeTest& t, const ReposeProgress& progress
     if (x.z() > t.cylinder_height || std::hypot(x.x(), x.y()) > radius) excess.push_back(b);
   }
   sim.remove_bodies(excess);
-  r.struck_off = excess.size();
+  const std::size_t lost_in_fill = sim.lost_particles().size();  // spilled over the rim and rolled far
+  r.struck_off = excess.size() + lost_in_fill;
   r.body_count = active_count(sim.particles().active);
   r.sphere_count = active_count(sim.spheres().active);
   r.mass = active_mass(sim.particles());
@@ -201,6 +202,7 @@ ReposeResult run_repose_test(const ReposeTest& t, const ReposeProgress& progress
   const double mass_per_cubed_size = t.materials[kReposeBallast].density * shape.volume_per_cubed_size;
   HeapInput in;
   in.cylinder_radius = radius;
+  in.absent_bodies = sim.lost_particles().size() - lost_in_fill;
   in.body_sizes.resize(bodies.size());
   for (std::size_t b = 0; b < bodies.size(); ++b) in.body_sizes[b] = std::cbrt(bodies.mass[b] / mass_per_cubed_size);
   for (std::size_t k = 0; k < spheres.size(); ++k) {

@@ -51,7 +51,8 @@ using ReposeProgress = std::function<void(ReposePhase, const Simulation&)>;
 /// What a repose test produced.
 struct ReposeResult {
   FillResult fill;
-  std::size_t struck_off = 0;  ///< particles removed after the fill: above the rim or outside the cylinder
+  /// Particles removed after the fill: above the rim or outside the cylinder (and any lost during the fill).
+  std::size_t struck_off = 0;
   HeapMeasurement heap;
   ParticleArrays final_particles;
   std::vector<LostParticle> lost_particles;  ///< left the domain (rolled far away)

@@ -1,0 +1,115 @@
+// The scaled repose test: a cylinder of about five particle sizes, about a hundred particles, lifted at
+// 0.1 m/s, with the reduced modulus. Checks that the test is reproducible and that its angle responds to
+// friction as DEM codes find for spheres and clumps (e.g. Zhou et al. 2002, Powder Technology 125: the
+// angle of repose rises with sliding and with rolling friction).
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "engine/ballast_shapes.hpp"
+#include "engine/repose_test.hpp"
+
+using namespace ballast::engine;
+
+namespace {
+
+// A 100 mm x 150 mm cylinder, particles of 17-22 mm sieve size, the paper's materials at 5.45e8 Pa.
+ReposeTest small_test(double static_friction, double rolling_friction, std::uint64_t seed, bool clumps) {
+  ReposeTest t;
+  t.cylinder_diameter = 0.1;
+  t.cylinder_height = 0.1;
+  t.lift_speed = 0.1;
+  t.materials = {{"ballast", 2600.0, 5.45e8, 0.24}, {"floor", 2600.0, 5.45e8, 0.24}, {"pvc", 1400.0, 5.45e8, 0.38}};
+  t.interactions = {
+      {kReposeBallast, kReposeBallast, 0.72, static_friction, rolling_friction, RollingModel::ConstantTorque, {}, 0.3},
+      {kReposeBallast, kReposeFloor, 0.72, 0.52, rolling_friction, RollingModel::ConstantTorque, {}, 0.3},
+      {kReposeBallast, kReposeCylinder, 0.72, 0.0, 0.0, RollingModel::None, {}, 0.3}};
+  t.grading = grading_from_sieve_curve({0.017, 0.022}, {0.0, 100.0}, "test: one narrow band");
+  if (clumps) {
+    t.templates = {builtin_shape("ballast_blocky", ShapeFillSettings{4}).clump};
+    t.clump_template = 0;
+  }
+  t.seed = seed;
+  t.threads = 1;
+  t.static_kinetic_energy = 1e-4;
+  t.max_settle_time = 5.0;
+  return t;
+}
+
+double mean_angle(double static_friction, double rolling_friction, bool clumps) {
+  double sum = 0.0;
+  for (std::uint64_t seed : {1, 2, 3}) {
+    sum += run_repose_test(small_test(static_friction, rolling_friction, seed, clumps)).heap.angle_of_repose_deg;
+  }
+  return sum / 3.0;
+}
+
+}  // namespace
+
+TEST_CASE("a scaled repose test fills, strikes off, lifts, settles and measures a heap", "[repose]") {
+  const ReposeTest t = small_test(0.56, 0.27, 1, false);
+  const ReposeResult r = run_repose_test(t);
+  INFO("heap: " << r.heap.reason);
+  REQUIRE(r.heap.heap);
+  CHECK(r.static_reached);
+  CHECK(r.final_kinetic_energy_per_mass < t.static_kinetic_energy);
+  // Tens to a hundred particles: about 0.6 of the cylinder's 0.785 L over a 20 mm stone's 4.2 mL.
+  CHECK(r.body_count >= 50);
+  CHECK(r.body_count <= 200);
+  CHECK(r.sphere_count == r.body_count);
+  // The lift ends when the rim clears the column (at most the height at the lift speed, 1 s) and the
+  // heap is lower than the column was.
+  CHECK(r.cylinder_clear_time - r.lift_start_time > 0.0);
+  CHECK(r.cylinder_clear_time - r.lift_start_time <= t.cylinder_height / t.lift_speed + 0.011);
+  CHECK(r.heap.apex_height < t.cylinder_height);
+  CHECK(r.heap.apex_height >= 2.0 * r.heap.mean_size);
+  CHECK(r.heap.angle_of_repose_deg > 5.0);
+  CHECK(r.heap.angle_of_repose_deg < 60.0);
+  CHECK(r.heap.heap_bodies + r.heap.stray_bodies == r.body_count);
+  CHECK(r.mass == Approx(r.fill.mass).margin(r.fill.mass * 0.5));
+  CHECK(r.sphere_steps > static_cast<double>(r.steps));
+}
+
+TEST_CASE("the same repose config and seed give the same heap, on one thread or two", "[repose]") {
+  const ReposeTest t = small_test(0.56, 0.27, 7, false);
+  ReposeTest two_threads = t;
+  two_threads.threads = 2;
+  const ReposeResult a = run_repose_test(t), b = run_repose_test(t), c = run_repose_test(two_threads);
+  CHECK(a.heap.angle_of_repose_deg == b.heap.angle_of_repose_deg);
+  CHECK(a.heap.angle_of_repose_deg == c.heap.angle_of_repose_deg);
+  CHECK(a.steps == c.steps);
+  REQUIRE(a.final_particles.size() == c.final_particles.size());
+  for (std::size_t i = 0; i < a.final_particles.size(); ++i) {
+    CHECK(a.final_particles.position[i] == b.final_particles.position[i]);
+    CHECK(a.final_particles.position[i] == c.final_particles.position[i]);
+  }
+}
+
+TEST_CASE("the repose angle rises with static friction (spheres) and with rolling friction (clumps)", "[repose]") {
+  // Mean over seeds 1-3 of the scaled test. Spheres at rolling friction 0.1: static friction 0.3 -> 0.9.
+  // Measured when written: 15.6 -> 19.5 deg.
+  const double low_sliding = mean_angle(0.3, 0.1, false), high_sliding = mean_angle(0.9, 0.1, false);
+  CHECK(high_sliding > low_sliding + 1.0);
+  // Four-sphere blocky clumps at static friction 0.56: rolling friction 0 -> 0.3; measured 18.4 -> 32.9
+  // deg. At 0 the heap is about two stones high, below the rule's "no heap" line in some seeds, so the raw
+  // Eq. (2) angle is compared.
+  const double no_rolling = mean_angle(0.56, 0.0, true), rolling = mean_angle(0.56, 0.3, true);
+  CHECK(rolling > no_rolling + 1.0);
+  WARN("sliding 0.3 -> 0.9: " << low_sliding << " -> " << high_sliding << " deg; rolling 0 -> 0.3: " << no_rolling
+                              << " -> " << rolling << " deg");
+}
+
+TEST_CASE("spheres without rolling friction roll away: no heap, for a stated reason", "[repose]") {
+  const ReposeResult r = run_repose_test(small_test(0.3, 0.0, 1, false));
+  CHECK_FALSE(r.heap.heap);
+  CHECK(r.heap.reason.find("rolled away") != std::string::npos);
+  CHECK(r.heap.heap_bodies + r.heap.stray_bodies == r.body_count);
+}
+
+TEST_CASE("a repose test with a bad setting is refused by name", "[repose]") {
+  ReposeTest t = small_test(0.56, 0.27, 1, false);
+  t.lift_speed = 0.0;
+  CHECK_THROWS_WITH(run_repose_test(t), Catch::Contains("cylinder/lift_speed"));
+  t = small_test(0.56, 0.27, 1, false);
+  t.materials.pop_back();
+  CHECK_THROWS_WITH(run_repose_test(t), Catch::Contains("materials"));
+}
