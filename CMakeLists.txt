@@ -17,6 +17,7 @@ find_package(Threads REQUIRED)
 
 add_subdirectory(engine)
 add_subdirectory(scene)
+add_subdirectory(stats)
 add_subdirectory(cli)
 add_subdirectory(bench)
 

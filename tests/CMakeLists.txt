@@ -15,6 +15,12 @@ target_link_libraries(ballast_scene_tests PRIVATE ballast_test_main ballast_scen
 target_compile_definitions(ballast_scene_tests PRIVATE BALLAST_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 catch_discover_tests(ballast_scene_tests TEST_PREFIX "scene: ")
 
+file(GLOB STATS_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/stats/*.cpp)
+add_executable(ballast_stats_tests ${STATS_TESTS})
+target_link_libraries(ballast_stats_tests PRIVATE ballast_test_main ballast_stats)
+target_compile_definitions(ballast_stats_tests PRIVATE BALLAST_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+catch_discover_tests(ballast_stats_tests TEST_PREFIX "stats: ")
+
 # End-to-end: the real `ballast` executable on a tiny scene.
 file(GLOB CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(ballast_cli_tests ${CLI_TESTS})
