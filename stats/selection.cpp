@@ -1,0 +1,91 @@
+#include "stats/selection.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "stats/anova.hpp"
+#include "stats/distributions.hpp"
+#include "stats/errors.hpp"
+#include "stats/regression.hpp"
+
+namespace ballast::stats {
+
+namespace {
+
+/// Whether some other term of the model contains `term` (so hierarchy keeps it).
+bool contained_in_other(const Term& term, const std::vector<Term>& terms) {
+  for (const Term& other : terms) {
+    if (other != term && term.divides(other)) return true;
+  }
+  return false;
+}
+
+struct PartialTest {
+  double f = 0.0, p = 0.0;
+};
+
+/// Partial (Type III) F and p of every column after the intercept.
+std::vector<PartialTest> partial_tests(const std::vector<Term>& terms, const Eigen::MatrixXd& points,
+                                       const Eigen::VectorXd& y) {
+  const LeastSquaresFit fit = fit_least_squares(model_matrix(terms, points), y);
+  const double residual_ms = fit.residual_ss / fit.residual_df;
+  std::vector<PartialTest> tests(terms.size());
+  for (std::size_t j = 1; j < terms.size(); ++j) {
+    const auto c = static_cast<Eigen::Index>(j);
+    tests[j].f = fit.coefficients[c] * fit.coefficients[c] / fit.xtx_inverse(c, c) / residual_ms;
+    tests[j].p = f_upper_tail(tests[j].f, 1.0, fit.residual_df);
+  }
+  return tests;
+}
+
+}  // namespace
+
+SelectionResult backward_elimination(const ResponseData& data, const std::vector<Term>& candidates,
+                                     const SelectionOptions& options) {
+  validate_data(data);
+  if (!(options.alpha > 0.0 && options.alpha < 1.0)) throw InputError("alpha: must be between 0 and 1");
+  SelectionResult result;
+  result.options = options;
+  result.candidates = with_intercept(candidates);
+  for (const Term& term : result.candidates) {
+    if (term.factors_used() > data.factors.size()) {
+      throw InputError("candidate " + term_name(term) + ": the data has factors A to " +
+                       data.factors.back().letter + " only");
+    }
+  }
+  const Eigen::MatrixXd points = points_in(options.coding, data.factors, data.actual);
+  EstimableSplit split = split_estimable(result.candidates, points);
+  result.alias_drops = std::move(split.aliased);
+  std::vector<Term> terms = std::move(split.estimable);
+  const auto n = static_cast<std::size_t>(data.response.size());
+  if (terms.size() >= n) {
+    throw InputError(
+        "candidates: the " + std::to_string(terms.size()) +
+        " estimable candidate terms (with the intercept) leave no error degrees of freedom with " +
+        std::to_string(n) + " runs; use a smaller candidate set or more runs (replicates)");
+  }
+
+  while (terms.size() > 1) {
+    const std::vector<PartialTest> tests = partial_tests(terms, points, data.response);
+    std::size_t worst = 0;
+    for (std::size_t j = 1; j < terms.size(); ++j) {
+      if (options.hierarchy && contained_in_other(terms[j], terms)) continue;
+      // Ties (equal p, as for symmetric terms of a symmetric design) go to the later, higher-order term.
+      if (worst == 0 || !(tests[j].p < tests[worst].p)) worst = j;
+    }
+    if (worst == 0 || std::isnan(tests[worst].p) || tests[worst].p < options.alpha) break;
+    result.steps.push_back({terms[worst], tests[worst].f, tests[worst].p});
+    terms.erase(terms.begin() + static_cast<std::ptrdiff_t>(worst));
+  }
+
+  if (terms.size() > 1) {
+    const std::vector<PartialTest> tests = partial_tests(terms, points, data.response);
+    for (std::size_t j = 1; j < terms.size(); ++j) {
+      if (!(tests[j].p < options.alpha)) result.kept_for_hierarchy.push_back(terms[j]);
+    }
+  }
+  result.terms = std::move(terms);
+  return result;
+}
+
+}  // namespace ballast::stats

@@ -1,0 +1,105 @@
+// Backward elimination: Montgomery 11.2 (R's drop1 p-values decide), hierarchy, and the alias cut of a
+// candidate set larger than a Box-Behnken design can estimate.
+#include "stats/selection.hpp"
+
+#include <catch2/catch.hpp>
+#include <string>
+
+#include "stats/design.hpp"
+#include "stats/random.hpp"
+#include "stats_test_support.hpp"
+
+using namespace ballast::stats;
+
+namespace {
+
+std::string names(const std::vector<Term>& terms) {
+  std::string text;
+  for (const Term& term : terms) text.append(text.empty() ? "" : ",").append(term_name(term));
+  return text;
+}
+
+/// A Box-Behnken design (3 factors, 3 centre points) with y = f(coded A, B, C) + noise.
+template <typename F>
+ResponseData bbd_data(F f, double noise_sd, std::uint64_t seed) {
+  const Design design = box_behnken(make_factors({0.5, 0.5, 0.0}, {1.0, 1.0, 0.3}), 3);
+  ResponseData data{"y", design.factors, design.actual(), Eigen::VectorXd(design.coded.rows())};
+  RandomStream random(seed);
+  for (Eigen::Index i = 0; i < design.coded.rows(); ++i) {
+    data.response[i] =
+        f(design.coded(i, 0), design.coded(i, 1), design.coded(i, 2)) + noise_sd * random.normal();
+  }
+  return data;
+}
+
+}  // namespace
+
+TEST_CASE("Montgomery 11.2 at alpha 0.1 drops AB (p = 0.1025 in R's drop1) and keeps the rest",
+          "[stats][selection]") {
+  const ResponseData data = test::montgomery_data();
+  const SelectionResult result = backward_elimination(data, polynomial_terms(2, 2), {});
+  REQUIRE(result.steps.size() == 1);
+  CHECK(term_name(result.steps[0].removed) == "AB");
+  // montgomery_ccd.R.json quadratic_coded typeIII I(A*B): F 3.52557101149038, p 0.102519190765468.
+  CHECK(result.steps[0].p == test::relative(0.102519190765468));
+  CHECK(result.steps[0].f == test::relative(3.52557101149038));
+  CHECK(names(result.terms) == "1,A,B,A2,B2");
+  CHECK(result.alias_drops.empty());
+  CHECK(result.kept_for_hierarchy.empty());
+  // At alpha 0.15 AB stays (0.1025 < 0.15).
+  SelectionOptions loose;
+  loose.alpha = 0.15;
+  CHECK(backward_elimination(data, polynomial_terms(2, 2), loose).steps.empty());
+}
+
+TEST_CASE("hierarchy keeps A while A2 stays; without it A goes", "[stats][selection]") {
+  // y = 3 A^2 + 2 B + noise: A itself has no effect. At alpha 0.01 a null term is kept by chance rarely (the
+  // noise is fixed by its seed, so the outcome is too).
+  const ResponseData data =
+      bbd_data([](double a, double b, double) { return 10.0 + 3.0 * a * a + 2.0 * b; }, 0.3, 7);
+  SelectionOptions options;
+  options.alpha = 0.01;
+  const SelectionResult kept = backward_elimination(data, polynomial_terms(3, 2), options);
+  CHECK(names(kept.terms) == "1,A,B,A2");
+  CHECK(names(kept.kept_for_hierarchy) == "A");
+  CHECK(hierarchy_gaps(kept.terms).empty());
+  SelectionOptions free = options;
+  free.hierarchy = false;
+  const SelectionResult dropped = backward_elimination(data, polynomial_terms(3, 2), free);
+  CHECK(names(dropped.terms) == "1,B,A2");
+  CHECK(dropped.kept_for_hierarchy.empty());
+  // Every elimination step removed a term with p >= alpha, and the final terms all have p < alpha.
+  for (const EliminationStep& step : dropped.steps) CHECK(step.p >= 0.01);
+  const ResponseSurfaceFit fit = fit_response_surface(data, dropped.terms, {});
+  for (const AnovaRow& row : fit.anova.terms) CHECK(row.p < 0.01);
+}
+
+TEST_CASE(
+    "a quartic candidate set on a Box-Behnken design is first cut to an estimable one, each cut reported",
+    "[stats][selection]") {
+  const ResponseData data = bbd_data(
+      [](double a, double b, double c) { return 30.0 + 4.0 * b - 2.0 * c + 1.5 * a * b + 2.0 * b * b * c; },
+      0.2, 11);
+  const SelectionResult result = backward_elimination(data, polynomial_terms(3, 4), {});
+  CHECK(result.candidates.size() == 35);
+  // 13 distinct settings: at most 13 estimable terms, so at least 22 of the 35 are cut.
+  CHECK(result.alias_drops.size() >= 22);
+  std::vector<std::string> described;
+  for (const Alias& alias : result.alias_drops) described.push_back(describe(alias));
+  CHECK(std::find(described.begin(), described.end(), "ABC is zero at every run") != described.end());
+  CHECK(std::find(described.begin(), described.end(), "A3 = A") != described.end());
+  CHECK(std::find(described.begin(), described.end(), "A2B2 = 0.5 A2 + 0.5 B2 - 0.5 C2") != described.end());
+  // The selected model is hierarchical and its fit leaves error degrees of freedom.
+  CHECK(hierarchy_gaps(result.terms).empty());
+  CHECK(result.terms.size() < 15);
+}
+
+TEST_CASE("a candidate set that leaves no error degrees of freedom is refused", "[stats][selection]") {
+  const Design design = box_behnken(make_factors({-1, -1, -1}, {1, 1, 1}), 0);  // 12 runs, no replicate
+  ResponseData data{"y", design.factors, design.actual(), Eigen::VectorXd::LinSpaced(12, 0.0, 1.0)};
+  CHECK_THROWS_WITH(backward_elimination(data, polynomial_terms(3, 3), {}),
+                    Catch::Contains("no error degrees of freedom"));
+  SelectionOptions bad;
+  bad.alpha = 1.5;
+  CHECK_THROWS_WITH(backward_elimination(data, polynomial_terms(3, 2), bad), Catch::Contains("alpha"));
+}
