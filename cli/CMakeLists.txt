@@ -1,6 +1,7 @@
 # The `ballast` command: git-style subcommands over the engine and the scene-file edge.
 add_executable(ballast
   main.cpp
+  repose_command.cpp
   run_command.cpp
   shapes_command.cpp
 )

@@ -35,5 +35,7 @@ using CommandFunction = int (*)(const std::vector<std::string>& args);
 /// `ballast run SCENE.json [--out DIR]`.
 int run_command(const std::vector<std::string>& args);
 int shapes_command(const std::vector<std::string>& args);  ///< `ballast shapes`: the shape table.
+/// `ballast repose CONFIG.json [--out DIR]`: the injection repose test.
+int repose_command(const std::vector<std::string>& args);
 
 }  // namespace ballast::cli

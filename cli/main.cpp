@@ -40,6 +40,7 @@ struct Command {
 constexpr Command kCommands[] = {
     {"run", "SCENE.json [--out DIR]", "run a scene; write DIR/result.json and DIR/scene.json (DIR: ./result)",
      run_command},
+    {"repose", "CONFIG.json [--out DIR]", "the injection angle-of-repose test; write DIR/result.json", repose_command},
     {"shapes", "[--spheres N] [--stl FILE --scale S]", "ballast shapes filled with spheres", shapes_command},
     {"version", "", "print the engine version", version_command},
     {"help", "", "print this help", help_command},

@@ -71,7 +71,7 @@ int run_command(const std::vector<std::string>& args) {
   const engine::RunResult result = engine::run_scene(loaded.scene, std::ref(progress));
   // result.json goes last: once it exists, the folder is complete.
   scene::write_scene_copy(out_dir, loaded.bytes);
-  scene::write_result(out_dir, result, scene::sha256_hex(loaded.bytes));
+  scene::write_result(out_dir, result, scene::sha256_hex(loaded.bytes), loaded.scene.templates);
   std::cout << (std::filesystem::path(out_dir) / "result.json").string() << "\n";
   return kExitOk;
 }

@@ -15,6 +15,7 @@ struct ParticleArrays {
   std::vector<std::uint32_t> id;  ///< the particle's index in the scene file
   std::vector<std::uint32_t> material;
   std::vector<std::int32_t> clump_template;  ///< index into the scene's templates, or kLoneSphere
+  std::vector<double> scale;                 ///< clumps: the template's lengths times this (1 for spheres)
   std::vector<double> radius;                ///< m: a lone sphere's radius; a clump's bounding radius about its centre of mass
   std::vector<double> mass;                  ///< kg
   std::vector<Vec3> inertia;                 ///< principal moments, kg m^2 (a sphere: 2/5 m R^2 thrice)

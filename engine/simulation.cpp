@@ -255,6 +255,7 @@ void Simulation::Impl::append_bodies(const std::vector<ParticleSpec>& added) {
   b.id.resize(n);
   b.material.resize(n);
   b.clump_template.resize(n);
+  b.scale.resize(n, 1.0);
   b.radius.resize(n);
   b.mass.resize(n);
   b.inertia.resize(n);
@@ -298,6 +299,7 @@ void Simulation::Impl::append_bodies(const std::vector<ParticleSpec>& added) {
       if (!(s.scale > 0.0)) throw SceneError(where + "/scale: must be > 0");
       const MassProperties& mp = template_mass[static_cast<std::size_t>(s.clump_template)];
       const double k = s.scale;
+      b.scale[i] = k;
       b.mass[i] = m.density * mp.volume * k * k * k;
       b.inertia[i] = m.density * mp.principal_moments * std::pow(k, 5);
       // The body frame is the template's principal frame: principal -> template -> world.

@@ -1,20 +1,25 @@
-# The scene-file edge: JSON scene files in (validated against schemas/scene.schema.json), result folders out.
+# The JSON file edge: scene files and repose-test configs in (validated against schemas/), result folders out.
 set(BALLAST_SCENE_SCHEMA ${PROJECT_SOURCE_DIR}/schemas/scene.schema.json)
-# The schema is compiled into the library so that `ballast` needs no file beside the scene. Re-run the
-# configure step when the schema changes, since configure_file only tracks its template.
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${BALLAST_SCENE_SCHEMA})
+set(BALLAST_REPOSE_SCHEMA ${PROJECT_SOURCE_DIR}/schemas/repose.schema.json)
+# The schemas are compiled into the library so that `ballast` needs no file beside its input. Re-run the
+# configure step when a schema changes, since configure_file only tracks its template.
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${BALLAST_SCENE_SCHEMA} ${BALLAST_REPOSE_SCHEMA})
 file(READ ${BALLAST_SCENE_SCHEMA} BALLAST_SCENE_SCHEMA_TEXT)
-configure_file(scene_schema.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/scene_schema.cpp @ONLY)
+file(READ ${BALLAST_REPOSE_SCHEMA} BALLAST_REPOSE_SCHEMA_TEXT)
+configure_file(schemas.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/schemas.cpp @ONLY)
 
 add_library(ballast_scene
+  json_fields.cpp
+  repose_config.cpp
+  repose_result_writer.cpp
   result_writer.cpp
   scene_loader.cpp
   sha256.cpp
-  ${CMAKE_CURRENT_BINARY_DIR}/scene_schema.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/schemas.cpp
 )
 target_include_directories(ballast_scene PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(ballast_scene PUBLIC ballast_engine nlohmann_json::nlohmann_json PRIVATE valijson)
 # GCC 12 reports a false -Wrestrict inside valijson's inlined std::string::replace (GCC bug 105329).
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-  set_source_files_properties(scene_loader.cpp PROPERTIES COMPILE_OPTIONS -Wno-restrict)
+  set_source_files_properties(json_fields.cpp PROPERTIES COMPILE_OPTIONS -Wno-restrict)
 endif()

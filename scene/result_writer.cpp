@@ -9,9 +9,9 @@ namespace ballast::scene {
 
 using nlohmann::json;
 
-namespace {
-
 json vec3_json(const engine::Vec3& v) { return json::array({v.x(), v.y(), v.z()}); }
+
+namespace {
 
 json vec3_list(const std::vector<engine::Vec3>& vectors) {
   json out = json::array();
@@ -19,8 +19,11 @@ json vec3_list(const std::vector<engine::Vec3>& vectors) {
   return out;
 }
 
-/// Writes `bytes` to DIR/NAME through a temporary file in the same folder: rename within one file system is
-/// atomic, so a crash or full disk leaves either the old file, no file, or the whole new one.
+
+}  // namespace
+
+// Through a temporary file in the same folder: rename within one file system is atomic, so a crash or
+// full disk leaves either the old file, no file, or the whole new one.
 void write_file_atomically(const std::string& dir, const std::string& name, const std::string& bytes) {
   namespace fs = std::filesystem;
   std::error_code error;
@@ -45,16 +48,16 @@ void write_file_atomically(const std::string& dir, const std::string& name, cons
   }
 }
 
-}  // namespace
-
-json result_to_json(const engine::RunResult& result, const std::string& scene_sha256) {
+json lost_particles_json(const std::vector<engine::LostParticle>& lost_particles) {
   json lost = json::array();
-  for (const engine::LostParticle& particle : result.lost_particles) {
+  for (const engine::LostParticle& particle : lost_particles) {
     lost.push_back(
         {{"id", particle.id}, {"time", particle.time}, {"position", vec3_json(particle.position)}});
   }
+  return lost;
+}
 
-  const engine::ParticleArrays& particles = result.final_particles;
+json particles_json(const engine::ParticleArrays& particles, const std::vector<engine::ClumpTemplate>& templates) {
   json active = json::array();
   for (std::size_t i = 0; i < particles.size(); ++i) {
     if (!particles.active[i]) continue;
@@ -62,14 +65,40 @@ json result_to_json(const engine::RunResult& result, const std::string& scene_sh
                      {"position", vec3_json(particles.position[i])},
                      {"velocity", vec3_json(particles.velocity[i])},
                      {"angular_velocity", vec3_json(particles.angular_velocity[i])}};
-    if (particles.clump_template[i] != engine::kLoneSphere) {
+    const std::int32_t t = particles.clump_template[i];
+    if (t == engine::kLoneSphere) {
+      particle["radius"] = particles.radius[i];
+    } else {
       // The engine's body frame is the template's principal frame; report the template frame's orientation,
       // the quantity the scene file gives, so a result can seed a new scene.
       const Eigen::Quaterniond q = particles.template_orientation(i);
       particle["orientation"] = {q.w(), q.x(), q.y(), q.z()};
+      particle["scale"] = particles.scale[i];
+      if (static_cast<std::size_t>(t) < templates.size()) particle["template"] = templates[static_cast<std::size_t>(t)].name;
     }
     active.push_back(std::move(particle));
   }
+  return active;
+}
+
+json fill_json(const engine::FillResult& f) {
+  return {{"particles", f.particles},
+          {"spilled", f.spilled},
+          {"mass", f.mass},
+          {"fill_height", f.fill_height},
+          {"bulk_density", f.bulk_density},
+          {"settled_at", f.settled_at},
+          {"kinetic_energy_per_mass", f.kinetic_energy_per_mass},
+          {"settle_kinetic_energy", f.settle_kinetic_energy},
+          {"grading", {{"sieve_sizes", f.sieve_sizes},
+                       {"target_passing_pct", f.target_passing_pct},
+                       {"realised_passing_pct", f.realised_passing_pct}}}};
+}
+
+json result_to_json(const engine::RunResult& result, const std::string& scene_sha256,
+                    const std::vector<engine::ClumpTemplate>& templates) {
+  json lost = lost_particles_json(result.lost_particles);
+  json active = particles_json(result.final_particles, templates);
 
   json wall_forces = json::array();
   for (std::size_t wall = 0; wall < result.wall_loads.size(); ++wall) {
@@ -92,29 +121,19 @@ json result_to_json(const engine::RunResult& result, const std::string& scene_sh
           {"wall_forces", std::move(wall_forces)},
           {"kinetic_energy", {{"time", result.kinetic_energy_time}, {"value", result.kinetic_energy}}},
           {"warnings", result.warnings}};
-  if (result.fill) {
-    const engine::FillResult& f = *result.fill;
-    out["fill"] = {{"particles", f.particles},
-                   {"spilled", f.spilled},
-                   {"mass", f.mass},
-                   {"fill_height", f.fill_height},
-                   {"bulk_density", f.bulk_density},
-                   {"settled_at", f.settled_at},
-                   {"kinetic_energy_per_mass", f.kinetic_energy_per_mass},
-                   {"settle_kinetic_energy", f.settle_kinetic_energy},
-                   {"grading", {{"sieve_sizes", f.sieve_sizes},
-                                {"target_passing_pct", f.target_passing_pct},
-                                {"realised_passing_pct", f.realised_passing_pct}}}};
-  }
+  if (result.fill) out["fill"] = fill_json(*result.fill);
   return out;
 }
 
-void write_result(const std::string& dir, const engine::RunResult& result, const std::string& scene_sha256) {
+void write_json_file(const std::string& dir, const std::string& name, const json& doc) {
   // Compact, because a result holds every particle; invalid UTF-8 in a warning is replaced rather than
   // failing the whole result.
-  const std::string text =
-      result_to_json(result, scene_sha256).dump(-1, ' ', false, json::error_handler_t::replace);
-  write_file_atomically(dir, "result.json", text + "\n");
+  write_file_atomically(dir, name, doc.dump(-1, ' ', false, json::error_handler_t::replace) + "\n");
+}
+
+void write_result(const std::string& dir, const engine::RunResult& result, const std::string& scene_sha256,
+                  const std::vector<engine::ClumpTemplate>& templates) {
+  write_json_file(dir, "result.json", result_to_json(result, scene_sha256, templates));
 }
 
 void write_scene_copy(const std::string& dir, const std::string& scene_bytes) {

@@ -7,14 +7,32 @@
 
 namespace ballast::scene {
 
+/// [x, y, z].
+nlohmann::json vec3_json(const engine::Vec3& v);
+/// The active bodies' final state, enough to render them or seed a new scene: id, position, velocity,
+/// angular_velocity, and radius (lone spheres) or template name, scale and orientation [w, x, y, z] (clumps).
+nlohmann::json particles_json(const engine::ParticleArrays& particles,
+                              const std::vector<engine::ClumpTemplate>& templates);
+/// Particles that left the domain: id, time, position.
+nlohmann::json lost_particles_json(const std::vector<engine::LostParticle>& lost);
+/// What a rain fill produced, with its target and realised grading.
+nlohmann::json fill_json(const engine::FillResult& fill);
+
 /// The result of a run as the JSON document stored in result.json (see write_result for the fields).
-nlohmann::json result_to_json(const engine::RunResult& result, const std::string& scene_sha256);
+nlohmann::json result_to_json(const engine::RunResult& result, const std::string& scene_sha256,
+                              const std::vector<engine::ClumpTemplate>& templates = {});
 
 /// Creates `dir` if needed and writes DIR/result.json: engine_version, scene_sha256, steps, time_step,
 /// simulated_time, wall_time, lost_particles, lost_particle_count, particles (active ones), wall_forces,
 /// kinetic_energy and warnings. The file appears complete or not at all (written aside, then renamed).
 /// Throws std::runtime_error when the folder or file cannot be written.
-void write_result(const std::string& dir, const engine::RunResult& result, const std::string& scene_sha256);
+void write_result(const std::string& dir, const engine::RunResult& result, const std::string& scene_sha256,
+                  const std::vector<engine::ClumpTemplate>& templates = {});
+
+/// Writes `bytes` as DIR/NAME (creating `dir`), complete or not at all. Throws std::runtime_error.
+void write_file_atomically(const std::string& dir, const std::string& name, const std::string& bytes);
+/// Writes `doc` compactly as DIR/NAME (creating `dir`), complete or not at all. Throws std::runtime_error.
+void write_json_file(const std::string& dir, const std::string& name, const nlohmann::json& doc);
 
 /// Stores the scene file's bytes as DIR/scene.json (creating `dir`), so the inputs sit beside the result;
 /// as complete-or-absent as write_result. Throws std::runtime_error when it cannot be written.

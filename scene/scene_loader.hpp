@@ -5,23 +5,9 @@
 #include <string>
 
 #include "engine/scene.hpp"
+#include "scene/json_fields.hpp"
 
 namespace ballast::scene {
-
-/// A scene file that cannot be used, located by the JSON pointer of the offending value.
-class SceneFileError : public std::runtime_error {
- public:
-  /// `pointer` is an RFC 6901 JSON pointer ("" for the whole document); what() is "pointer: reason", with
-  /// "(document)" standing for the empty pointer so that the message never starts with a bare colon.
-  SceneFileError(std::string pointer, std::string reason);
-  /// The JSON pointer of the offending value, such as "/particles/0/radius"; "" for the whole document.
-  const std::string& pointer() const { return pointer_; }
-  /// Why the value was refused.
-  const std::string& reason() const { return reason_; }
-
- private:
-  std::string pointer_, reason_;
-};
 
 /// Parses and checks a whole scene given as JSON text; mesh paths are relative to `base_dir`.
 /// Throws SceneFileError for malformed JSON and for everything parse_scene refuses.

@@ -74,7 +74,7 @@ TEST_CASE("write_result stores every field of the run in DIR/result.json", "[sce
   CHECK(result["lost_particle_count"] == 1);
   CHECK(result["lost_particles"] == json::parse(R"([{"id": 1, "time": 5e-4, "position": [0, 0, -2]}])"));
   CHECK(result["particles"] == json::parse(R"([{"id": 0, "position": [0, 2, 3], "velocity": [4, 5, 6],
-                                                "angular_velocity": [7, 8, 9]}])"));
+                                                "angular_velocity": [7, 8, 9], "radius": 0.01}])"));
   CHECK(result["wall_forces"] ==
         json::parse(R"([{"wall": 0, "time": [0, 1e-3], "force": [[0, 0, 1], [0, 0, 2]],
                                                   "torque": [[0, 0, 0], [1, 0, 0]]}])"));

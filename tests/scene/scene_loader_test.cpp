@@ -9,7 +9,7 @@
 #include <variant>
 
 #include "engine/errors.hpp"
-#include "scene/scene_schema.hpp"
+#include "scene/schemas.hpp"
 
 using ballast::scene::parse_scene;
 using ballast::scene::SceneFileError;
