@@ -1,74 +1,12 @@
 // End-to-end: runs the real `ballast` executable and reads what it leaves behind.
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <catch2/catch.hpp>
 #include <cmath>
-#include <cstdlib>
-#include <filesystem>
-#include <fstream>
-#include <iterator>
-#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
-namespace fs = std::filesystem;
-using nlohmann::json;
+#include "cli_test_support.hpp"
 
-namespace {
-
-const std::string kData = BALLAST_TEST_DATA;
-
-/// A fresh folder under the system temp folder, removed again at the end of the test.
-struct TempDir {
-  fs::path path = fs::temp_directory_path() / ("ballast-cli-test-" + std::to_string(::getpid()));
-  TempDir() {
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~TempDir() { fs::remove_all(path); }
-};
-
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-/// `text` as one shell word.
-std::string shell_quote(const std::string& text) {
-  std::string quoted = "'";
-  for (char c : text) {
-    if (c == '\'') {
-      quoted += "'\\''";
-    } else {
-      quoted += c;
-    }
-  }
-  quoted += '\'';
-  return quoted;
-}
-
-struct Outcome {
-  int exit_code = -1;
-  std::string out, err;
-};
-
-/// Runs `ballast ARGS...` through the shell with stdout and stderr captured in files of `temp`.
-Outcome run_ballast(const TempDir& temp, const std::vector<std::string>& args) {
-  const fs::path out = temp.path / "stdout.txt", err = temp.path / "stderr.txt";
-  std::string command = shell_quote(BALLAST_EXE);
-  // Appended piece by piece: GCC 12 warns falsely (-Wrestrict) about "literal" + std::string temporaries.
-  for (const std::string& arg : args) command.append(" ").append(shell_quote(arg));
-  command.append(" >").append(shell_quote(out.string())).append(" 2>").append(shell_quote(err.string()));
-  const int status = std::system(command.c_str());
-  Outcome outcome;
-  outcome.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  outcome.out = read_text(out);
-  outcome.err = read_text(err);
-  return outcome;
-}
-
-}  // namespace
+using namespace ballast::test;
 
 TEST_CASE("ballast run drops a sphere onto a plane and writes the result folder", "[cli]") {
   TempDir temp;

@@ -1,0 +1,55 @@
+// End-to-end: `ballast repose` on the scaled test, from CONFIG.json to the result folder.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <string>
+
+#include "cli_test_support.hpp"
+
+using namespace ballast::test;
+
+TEST_CASE("ballast repose runs a scaled test and writes the measured heap", "[cli][repose]") {
+  TempDir temp("repose");
+  const fs::path out_dir = temp.path / "heap";
+  const Outcome outcome = run_ballast(temp, {"repose", kData + "/repose_small.json", "--out", out_dir.string()});
+  INFO("stderr: " << outcome.err);
+  REQUIRE(outcome.exit_code == 0);
+  CHECK(outcome.out == (out_dir / "result.json").string() + "\n");
+  // Progress names the phases.
+  for (const char* phase : {"fill: t = ", "lift: t = ", "settle: t = "}) CHECK_THAT(outcome.err, Catch::Contains(phase));
+  CHECK_THAT(outcome.err, Catch::Contains("particles moving"));
+
+  const json r = json::parse(read_text(out_dir / "result.json"));
+  REQUIRE(r["heap"] == true);
+  const double h = r["apex_height"].get<double>();
+  double radius_sum = 0.0;
+  for (const json& l : r["base_radii"]) radius_sum += l.get<double>();
+  // Eq. (2) from the stored H and L_i.
+  CHECK(r["angle_of_repose_deg"].get<double>() == Approx(std::atan(4.0 * h / radius_sum) * 180.0 / M_PI));
+  CHECK(r["direction_angles_deg"].size() == 4);
+  CHECK(r["particle_count"].get<int>() == r["clump_count"].get<int>());  // spheres: one per body
+  CHECK(r["particles"].size() == r["particle_count"].get<std::size_t>());
+  CHECK(r["particles"][0].contains("radius"));
+  CHECK(r["youngs_modulus"] == 5.45e8);
+  CHECK(r["parameters"]["restitution"] == 0.72);
+  CHECK(r["parameters"]["static_friction"] == 0.56);
+  CHECK(r["parameters"]["rolling_friction"] == 0.27);
+  CHECK(r["grading"]["target_passing_pct"] == json::array({0.0, 100.0}));
+  CHECK(r["config_sha256"].get<std::string>().size() == 64);
+  CHECK(r["engine_version"].is_string());
+  CHECK(r["mass"].get<double>() > 0.0);
+  CHECK(r["simulated_time"].get<double>() > 1.0);
+  CHECK(r["wall_time"].get<double>() > 0.0);
+  CHECK(read_text(out_dir / "config.json") == read_text(kData + "/repose_small.json"));
+}
+
+TEST_CASE("ballast repose refuses a bad config naming the field, and writes nothing", "[cli][repose]") {
+  TempDir temp("repose-bad");
+  const fs::path config = temp.path / "bad.json", out_dir = temp.path / "out";
+  {
+    std::ofstream(config) << R"({"cylinder": {"diameter": 0.25, "lift_sped": 0.01}})";
+  }
+  const Outcome outcome = run_ballast(temp, {"repose", config.string(), "--out", out_dir.string()});
+  CHECK(outcome.exit_code == 2);
+  CHECK_THAT(outcome.err, Catch::Contains("/cylinder") && Catch::Contains("lift_sped"));
+  CHECK_FALSE(fs::exists(out_dir));
+}
