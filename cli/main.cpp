@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "cli/commands.hpp"
+#include "cli/stats_commands.hpp"
 #include "engine/errors.hpp"
 #include "engine/simulation.hpp"
 #include "scene/scene_loader.hpp"
@@ -41,7 +42,18 @@ constexpr Command kCommands[] = {
     {"run", "SCENE.json [--out DIR]", "run a scene; write DIR/result.json and DIR/scene.json (DIR: ./result)",
      run_command},
     {"repose", "CONFIG.json [--out DIR]", "the injection angle-of-repose test; write DIR/result.json", repose_command},
-    {"shapes", "[--spheres N] [--stl FILE --scale S]", "ballast shapes filled with spheres", shapes_command},
+    {"shapes", "[--spheres N] [--min-radius-ratio R] [--stl FILE --scale S]", "ballast shapes filled with spheres", shapes_command},
+    {"design", "bbd|ccd|factorial --factors A:LO:HI,...", "a designed experiment's runs (CSV or JSON)",
+     design_command},
+    {"fit", "DATA.csv --response NAME [...]", "response-surface fit, ANOVA, term selection (FIT.json)", fit_command},
+    {"optimize", "FIT.json --target T [--tolerance D]", "settings that bring the prediction to a target",
+     optimize_command},
+    {"surface", "FIT.json --x B --y C [--at A=V]", "predictions on a grid over two factors", surface_command},
+    {"desirability", "--goal FIT.json=KIND:LO[:T]:HI ...", "several responses at once (Derringer-Suich)",
+     desirability_command},
+    {"ttest", "--sample X,... (--mu M | --against Y,...)", "t tests and equivalence (TOST) for verification runs",
+     ttest_command},
+    {"lab", "repose DATA.json", "laboratory angle of repose, seed paper Eqs. (2)-(7)", lab_command},
     {"version", "", "print the engine version", version_command},
     {"help", "", "print this help", help_command},
 };

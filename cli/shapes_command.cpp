@@ -1,4 +1,5 @@
 // `ballast shapes`: the built-in ballast shapes (or one STL stone) filled with spheres, as a table.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <exception>
@@ -42,15 +43,18 @@ double parse_number(const std::string& name, const std::string& text) {
 }
 
 void print_header() {
-  std::printf("%-18s %7s %10s %10s %8s %7s %7s %7s %6s %6s %8s\n", "shape", "spheres", "mesh_m3", "clump_m3",
-              "error_%", "L_m", "I_m", "S_m", "I/L", "S/I", "sieve_m");
+  std::printf("%-18s %7s %10s %10s %8s %7s %7s %7s %6s %6s %8s %8s\n", "shape", "spheres", "mesh_m3", "clump_m3",
+              "error_%", "L_m", "I_m", "S_m", "I/L", "S/I", "sieve_m", "rmin/sv");
 }
 
 void print_row(const engine::FilledShape& s) {
   const engine::Vec3& d = s.principal_dimensions;
-  std::printf("%-18s %7zu %10.4g %10.4g %8.2f %7.4f %7.4f %7.4f %6.3f %6.3f %8.4f\n", s.clump.name.c_str(),
+  // The smallest sphere over the sieve size: the time step of a clump run scales with it.
+  double smallest = s.clump.spheres.front().radius;
+  for (const engine::TemplateSphere& sphere : s.clump.spheres) smallest = std::min(smallest, sphere.radius);
+  std::printf("%-18s %7zu %10.4g %10.4g %8.2f %7.4f %7.4f %7.4f %6.3f %6.3f %8.4f %8.3f\n", s.clump.name.c_str(),
               s.clump.spheres.size(), s.mesh_volume, s.clump_volume, s.volume_error_pct, d[0], d[1], d[2],
-              s.elongation, s.flatness, s.sieve_size);
+              s.elongation, s.flatness, s.sieve_size, smallest / s.sieve_size);
 }
 
 }  // namespace
@@ -66,6 +70,11 @@ int shapes_command(const std::vector<std::string>& args) {
         throw UsageError("--spheres: '" + *value + "' must be a whole number from 1 to 10000");
       }
       settings.spheres = static_cast<int>(n);
+    } else if (const auto ratio = option_value(args, i, "--min-radius-ratio")) {
+      settings.min_radius_ratio = parse_number("--min-radius-ratio", *ratio);
+      if (!(settings.min_radius_ratio >= 0.0 && settings.min_radius_ratio <= 1.0)) {
+        throw UsageError("--min-radius-ratio: '" + *ratio + "' must be within 0..1");
+      }
     } else if (const auto path = option_value(args, i, "--stl")) {
       if (path->empty()) throw UsageError("--stl needs a file");
       stl = *path;

@@ -587,6 +587,9 @@ FilledShape fill_with_spheres(const TriangleMesh& closed_mesh, const std::string
   if (!(settings.min_radius_cells > 0.0) || !std::isfinite(settings.min_radius_cells)) {
     throw SceneError("shape " + name + ": min_radius_cells must be > 0");
   }
+  if (!(settings.min_radius_ratio >= 0.0 && settings.min_radius_ratio <= 1.0)) {
+    throw SceneError("shape " + name + ": min_radius_ratio must be within 0..1");
+  }
   require_closed(closed_mesh, name);
   for (const Vec3& v : closed_mesh.vertices) {
     if (!v.allFinite()) throw SceneError("shape " + name + ": a vertex is not finite");
@@ -620,8 +623,8 @@ FilledShape fill_with_spheres(const TriangleMesh& closed_mesh, const std::string
   // Step 4. A ball of radius r about voxel (i, j, k) holds the voxels (i + dx, j + dy, k + dz) with
   // dx^2 + dy^2 + dz^2 <= (r / h)^2: per column (dx, dy) a run of heights, so with per-column counts of the
   // uncovered inside voxels below each height a ball's gain costs O(r^2), not O(r^3).
-  const double min_radius = settings.min_radius_cells * g.h;
   const double deepest = *std::max_element(depth.begin(), depth.end());
+  const double min_radius = std::max(settings.min_radius_cells * g.h, settings.min_radius_ratio * deepest);
   if (!(deepest >= min_radius)) {
     throw SceneError("shape " + name + ": no voxel lies " + std::to_string(settings.min_radius_cells) +
                      " voxel edges deep; raise grid_cells");

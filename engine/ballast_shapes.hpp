@@ -20,6 +20,10 @@ struct ShapeFillSettings {
   /// Smallest sphere radius, in voxel edges (> 0): a sphere smaller than a voxel covers at most one voxel, so
   /// the grid cannot tell what it adds, and tiny spheres would only shorten a run's time step.
   double min_radius_cells = 1.0;
+  /// Smallest sphere radius as a fraction of the largest sphere that fits (0..1; 0: no bound beyond
+  /// min_radius_cells). The smallest sphere sets a run's time step (Rayleigh time ~ radius), so 0.5 lets
+  /// a clump run at about half a lone sphere's step instead of a fifth, at the cost of the corners.
+  double min_radius_ratio = 0.0;
 };
 
 /// A mesh filled with spheres, and how well the clump matches it.

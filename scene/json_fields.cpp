@@ -180,7 +180,7 @@ std::vector<engine::ClumpTemplate> read_templates(const json& templates, const s
     const int forms = int(item.contains("spheres")) + int(item.contains("stl")) + int(item.contains("builtin"));
     if (forms != 1) throw SceneFileError(pointer, "give exactly one of 'spheres', 'stl' and 'builtin'");
     if (item.contains("spheres")) {
-      for (const char* mesh_only : {"scale", "fill_spheres"}) {
+      for (const char* mesh_only : {"scale", "fill_spheres", "fill_min_radius_ratio"}) {
         if (item.contains(mesh_only)) throw SceneFileError(pointer + "/" + mesh_only, "applies to 'stl' or 'builtin' only");
       }
       engine::ClumpTemplate t{name, {}};
@@ -192,6 +192,7 @@ std::vector<engine::ClumpTemplate> read_templates(const json& templates, const s
     }
     engine::ShapeFillSettings settings;
     if (const auto it = item.find("fill_spheres"); it != item.end()) settings.spheres = it->get<int>();
+    read_optional(item, "fill_min_radius_ratio", settings.min_radius_ratio);
     try {
       engine::FilledShape shape;
       if (item.contains("builtin")) {

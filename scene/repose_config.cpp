@@ -14,8 +14,11 @@ using nlohmann::json;
 
 namespace {
 
-/// Spheres per built-in stone when the config names one by a string.
+/// A stone's fill unless the config says otherwise: 10 spheres, none smaller than 0.7 of the largest that
+/// fits. For ballast_blocky that raises the smallest sphere from 0.20 to 0.30 of the sieve size (a 1.5 times
+/// larger time step) for the same volume error, -21% (`ballast shapes --spheres 10 --min-radius-ratio 0.7`).
 constexpr int kDefaultShapeSpheres = 10;
+constexpr double kDefaultMinRadiusRatio = 0.7;
 constexpr double kDefaultYoungsModulus = 5.45e8;  // Pa: the paper's 5.45e10 reduced a hundredfold
 
 const SchemaValidator& repose_validator() {
@@ -109,12 +112,15 @@ void read_shape(const json& doc, const std::string& base_dir, ReposeConfig& conf
         t.clump_template = static_cast<std::int32_t>(known - t.templates.begin());
         return;
       }
-      t.templates.push_back(engine::builtin_shape(name, engine::ShapeFillSettings{kDefaultShapeSpheres}).clump);
+      engine::ShapeFillSettings settings{kDefaultShapeSpheres};
+      settings.min_radius_ratio = kDefaultMinRadiusRatio;
+      t.templates.push_back(engine::builtin_shape(name, settings).clump);
     } else {
       const bool builtin = shape.contains("builtin"), stl = shape.contains("stl");
       if (builtin == stl) throw SceneFileError("/shape", "give exactly one of 'builtin' and 'stl'");
       if (builtin && shape.contains("scale")) throw SceneFileError("/shape/scale", "applies to 'stl' only");
-      const engine::ShapeFillSettings settings{shape.value("spheres", kDefaultShapeSpheres)};
+      engine::ShapeFillSettings settings{shape.value("spheres", kDefaultShapeSpheres)};
+      settings.min_radius_ratio = shape.value("min_radius_ratio", kDefaultMinRadiusRatio);
       if (builtin) {
         config.shape = shape.at("builtin").get<std::string>();
         t.templates.push_back(engine::builtin_shape(config.shape, settings).clump);

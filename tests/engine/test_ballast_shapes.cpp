@@ -223,6 +223,29 @@ TEST_CASE("more spheres give a smaller volume error", "[shapes]") {
   CHECK(previous < 12.0);
 }
 
+TEST_CASE("a minimum radius ratio bounds the smallest sphere, which sets the time step", "[shapes]") {
+  // Expected: no sphere under min_radius_ratio x the largest; every sphere still inside the stone. Measured
+  // on ballast_blocky with 10 spheres: ratio 0 gives a smallest sphere of 0.204 sieve sizes and -20.8%
+  // volume, ratio 0.7 gives 0.298 and -21.0% (the repose test's default fill).
+  const TriangleMesh mesh = builtin_shape_mesh("ballast_blocky");
+  ShapeFillSettings free_fill{10}, bounded{10};
+  bounded.min_radius_ratio = 0.7;
+  const FilledShape a = fill_with_spheres(mesh, "blocky", free_fill), b = fill_with_spheres(mesh, "blocky", bounded);
+  auto smallest = [](const FilledShape& f) {
+    double r = 1e300;
+    for (const TemplateSphere& s : f.clump.spheres) r = std::min(r, s.radius);
+    return r;
+  };
+  double largest = 0.0;
+  for (const TemplateSphere& s : b.clump.spheres) largest = std::max(largest, s.radius);
+  CHECK(smallest(b) >= 0.7 * largest * (1.0 - 1e-12));
+  CHECK(smallest(b) / b.sieve_size > 1.4 * smallest(a) / a.sieve_size);
+  CHECK(b.volume_error_pct == Approx(a.volume_error_pct).margin(1.0));
+  CHECK(b.volume_error_pct <= 0.5);
+  bounded.min_radius_ratio = 1.5;
+  CHECK_THROWS_WITH(fill_with_spheres(mesh, "blocky", bounded), Catch::Contains("min_radius_ratio"));
+}
+
 TEST_CASE("the fill is deterministic and does not depend on the mesh's orientation", "[shapes]") {
   // Expected: bit-identical spheres from the same input (no random numbers, ties broken by voxel index); an
   // inward-facing copy of the mesh (every triangle reversed) encloses the same solid and gives the same
