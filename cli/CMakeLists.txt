@@ -4,5 +4,6 @@ add_executable(ballast
   repose_command.cpp
   run_command.cpp
   shapes_command.cpp
+  stats_commands.cpp
 )
-target_link_libraries(ballast PRIVATE ballast_scene)
+target_link_libraries(ballast PRIVATE ballast_scene ballast_stats)

@@ -177,6 +177,7 @@ TargetResult optimise_to_target(const FittedModel& model, const TargetGoal& goal
 
   TargetResult result;
   result.goal = goal;
+  result.reference_coded = reference;
   const auto setting_at = [&](const Eigen::VectorXd& coded) {
     return evaluate_setting(model, goal, actual_of(model.factors, clamp_to_box(coded, freedom)), reference,
                             options.confidence);
@@ -208,7 +209,7 @@ TargetResult optimise_to_target(const FittedModel& model, const TargetGoal& goal
 
   const double scale = std::max({1.0, std::fabs(goal.target), std::fabs(result.highest.prediction.value),
                                  std::fabs(result.lowest.prediction.value)});
-  const double tolerance = 1e-10 * scale;
+  const double tolerance = 1e-12 * scale;
   result.target_reached = result.lowest.prediction.value <= goal.target + tolerance &&
                           result.highest.prediction.value >= goal.target - tolerance;
   if (!result.target_reached) {

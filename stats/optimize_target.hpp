@@ -47,6 +47,7 @@ struct TargetResult {
   TargetSetting highest;        ///< where it is highest
   std::vector<TargetSetting> contour;  ///< spread-out settings on the target contour, nearest first
   std::string rule;                    ///< how `best` was chosen, in words
+  Eigen::VectorXd reference_coded;  ///< the point "nearest" refers to (fixed factors at their values), coded
 };
 
 /// The setting `actual` judged against the goal (actual must lie within the limits: throws InputError).

@@ -52,8 +52,14 @@ std::string format_report(const ResponseSurfaceFit& fit, const std::optional<Sel
   std::string out = "Response " + model.response + ": fitted in " + coding_name(model.coding) +
                     " units; sums of squares " + sum_of_squares_name(fit.anova.sums) + "\n";
   for (const Factor& factor : model.factors) {
-    out += "  " + factor.letter + " " + factor.name + (factor.unit.empty() ? "" : " (" + factor.unit + ")") +
-           ": coded -1 = " + format("%g", factor.low) + ", +1 = " + format("%g", factor.high) + "\n";
+    out.append("  ").append(factor.letter);
+    if (factor.name != factor.letter) out.append(" ").append(factor.name);
+    if (!factor.unit.empty()) out.append(" (").append(factor.unit).append(")");
+    out.append(": coded -1 = ")
+        .append(format("%g", factor.low))
+        .append(", +1 = ")
+        .append(format("%g", factor.high));
+    out.append("\n");
   }
   out += "\nANOVA\n" + padded("Source", 14, true) + padded("Sum of sq.", 14) + padded("df", 5) +
          padded("Mean sq.", 14) + padded("F", 11) + padded("p", 10) + "\n";

@@ -53,14 +53,23 @@ CodingComparison compare_other_coding(const ResponseData& data, const std::vecto
 void add_warnings(ResponseSurfaceFit& fit) {
   const char* own = coding_name(fit.model.coding);
   if (!fit.hierarchy_gaps.empty()) {
-    std::string missing;
+    // "A (contained in AB, A2B); A2 (contained in A2B)": each missing term once, with the terms containing
+    // it.
+    std::vector<std::pair<Term, std::string>> by_missing;
     for (const auto& [term, gap] : fit.hierarchy_gaps) {
-      if (!missing.empty()) missing += ", ";
-      missing += term_name(gap) + " (in " + term_name(term) + ")";
-      if (missing.size() > 300) {
-        missing += ", ...";
-        break;
+      const Term missing_term = gap;
+      auto it = std::find_if(by_missing.begin(), by_missing.end(),
+                             [&](const auto& entry) { return entry.first == missing_term; });
+      if (it == by_missing.end()) {
+        by_missing.emplace_back(gap, term_name(term));
+      } else {
+        it->second.append(", ").append(term_name(term));
       }
+    }
+    std::string missing;
+    for (const auto& [gap, containing] : by_missing) {
+      missing.append(missing.empty() ? "" : "; ").append(term_name(gap)).append(" (contained in ");
+      missing.append(containing).append(")");
     }
     std::string text =
         "the term set is not hierarchical: it lacks " + missing +

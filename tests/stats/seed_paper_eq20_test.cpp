@@ -75,7 +75,7 @@ TEST_CASE("fitting Eq. 20's terms in actual units to its values recovers its coe
   CHECK(fit.other_coding->r2 < 0.9999);
   CHECK(fit.other_coding->largest_fitted_difference > 0.01);
   REQUIRE_FALSE(fit.warnings.empty());
-  CHECK_THAT(fit.warnings.front(), Catch::Contains("not hierarchical") && Catch::Contains("A (in AB)") &&
+  CHECK_THAT(fit.warnings.front(), Catch::Contains("not hierarchical") && Catch::Contains("A (contained in AB, A2B, AB2, A2B2); A2 (contained in A2B, A2B2)") &&
                                        Catch::Contains("in actual units"));
   // Written in coded units, the same surface needs the missing terms.
   bool has_a = false;
