@@ -93,6 +93,12 @@ Anova analysis_of_variance(const LeastSquaresFit& fit, const Eigen::VectorXd& y,
   return anova;
 }
 
+double adequate_precision(const Eigen::VectorXd& fitted, std::size_t parameters, double residual_ms) {
+  const double n = static_cast<double>(fitted.size());
+  return (fitted.maxCoeff() - fitted.minCoeff()) /
+         std::sqrt(static_cast<double>(parameters) * residual_ms / n);
+}
+
 FitStatistics fit_statistics(const LeastSquaresFit& fit, const Eigen::VectorXd& y) {
   const double n = static_cast<double>(y.size());
   const double p = static_cast<double>(fit.coefficients.size());
@@ -110,9 +116,7 @@ FitStatistics fit_statistics(const LeastSquaresFit& fit, const Eigen::VectorXd& 
   s.sd = std::sqrt(residual_ms);
   s.mean = y.mean();
   s.cv_pct = 100.0 * s.sd / s.mean;
-  // Design-Expert: the range of predictions over the average prediction variance at the runs, which is
-  // sigma^2 trace(H) / n = p sigma^2 / n.
-  s.adequate_precision = (fit.fitted.maxCoeff() - fit.fitted.minCoeff()) / std::sqrt(p * residual_ms / n);
+  s.adequate_precision = adequate_precision(fit.fitted, static_cast<std::size_t>(p), residual_ms);
   return s;
 }
 

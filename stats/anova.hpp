@@ -62,6 +62,10 @@ struct FitStatistics {
       0.0;  ///< (max - min fitted) / sqrt(p MS_residual / n), p counting the intercept
 };
 
+/// Design-Expert's adequate precision: the range of the predictions at the runs over the square root of their
+/// average variance, which is sigma^2 trace(H) / n = p sigma^2 / n (p parameters counting the intercept).
+double adequate_precision(const Eigen::VectorXd& fitted, std::size_t parameters, double residual_ms);
+
 /// The statistics of a fit with an intercept.
 FitStatistics fit_statistics(const LeastSquaresFit& fit, const Eigen::VectorXd& y);
 

@@ -167,6 +167,24 @@ TEST_CASE("ballast fit --select backward drops AB from Montgomery's quadratic an
   CHECK(selection.at("steps").at(0).at("removed") == "AB");
   CHECK(selection.at("steps").at(0).at("p").get<double>() == relative(0.102519190765468));  // R drop1
   CHECK(fit.at("terms") == json::array({"1", "A", "B", "A2", "B2"}));
+
+  // A quartic candidate set on the paper's Box-Behnken design is first cut to what it can estimate, each cut
+  // reported with what the term equals there.
+  const fs::path data = eq20_data(temp);
+  const Outcome q =
+      run_ballast(temp, {"fit", data.string(), "--response", "angle", "--factors", kPaperFactors, "--select",
+                         "backward", "--candidates", "quartic", "--hierarchy", "off"});
+  INFO(q.err);
+  REQUIRE(q.exit_code == 0);
+  const json quartic = json::parse(q.out).at("selection");
+  CHECK(quartic.at("candidates") == "quartic");
+  CHECK(quartic.at("hierarchy") == false);
+  CHECK(quartic.at("candidate_terms").size() == 35);
+  std::map<std::string, std::string> reasons;
+  for (const json& cut : quartic.at("not_estimable")) reasons[cut.at("term")] = cut.at("reason");
+  CHECK(reasons.at("ABC") == "ABC is zero at every run");
+  CHECK(reasons.at("A3") == "A3 = A");
+  CHECK(reasons.at("A2B2") == "A2B2 = 0.5 A2 + 0.5 B2 - 0.5 C2");
 }
 
 TEST_CASE("design, fit of Eq. 20's terms, optimize to 39.78 +- 1.27 and surface, end to end",

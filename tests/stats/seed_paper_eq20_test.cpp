@@ -48,9 +48,10 @@ TEST_CASE("Eq. 20 at the 15 runs of Table 3 has Table 5's mean; adequate precisi
   CHECK(mean == Approx(35.18).margin(0.005));  // Table 5: Mean 35.18
   // Adequate precision as Design-Expert defines it: range of predictions at the runs over sqrt(p MS_E / n),
   // with p = 10 (Eq. 20 has 10 coefficients), MS_E = 0.35 (Table 4 residual mean square), n = 15.
-  const double range = data.response.maxCoeff() - data.response.minCoeff();
-  const double adequate_precision = range / std::sqrt(10.0 * 0.35 / 15.0);
-  CHECK(adequate_precision == Approx(22.51).margin(0.15));  // Table 5: Precision 22.51
+  CHECK(adequate_precision(data.response, 10, 0.35) ==
+        Approx(22.51).margin(0.15));  // Table 5: Precision 22.51
+  // By hand: Eq. (20) ranges from 31.569375 (run A 0.75, B 1, C 0) to 42.42275 (A 0.75, B 0.5, C 0.3).
+  CHECK(data.response.maxCoeff() - data.response.minCoeff() == Approx(42.42275 - 31.569375));
   // Table 5's CV 1.67% is sd / mean with sd = sqrt(1.73 / 5) (Table 4 residual SS over its 5 df) and this
   // mean.
   CHECK(100.0 * std::sqrt(1.73 / 5.0) / mean == Approx(1.67).margin(0.005));
@@ -75,8 +76,10 @@ TEST_CASE("fitting Eq. 20's terms in actual units to its values recovers its coe
   CHECK(fit.other_coding->r2 < 0.9999);
   CHECK(fit.other_coding->largest_fitted_difference > 0.01);
   REQUIRE_FALSE(fit.warnings.empty());
-  CHECK_THAT(fit.warnings.front(), Catch::Contains("not hierarchical") && Catch::Contains("A (contained in AB, A2B, AB2, A2B2); A2 (contained in A2B, A2B2)") &&
-                                       Catch::Contains("in actual units"));
+  CHECK_THAT(fit.warnings.front(),
+             Catch::Contains("not hierarchical") &&
+                 Catch::Contains("A (contained in AB, A2B, AB2, A2B2); A2 (contained in A2B, A2B2)") &&
+                 Catch::Contains("in actual units"));
   // Written in coded units, the same surface needs the missing terms.
   bool has_a = false;
   for (const Term& term : fit.coded.terms) has_a = has_a || term_name(term) == "A";
