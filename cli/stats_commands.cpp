@@ -2,16 +2,14 @@
 // themselves live in stats/, which sees no JSON; this file turns files into its plain structs and back.
 #include "cli/stats_commands.hpp"
 
+#include <algorithm>
 #include <cmath>
-#include <cstdlib>
-#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <set>
-#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -194,7 +192,9 @@ int refusing_bad_input(const std::string& context, Body body) {
   try {
     return body();
   } catch (const st::InputError& error) {
-    throw DataInputError(context + ": " + error.what());
+    const std::string message = error.what();
+    // Messages from the CSV reader already start with the file's name.
+    throw DataInputError(message.rfind(context + ": ", 0) == 0 ? message : context + ": " + message);
   }
 }
 
@@ -342,8 +342,9 @@ int design_command_body(const std::vector<std::string>& args) {
 // ballast fit
 
 /// The factor columns of a data table: those named by --factors, or else every column named by one capital
-/// letter (A, B, C, ... in order) with limits at the data's range.
-std::vector<st::Factor> factors_of_table(const st::CsvTable& table, const std::optional<std::string>& spec) {
+/// letter (A, B, C, ... in order; the response column aside) with limits at the data's range.
+std::vector<st::Factor> factors_of_table(const st::CsvTable& table, const std::optional<std::string>& spec,
+                                         const std::string& response) {
   if (spec) {
     std::vector<st::Factor> factors = parse_factor_spec(*spec);
     for (const st::Factor& factor : factors) {
@@ -355,7 +356,7 @@ std::vector<st::Factor> factors_of_table(const st::CsvTable& table, const std::o
   std::vector<st::Factor> factors;
   for (std::size_t i = 0; i < 26; ++i) {
     const std::string letter = st::factor_letter(i);
-    if (!table.has_column(letter)) break;
+    if (!table.has_column(letter) || letter == response) break;
     const std::vector<double> values = table.numbers(letter);
     if (values.empty()) throw st::InputError("no data rows");
     st::Factor factor;
@@ -368,7 +369,7 @@ std::vector<st::Factor> factors_of_table(const st::CsvTable& table, const std::o
     factors.push_back(factor);
   }
   for (const std::string& column : table.columns()) {
-    if (column.size() == 1 && column[0] >= 'A' && column[0] <= 'Z' &&
+    if (column.size() == 1 && column[0] >= 'A' && column[0] <= 'Z' && column != response &&
         static_cast<std::size_t>(column[0] - 'A') >= factors.size()) {
       throw st::InputError("factor column " + column +
                            " follows a gap: factor columns must be A, B, C, ... in order");
@@ -546,7 +547,7 @@ int fit_command_body(const std::vector<std::string>& args) {
     const st::CsvTable table = st::CsvTable::read(in, path);
     st::ResponseData data;
     data.response_name = *response;
-    data.factors = factors_of_table(table, a.value("--factors"));
+    data.factors = factors_of_table(table, a.value("--factors"), *response);
     if (!table.has_column(*response)) throw st::InputError("no response column '" + *response + "'");
     for (const st::Factor& factor : data.factors) {
       if (factor.letter == *response)

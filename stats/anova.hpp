@@ -23,19 +23,19 @@ const char* sum_of_squares_name(SumOfSquares sums);
 
 /// One line of an ANOVA table; f and p are NaN where the table leaves them empty.
 struct AnovaRow {
-  double ss = 0.0;
-  int df = 0;
-  double ms = 0.0;
-  double f = std::numeric_limits<double>::quiet_NaN();
-  double p = std::numeric_limits<double>::quiet_NaN();
+  double ss = 0.0;                                      ///< sum of squares
+  int df = 0;                                           ///< degrees of freedom
+  double ms = 0.0;                                      ///< mean square ss / df
+  double f = std::numeric_limits<double>::quiet_NaN();  ///< F against the residual (lack of fit: pure error)
+  double p = std::numeric_limits<double>::quiet_NaN();  ///< P(F > f)
 };
 
 /// An ANOVA table. Every F is tested against the residual mean square, lack of fit against pure error.
 struct Anova {
-  SumOfSquares sums = SumOfSquares::Partial;
-  AnovaRow model;                       ///< SS of the fit about the mean, df = terms - 1
-  std::vector<AnovaRow> terms;          ///< one per column after the intercept, in the fit's order
-  AnovaRow residual;                    ///< error SS and df
+  SumOfSquares sums = SumOfSquares::Partial;  ///< which sums the term rows hold
+  AnovaRow model;                             ///< SS of the fit about the mean, df = terms - 1
+  std::vector<AnovaRow> terms;                ///< one per column after the intercept, in the fit's order
+  AnovaRow residual;                          ///< error SS and df
   std::optional<AnovaRow> lack_of_fit;  ///< residual minus pure error, when both have degrees of freedom
   std::optional<AnovaRow> pure_error;   ///< within replicated settings, when some setting is replicated
   AnovaRow total;                       ///< corrected total SS, df = runs - 1

@@ -21,13 +21,13 @@ enum class GoalKind {
 
 /// One response's goal.
 struct ResponseGoal {
-  GoalKind kind = GoalKind::Target;
-  double low = 0.0;
-  double high = 1.0;
-  double target = 0.5;       ///< for Target, with low < target < high
-  double weight = 1.0;       ///< exponent s (below the target for Target)
-  double weight_high = 1.0;  ///< exponent t above the target (Target only)
-  double importance = 1.0;   ///< r_i in D = (prod d_i^r_i)^(1 / sum r_i), from 1 to 5 in Design-Expert
+  GoalKind kind = GoalKind::Target;  ///< what the response should do
+  double low = 0.0;                  ///< lower limit L
+  double high = 1.0;                 ///< upper limit U
+  double target = 0.5;               ///< for Target, with low < target < high
+  double weight = 1.0;               ///< exponent s (below the target for Target)
+  double weight_high = 1.0;          ///< exponent t above the target (Target only)
+  double importance = 1.0;  ///< r_i in D = (prod d_i^r_i)^(1 / sum r_i), from 1 to 5 in Design-Expert
 };
 
 /// Checks a goal's limits and weights; throws InputError naming `what` and the reason.

@@ -10,7 +10,7 @@ namespace ballast::stats {
 
 /// The test of one coefficient against zero.
 struct CoefficientTest {
-  double estimate = 0.0;
+  double estimate = 0.0;   ///< the coefficient b_j
   double std_error = 0.0;  ///< sqrt(MS_residual [(X'X)^-1]_jj)
   double t = 0.0;          ///< estimate / std_error
   double p = 0.0;          ///< two-sided, df = residual df
@@ -23,8 +23,8 @@ std::vector<CoefficientTest> coefficient_tests(const LeastSquaresFit& fit, doubl
 
 /// What one run says about the fit.
 struct RunDiagnostics {
-  double fitted = 0.0;
-  double residual = 0.0;
+  double fitted = 0.0;                ///< X b at the run
+  double residual = 0.0;              ///< y - fitted
   double leverage = 0.0;              ///< h_ii
   double studentised_residual = 0.0;  ///< internally: e_i / sqrt(MS_residual (1 - h_ii)) (rstandard)
   double externally_studentised_residual = 0.0;  ///< with run i left out of sigma (rstudent)

@@ -13,7 +13,7 @@ namespace ballast::stats {
 
 /// A term that cannot be estimated beside earlier ones, and the combination of them it equals at every run.
 struct Alias {
-  Term term;
+  Term term;                                         ///< the term that cannot be estimated
   bool zero_at_every_run = false;                    ///< the term's column is 0 at every run
   std::vector<std::pair<Term, double>> combination;  ///< term = sum of weight * earlier term, at every run
 };

@@ -37,7 +37,7 @@ void validate_model(const FittedModel& model);
 
 /// A prediction and its intervals.
 struct Prediction {
-  double value = 0.0;
+  double value = 0.0;                  ///< the predicted response
   double ci_low = 0.0, ci_high = 0.0;  ///< confidence interval of the mean response (Montgomery Eq. 10.38)
   double pi_low = 0.0, pi_high = 0.0;  ///< prediction interval of one new run (Montgomery Eq. 10.40)
 };

@@ -17,7 +17,7 @@ struct TTestResult {
   double p = 0.0;          ///< two-sided
   double ci_low = 0.0;     ///< confidence interval of the difference
   double ci_high = 0.0;
-  double confidence = 0.95;
+  double confidence = 0.95;  ///< of the interval
 };
 
 /// One-sample t test of mean(x) = mu0 (x: at least 2 values). Throws InputError otherwise.
@@ -37,12 +37,12 @@ TTestResult pooled_t_test(const std::vector<double>& x, const std::vector<double
 
 /// Two one-sided tests of |true difference| < margin, from a t test's difference, standard error and df.
 struct EquivalenceResult {
-  double margin = 0.0;   ///< the equivalence margin, > 0
-  double alpha = 0.05;   ///< level of each one-sided test
-  double t_lower = 0.0;  ///< (difference + margin) / se, tests difference > -margin
-  double t_upper = 0.0;  ///< (difference - margin) / se, tests difference < +margin
-  double p_lower = 0.0;
-  double p_upper = 0.0;
+  double margin = 0.0;      ///< the equivalence margin, > 0
+  double alpha = 0.05;      ///< level of each one-sided test
+  double t_lower = 0.0;     ///< (difference + margin) / se, tests difference > -margin
+  double t_upper = 0.0;     ///< (difference - margin) / se, tests difference < +margin
+  double p_lower = 0.0;     ///< P(T > t_lower)
+  double p_upper = 0.0;     ///< P(T < t_upper)
   double p = 0.0;           ///< max of the two: equivalence is shown when p < alpha
   bool equivalent = false;  ///< p < alpha
   double ci_low =

@@ -29,8 +29,8 @@ struct ReposeSummary {
 
 /// The unit lengths are quoted in, in warnings: its name and its size in metres.
 struct LengthUnit {
-  std::string name = "m";
-  double metres = 1.0;
+  std::string name = "m";  ///< "m", "cm" or "mm"
+  double metres = 1.0;     ///< its size in metres
 };
 
 /// The statistics of Eqs. (2)-(7). A printed mean radius that differs from the mean of the radii by more

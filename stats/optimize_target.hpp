@@ -14,7 +14,7 @@ namespace ballast::stats {
 
 /// The goal: predicted response = target, accepted within +-tolerance.
 struct TargetGoal {
-  double target = 0.0;
+  double target = 0.0;     ///< the wanted prediction
   double tolerance = 0.0;  ///< half-width of the band, >= 0 (the seed paper: 39.78 +- 1.27 deg)
 };
 
@@ -39,7 +39,7 @@ struct TargetSetting {
 
 /// The answer.
 struct TargetResult {
-  TargetGoal goal;
+  TargetGoal goal;              ///< the goal searched for
   bool target_reached = false;  ///< some setting in the limits predicts the target
   bool band_reached = false;    ///< some setting predicts a value in the band
   TargetSetting best;           ///< on the target contour nearest the reference; else the closest to target

@@ -19,7 +19,7 @@ namespace ballast::stats {
 
 /// Measured runs: factor settings in actual units and one response.
 struct ResponseData {
-  std::string response_name;
+  std::string response_name;    ///< the response column
   std::vector<Factor> factors;  ///< their limits define the coding
   Eigen::MatrixXd actual;       ///< rows: runs, columns: factors
   Eigen::VectorXd response;     ///< one per run
@@ -38,14 +38,14 @@ struct AnalysisOptions {
 /// The fitted polynomial written in one coding, with standard errors (from the covariance, carried over
 /// linearly when the fit was made in the other coding).
 struct PolynomialForm {
-  std::vector<Term> terms;
-  Eigen::VectorXd coefficients;
-  Eigen::VectorXd std_errors;
+  std::vector<Term> terms;       ///< in model order
+  Eigen::VectorXd coefficients;  ///< one per term
+  Eigen::VectorXd std_errors;    ///< one per term
 };
 
 /// What the same terms fitted in the other coding give: for a non-hierarchical set a different model.
 struct CodingComparison {
-  Coding coding = Coding::Coded;
+  Coding coding = Coding::Coded;           ///< the other coding
   bool estimable = false;                  ///< whether the terms are estimable in that coding
   double r2 = 0.0;                         ///< its R^2
   double largest_fitted_difference = 0.0;  ///< max over runs of |fitted here - fitted there|

@@ -21,14 +21,14 @@ struct SelectionOptions {
 
 /// One elimination.
 struct EliminationStep {
-  Term removed;
+  Term removed;    ///< the term dropped
   double f = 0.0;  ///< its partial F when it was dropped
   double p = 0.0;  ///< its p-value then
 };
 
 /// The record of a selection.
 struct SelectionResult {
-  SelectionOptions options;
+  SelectionOptions options;            ///< the choices the selection was made with
   std::vector<Term> candidates;        ///< as given, intercept first
   std::vector<Alias> alias_drops;      ///< candidates cut first because the runs cannot estimate them
   std::vector<EliminationStep> steps;  ///< in order

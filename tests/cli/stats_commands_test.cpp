@@ -282,6 +282,12 @@ TEST_CASE("ballast fit refuses a missing value, too many terms and aliased terms
                                              kPaperFactors, "--model", "A,B,C,ABC,A3"});
   CHECK(aliased.exit_code == 2);
   CHECK_THAT(aliased.err, Catch::Contains("ABC is zero at every run") && Catch::Contains("A3 = A"));
+  // A response named by one letter is the response, not a factor.
+  const fs::path letters = temp.path / "letters.csv";
+  write_text(letters, "A,B,Y\n1,1,3\n2,1,4\n1,2,5\n2,2,7\n1.5,1.5,5\n1.5,1.5,5.2\n");
+  const Outcome y = run_ballast(temp, {"fit", letters.string(), "--response", "Y", "--model", "A,B"});
+  REQUIRE(y.exit_code == 0);
+  CHECK(json::parse(y.out).at("factors").size() == 2);
   const Outcome no_response = run_ballast(temp, {"fit", kMontgomery, "--response", "Purity"});
   CHECK(no_response.exit_code == 2);
   CHECK_THAT(no_response.err, Catch::Contains("no response column 'Purity'"));
