@@ -1,6 +1,7 @@
 // End-to-end: the statistics commands of the real `ballast` executable, from a design to a fit, an optimum
 // and a surface, on Montgomery's Example 11.2 (figures from shared/reference/rsm/montgomery_ccd.R.json) and
 // on the seed paper's Eq. (20) and Table 2 (figures from shared/reference/seed-paper.json).
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <map>
@@ -107,6 +108,18 @@ TEST_CASE("ballast design bbd prints the 15 runs of the seed paper's Table 3", "
   CHECK(design.at("runs").at(0).at("coded").at("C").get<double>() ==
         Approx((design.at("runs").at(0).at("actual").at("C").get<double>() - 0.15) / 0.15).margin(1e-12));
   CHECK(run_ballast(temp, {"design", "bbd", "--factors", "A:1:0.5,B:0:1,C:0:1"}).exit_code == 2);
+  // Montgomery 11.2's central composite design: 4 factorial, 4 axial (time 77.93 and 92.07 min), 5 centre
+  // runs.
+  const Outcome c =
+      run_ballast(temp, {"design", "ccd", "--factors", "A:80:90:time:min,B:170:180:temperature:degF",
+                         "--center", "5", "--format", "json"});
+  REQUIRE(c.exit_code == 0);
+  const json ccd = json::parse(c.out);
+  REQUIRE(ccd.at("runs").size() == 13);
+  double longest = 0.0;
+  for (const json& run : ccd.at("runs")) longest = std::max(longest, run.at("actual").at("A").get<double>());
+  CHECK(longest == Approx(92.07).margin(0.005));
+  CHECK(ccd.at("factors").at(0).at("unit") == "min");
 }
 
 TEST_CASE("ballast fit on Montgomery 11.2 prints R's coefficients, ANOVA and statistics", "[cli][stats]") {
@@ -252,6 +265,16 @@ TEST_CASE("design, fit of Eq. 20's terms, optimize to 39.78 +- 1.27 and surface,
   const json unreachable = json::parse(high.out);
   CHECK(unreachable.at("target_reached") == false);
   CHECK(unreachable.at("best").at("miss").get<double>() < 0.0);
+
+  // Desirability with one target goal (Derringer-Suich, d = 1 at the target): the optimum predicts the
+  // target.
+  const Outcome d =
+      run_ballast(temp, {"desirability", "--goal", fit_path.string() + "=target:38.51:39.78:41.05"});
+  INFO(d.err);
+  REQUIRE(d.exit_code == 0);
+  const json desirability = json::parse(d.out);
+  CHECK(desirability.at("overall_desirability").get<double>() == Approx(1.0).margin(1e-6));
+  CHECK(desirability.at("responses").at(0).at("predicted").get<double>() == Approx(39.78).margin(1e-5));
 
   const Outcome s =
       run_ballast(temp, {"surface", fit_path.string(), "--x", "B", "--y", "C", "--points", "11"});
