@@ -120,7 +120,7 @@ TEST_CASE("a random run order is a permutation fixed by its seed", "[stats][desi
   }
 }
 
-TEST_CASE("coded and actual units convert both ways; bad limits are refused", "[stats][design]") {
+TEST_CASE("coded and actual units convert both ways, and bad limits are refused", "[stats][design]") {
   const auto factors = make_factors({0.0}, {0.3});
   CHECK(factors[0].to_coded(0.0) == -1.0);
   CHECK(factors[0].to_coded(0.15) == Approx(0.0).margin(1e-15));

@@ -41,7 +41,7 @@ ResponseData eq20_data(double noise_sd, std::uint64_t seed) {
 
 }  // namespace
 
-TEST_CASE("Eq. 20 at the 15 runs of Table 3 has Table 5's mean; adequate precision lands on Table 5's",
+TEST_CASE("Eq. 20 at the 15 runs of Table 3 has Table 5's mean, and adequate precision lands on Table 5's",
           "[stats][seed-paper]") {
   const ResponseData data = eq20_data(0.0, 1);
   const double mean = data.response.mean();

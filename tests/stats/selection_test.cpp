@@ -52,7 +52,7 @@ TEST_CASE("Montgomery 11.2 at alpha 0.1 drops AB (p = 0.1025 in R's drop1) and k
   CHECK(backward_elimination(data, polynomial_terms(2, 2), loose).steps.empty());
 }
 
-TEST_CASE("hierarchy keeps A while A2 stays; without it A goes", "[stats][selection]") {
+TEST_CASE("hierarchy keeps A while A2 stays, and without it A goes", "[stats][selection]") {
   // y = 3 A^2 + 2 B + noise: A itself has no effect. At alpha 0.01 a null term is kept by chance rarely (the
   // noise is fixed by its seed, so the outcome is too).
   const ResponseData data =
