@@ -84,18 +84,21 @@ TEST_CASE("the same repose config and seed give the same heap, on one thread or 
   }
 }
 
-TEST_CASE("the repose angle rises with static friction (spheres) and with rolling friction (clumps)", "[repose]") {
+TEST_CASE("the repose angle rises with static friction (spheres)", "[repose]") {
   // Mean over seeds 1-3 of the scaled test. Spheres at rolling friction 0.1: static friction 0.3 -> 0.9.
   // Measured when written: 15.6 -> 19.5 deg.
-  const double low_sliding = mean_angle(0.3, 0.1, false), high_sliding = mean_angle(0.9, 0.1, false);
-  CHECK(high_sliding > low_sliding + 1.0);
+  const double low = mean_angle(0.3, 0.1, false), high = mean_angle(0.9, 0.1, false);
+  CHECK(high > low + 1.0);
+  WARN("static friction 0.3 -> 0.9: " << low << " -> " << high << " deg");
+}
+
+TEST_CASE("the repose angle rises with rolling friction (clumps)", "[repose]") {
   // Four-sphere blocky clumps at static friction 0.56: rolling friction 0 -> 0.3; measured 18.4 -> 32.9
   // deg. At 0 the heap is about two stones high, below the rule's "no heap" line in some seeds, so the raw
   // Eq. (2) angle is compared.
-  const double no_rolling = mean_angle(0.56, 0.0, true), rolling = mean_angle(0.56, 0.3, true);
-  CHECK(rolling > no_rolling + 1.0);
-  WARN("sliding 0.3 -> 0.9: " << low_sliding << " -> " << high_sliding << " deg; rolling 0 -> 0.3: " << no_rolling
-                              << " -> " << rolling << " deg");
+  const double none = mean_angle(0.56, 0.0, true), rolling = mean_angle(0.56, 0.3, true);
+  CHECK(rolling > none + 1.0);
+  WARN("rolling friction 0 -> 0.3: " << none << " -> " << rolling << " deg");
 }
 
 TEST_CASE("spheres without rolling friction roll away: no heap, for a stated reason", "[repose]") {
