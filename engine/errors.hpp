@@ -13,4 +13,9 @@ class SimulationError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
+/// Raised by a step when the run's stop flag was set (a cancelled job): not a failure of the run.
+class RunCancelled : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
 }  // namespace ballast::engine

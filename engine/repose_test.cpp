@@ -122,6 +122,7 @@ ReposeResult run_repose_test(const ReposeTest& t, const ReposeProgress& progress
   const auto start = std::chrono::steady_clock::now();
   const Scene scene = repose_scene(t);
   Simulation sim(scene);
+  sim.set_stop_flag(t.stop);
   ReposeResult r;
   double sphere_steps = 0.0;
   auto advance = [&](double duration) {

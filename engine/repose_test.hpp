@@ -3,6 +3,7 @@
 /// on a floor is rain-filled to its rim, the excess over the rim is struck off, the cylinder is lifted at a
 /// constant speed until every particle is out, the heap is left until it is static, and it is measured as
 /// the laboratory measures it (heap_measurement.hpp).
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -39,6 +40,8 @@ struct ReposeTest {
   double static_kinetic_energy = 1e-5;       ///< J/kg: the heap counts as static below this
   double max_fill_time = 60.0;               ///< s simulated for the fill before it gives up
   double max_settle_time = 30.0;             ///< s simulated after the cylinder clears before giving up
+  /// Set from another thread to cancel the run: run_repose_test then throws RunCancelled within a step.
+  const std::atomic<bool>* stop = nullptr;
 };
 
 /// The phases of a repose test, for progress reports.
@@ -73,8 +76,8 @@ struct ReposeResult {
 /// Throws SceneError naming the bad setting.
 Scene repose_scene(const ReposeTest& test);
 
-/// Runs the whole test. Throws SceneError for bad settings and SimulationError when a guard trips or the
-/// fill does not settle.
+/// Runs the whole test. Throws SceneError for bad settings, SimulationError when a guard trips or the
+/// fill does not settle, and RunCancelled when `test.stop` is set.
 ReposeResult run_repose_test(const ReposeTest& test, const ReposeProgress& progress = {});
 
 /// Bodies moving faster than `speed` (m/s), for progress reports.

@@ -1,6 +1,7 @@
 #include "engine/simulation.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -93,6 +94,7 @@ struct Simulation::Impl {
   std::vector<double> smallest_inertia;  // per body, kg m^2: the conservative moment for rolling caps
   double time = 0.0;
   std::uint64_t steps = 0;
+  const std::atomic<bool>* stop = nullptr;  // set from outside (a cancelled job); checked every step
   std::uint64_t rebuilds = 0;
   std::size_t initial_count = 0;
   std::vector<LostParticle> lost;
@@ -752,6 +754,10 @@ Simulation::~Simulation() = default;
 
 void Simulation::step() {
   Impl& s = *impl_;
+  // A relaxed load per step costs nothing against the force pass and stops a run within one step.
+  if (s.stop && s.stop->load(std::memory_order_relaxed)) {
+    throw RunCancelled("the run was cancelled at t = " + std::to_string(s.time) + " s");
+  }
   s.kick_and_drift();
   ++s.steps;
   s.compute_forces(true);
@@ -799,6 +805,7 @@ const ParticleArrays& Simulation::particles() const { return impl_->bodies; }
 const SphereArrays& Simulation::spheres() const { return impl_->spheres; }
 const std::vector<WallLoad>& Simulation::wall_loads() const { return impl_->wall_loads; }
 Vec3 Simulation::wall_displacement(std::size_t wall) const { return impl_->wall_offset(wall); }
+void Simulation::set_stop_flag(const std::atomic<bool>* stop) { impl_->stop = stop; }
 Vec3 Simulation::wall_velocity(std::size_t wall) const { return impl_->walls.at(wall).velocity; }
 void Simulation::set_wall_velocity(std::size_t wall, const Vec3& velocity) {
   if (wall >= impl_->walls.size()) throw SceneError("set_wall_velocity: no wall " + std::to_string(wall));

@@ -1,5 +1,6 @@
 #pragma once
 /// Time integration of a scene: the stepper and the run loop that samples its outputs.
+#include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <functional>
@@ -42,6 +43,9 @@ class Simulation {
   /// Adds particles between steps (rain filling). They should touch nothing (the overlap guard checks at
   /// the next step); the time step stays, so a sphere smaller than it allows adds a warning.
   void add_particles(const std::vector<ParticleSpec>& particles);
+  /// A flag another thread may set to stop the run: the next step() throws RunCancelled. The flag must
+  /// outlive the simulation or be unset with nullptr first.
+  void set_stop_flag(const std::atomic<bool>* stop);
   /// Takes bodies (indices into particles()) out of the run between steps, as a lab strikes off the
   /// excess over a filled cylinder's rim; they stay in the arrays with active == 0 and are not counted as
   /// lost. Throws SceneError for an index out of range.

@@ -3,9 +3,13 @@
 // friction as DEM codes find for spheres and clumps (e.g. Zhou et al. 2002, Powder Technology 125: the
 // angle of repose rises with sliding and with rolling friction).
 #include <catch2/catch.hpp>
+#include <atomic>
+#include <chrono>
 #include <cmath>
+#include <thread>
 
 #include "engine/ballast_shapes.hpp"
+#include "engine/errors.hpp"
 #include "engine/repose_test.hpp"
 
 using namespace ballast::engine;
@@ -115,4 +119,23 @@ TEST_CASE("a repose test with a bad setting is refused by name", "[repose]") {
   t = small_test(0.56, 0.27, 1, false);
   t.materials.pop_back();
   CHECK_THROWS_WITH(run_repose_test(t), Catch::Contains("materials"));
+}
+
+TEST_CASE("a repose test stops within a step once its stop flag is set", "[repose]") {
+  // The job service cancels a running test from another thread; here the flag is set before the start,
+  // so the first step throws and no time is simulated.
+  std::atomic<bool> stop{true};
+  ReposeTest t = small_test(0.56, 0.27, 1, false);
+  t.stop = &stop;
+  CHECK_THROWS_AS(run_repose_test(t), RunCancelled);
+
+  // Set from another thread while the fill runs (the whole test takes about 2 s of wall time here).
+  std::atomic<bool> later{false};
+  t.stop = &later;
+  std::thread canceller([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    later = true;
+  });
+  CHECK_THROWS_AS(run_repose_test(t), RunCancelled);
+  canceller.join();
 }
