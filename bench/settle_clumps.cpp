@@ -1,5 +1,5 @@
 // Clump benchmark: a settled pack of 5,000 clumps of the default repose template ("ballast_blocky", 10
-// spheres each) graded by the special-grade curve, in a box. The pack is prepared once (clumps on a lattice
+// spheres each, none under 0.7 of the largest) graded by the special-grade curve, in a box. The pack is prepared once (clumps on a lattice
 // fall under gravity with strong damping until they rest on each other) and cached to a file, since that
 // takes minutes; the timed steps then continue it with the paper's optimum parameters. Prints body-steps
 // and sphere-steps per second, contacts per sphere, and the cost of a sphere-step (compare with
@@ -62,7 +62,7 @@ ParticleSpec clump_spec(const PackedClump& c) {
 }
 
 std::string cache_key(const Options& o) {
-  return "ballast clump pack v1 " + o.shape + " " + std::to_string(o.spheres_per_clump) + " " +
+  return "ballast clump pack v2 " + o.shape + " " + std::to_string(o.spheres_per_clump) + " " +
          std::to_string(o.clumps) + "\n";
 }
 
@@ -141,7 +141,10 @@ int main(int argc, char** argv) {
                     {"--cache", nullptr, &o.cache}})) {
     return 2;
   }
-  const FilledShape shape = builtin_shape(o.shape, ShapeFillSettings{static_cast<int>(o.spheres_per_clump)});
+  // The repose test's default fill of a stone: no sphere under 0.7 of the largest that fits.
+  ShapeFillSettings fill{static_cast<int>(o.spheres_per_clump)};
+  fill.min_radius_ratio = 0.7;
+  const FilledShape shape = builtin_shape(o.shape, fill);
   std::vector<PackedClump> pack;
   if (load_pack(o, pack)) {
     std::printf("clump pack read from %s\n", o.cache.c_str());
