@@ -124,6 +124,17 @@ ReposeResult run_repose_test(const ReposeTest& t, const ReposeProgress& progress
   Simulation sim(scene);
   sim.set_stop_flag(t.stop);
   ReposeResult r;
+  // Requested snapshots, taken at the first look at the run at or after each time.
+  std::vector<double> wanted = t.snapshot_times;
+  std::sort(wanted.begin(), wanted.end());
+  std::size_t next_wanted = 0;
+  std::vector<ParticleSnapshot> requested;
+  auto keep_requested = [&](const Simulation& s) {
+    while (next_wanted < wanted.size() && s.time() >= wanted[next_wanted]) {
+      requested.push_back(take_snapshot(s, "t=" + std::to_string(wanted[next_wanted])));
+      ++next_wanted;
+    }
+  };
   double sphere_steps = 0.0;
   auto advance = [&](double duration) {
     const std::uint64_t before = sim.steps();
@@ -137,6 +148,7 @@ ReposeResult run_repose_test(const ReposeTest& t, const ReposeProgress& progress
   r.fill = rain_fill(sim, scene, *scene.fill, [&](const Simulation& s) {
     sphere_steps += static_cast<double>(s.steps() - counted) * static_cast<double>(active_count(s.spheres().active));
     counted = s.steps();
+    keep_requested(s);
     if (progress) progress(ReposePhase::Fill, s);
   });
   r.fill_end_time = sim.time();
@@ -157,13 +169,30 @@ ReposeResult run_repose_test(const ReposeTest& t, const ReposeProgress& progress
   r.sphere_count = active_count(sim.spheres().active);
   r.mass = active_mass(sim.particles());
   if (r.body_count == 0) throw SceneError("cylinder: the fill left no particle inside the cylinder");
+  r.snapshots.push_back(take_snapshot(sim, "filled"));
 
   // 3. Lift until the cylinder's lower rim clears every particle, then stop it there.
   r.lift_start_time = sim.time();
   sim.set_wall_velocity(kCylinderWall, Vec3(0, 0, t.lift_speed));
   const double lift_limit = r.lift_start_time + (t.cylinder_height + 0.5 * t.cylinder_diameter) / t.lift_speed;
+  // Frames every kLiftFrameInterval, thinned to every other one when there are too many, so the one
+  // nearest the middle of the lift can be kept without knowing in advance when the lift ends.
+  constexpr double kLiftFrameInterval = 0.25;
+  constexpr std::size_t kMaxLiftFrames = 16;
+  std::vector<ParticleSnapshot> lift_frames;
+  double frame_every = kLiftFrameInterval, next_frame = sim.time();
   for (;;) {
     advance(kCheckInterval);
+    keep_requested(sim);
+    if (sim.time() >= next_frame) {
+      lift_frames.push_back(take_snapshot(sim, "lift"));
+      next_frame = sim.time() + frame_every;
+      if (lift_frames.size() > kMaxLiftFrames) {
+        for (std::size_t k = 1; k < lift_frames.size() / 2 + 1; ++k) lift_frames[k] = std::move(lift_frames[2 * k]);
+        lift_frames.resize(lift_frames.size() / 2 + 1);
+        frame_every *= 2.0;
+      }
+    }
     if (progress) progress(ReposePhase::Lift, sim);
     const double rim = sim.wall_displacement(kCylinderWall).z();
     if (rim > highest_top_under_cylinder(sim.spheres(), radius)) break;
@@ -174,6 +203,14 @@ ReposeResult run_repose_test(const ReposeTest& t, const ReposeProgress& progress
   }
   sim.set_wall_velocity(kCylinderWall, Vec3::Zero());
   r.cylinder_clear_time = sim.time();
+  if (!lift_frames.empty()) {
+    const double middle = 0.5 * (r.lift_start_time + r.cylinder_clear_time);
+    const auto nearest = std::min_element(lift_frames.begin(), lift_frames.end(), [&](const auto& a, const auto& b) {
+      return std::abs(a.time - middle) < std::abs(b.time - middle);
+    });
+    r.snapshots.push_back(std::move(*nearest));
+  }
+  lift_frames.clear();
 
   // 4. Leave the heap until it is static: kinetic energy per kilogram below the threshold.
   const double settle_limit = sim.time() + t.max_settle_time;
@@ -186,6 +223,7 @@ ReposeResult run_repose_test(const ReposeTest& t, const ReposeProgress& progress
     }
     if (sim.time() > settle_limit) break;
     advance(kCheckInterval);
+    keep_requested(sim);
     if (progress) progress(ReposePhase::Settle, sim);
   }
   if (!r.static_reached) {
@@ -215,6 +253,8 @@ ReposeResult run_repose_test(const ReposeTest& t, const ReposeProgress& progress
   r.heap = measure_heap(in, t.heap_rule);
 
   r.final_particles = bodies;
+  for (ParticleSnapshot& snapshot : requested) r.snapshots.push_back(std::move(snapshot));
+  r.snapshots.push_back(take_snapshot(sim, "final"));
   r.lost_particles = sim.lost_particles();
   r.time_step = sim.time_step();
   r.steps = sim.steps();

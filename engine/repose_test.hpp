@@ -40,6 +40,9 @@ struct ReposeTest {
   double static_kinetic_energy = 1e-5;       ///< J/kg: the heap counts as static below this
   double max_fill_time = 60.0;               ///< s simulated for the fill before it gives up
   double max_settle_time = 30.0;             ///< s simulated after the cylinder clears before giving up
+  /// Simulated times (s) at which to keep a snapshot of the particles besides the three the test always
+  /// keeps ("filled" after the strike-off, "lift" near the middle of the lift, "final").
+  std::vector<double> snapshot_times;
   /// Set from another thread to cancel the run: run_repose_test then throws RunCancelled within a step.
   const std::atomic<bool>* stop = nullptr;
 };
@@ -69,6 +72,8 @@ struct ReposeResult {
   double final_kinetic_energy_per_mass = 0.0;  ///< J/kg
   double wall_time = 0.0;                      ///< s
   std::vector<std::string> warnings;
+  /// "filled", "lift", the requested times in order, and "final".
+  std::vector<ParticleSnapshot> snapshots;
 };
 
 /// The scene of the test before its fill: floor plane (wall 0), the cylinder (wall 1, an open tube standing

@@ -6,6 +6,12 @@
 
 namespace ballast::engine {
 
+ParticleSnapshot take_snapshot(const Simulation& sim, std::string label) {
+  ParticleSnapshot snapshot{std::move(label), sim.time(), sim.particles(), {}};
+  for (std::size_t w = 0; w < sim.wall_loads().size(); ++w) snapshot.wall_displacements.push_back(sim.wall_displacement(w));
+  return snapshot;
+}
+
 RunResult run_scene(const Scene& scene_file, const ProgressCallback& progress) {
   const auto start = std::chrono::steady_clock::now();
   Scene scene = scene_file;

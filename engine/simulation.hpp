@@ -88,6 +88,16 @@ class Simulation {
   std::unique_ptr<Impl> impl_;
 };
 
+/// The state of a run at one instant, kept for pictures and for seeding other runs.
+struct ParticleSnapshot {
+  std::string label;  ///< "filled", "lift", "final", or "t=<seconds>" for a requested time
+  double time = 0.0;  ///< s simulated
+  ParticleArrays particles;
+  std::vector<Vec3> wall_displacements;  ///< m, per wall, from its scene position
+};
+/// The simulation's bodies and wall positions now.
+ParticleSnapshot take_snapshot(const Simulation& sim, std::string label);
+
 /// A time series of the load on one wall.
 struct WallLoadSeries {
   std::vector<double> time;

@@ -1,6 +1,8 @@
 #include "scene/repose_result_writer.hpp"
 
+#include <cctype>
 #include <cmath>
+#include <filesystem>
 
 #include "scene/result_writer.hpp"
 
@@ -33,6 +35,12 @@ json interaction_json(const engine::Interaction& i, const std::vector<engine::Ma
 }
 
 }  // namespace
+
+std::string snapshot_file(const engine::ParticleSnapshot& snapshot) {
+  std::string name;
+  for (char c : snapshot.label) name += (std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-') ? c : '_';
+  return "snapshots/" + name + ".json";
+}
 
 json repose_result_to_json(const engine::ReposeResult& r, const ReposeConfig& config, const std::string& config_sha256) {
   const engine::ReposeTest& t = config.test;
@@ -102,7 +110,16 @@ json repose_result_to_json(const engine::ReposeResult& r, const ReposeConfig& co
       {"config_sha256", config_sha256},
       {"warnings", r.warnings},
       {"particles", particles_json(r.final_particles, t.templates)},
+      {"templates", templates_json(t.templates)},
   };
+  // The walls where they stand at the end (the cylinder lifted clear), so result.json renders as a state.
+  const std::vector<engine::WallSpec> walls = engine::repose_scene(t).walls;
+  if (!r.snapshots.empty()) out["walls"] = walls_json(walls, r.snapshots.back().wall_displacements);
+  json snapshots = json::array();
+  for (const engine::ParticleSnapshot& snapshot : r.snapshots) {
+    snapshots.push_back({{"label", snapshot.label}, {"time", snapshot.time}, {"file", snapshot_file(snapshot)}});
+  }
+  out["snapshots"] = std::move(snapshots);
   if (!h.heap) out["heap_reason"] = h.reason;
   return out;
 }
@@ -111,6 +128,11 @@ void write_repose_result(const std::string& dir, const engine::ReposeResult& res
                          const std::string& config_bytes, const std::string& config_sha256) {
   // result.json goes last: once it exists, the folder is complete.
   write_file_atomically(dir, "config.json", config_bytes);
+  const std::vector<engine::WallSpec> walls = engine::repose_scene(config.test).walls;
+  for (const engine::ParticleSnapshot& snapshot : result.snapshots) {
+    const std::filesystem::path file = std::filesystem::path(dir) / snapshot_file(snapshot);
+    write_json_file(file.parent_path().string(), file.filename().string(), state_json(snapshot, config.test.templates, walls));
+  }
   write_json_file(dir, "result.json", repose_result_to_json(result, config, config_sha256));
 }
 

@@ -15,7 +15,11 @@ namespace ballast::scene {
 nlohmann::json repose_result_to_json(const engine::ReposeResult& result, const ReposeConfig& config,
                                      const std::string& config_sha256);
 
-/// Writes DIR/config.json (the config's bytes) and then DIR/result.json, each complete or absent.
+/// Where a snapshot's state goes in the result folder: "snapshots/<label>.json".
+std::string snapshot_file(const engine::ParticleSnapshot& snapshot);
+
+/// Writes DIR/config.json (the config's bytes), DIR/snapshots/<label>.json (each a state_json) and then
+/// DIR/result.json, each complete or absent; result.json lists the snapshots.
 /// Throws std::runtime_error when the folder cannot be written.
 void write_repose_result(const std::string& dir, const engine::ReposeResult& result, const ReposeConfig& config,
                          const std::string& config_bytes, const std::string& config_sha256);

@@ -4,6 +4,7 @@
 #include <fstream>
 #include <stdexcept>
 #include <system_error>
+#include <variant>
 
 namespace ballast::scene {
 
@@ -79,6 +80,48 @@ json particles_json(const engine::ParticleArrays& particles, const std::vector<e
     active.push_back(std::move(particle));
   }
   return active;
+}
+
+json templates_json(const std::vector<engine::ClumpTemplate>& templates) {
+  json out = json::object();
+  for (const engine::ClumpTemplate& t : templates) {
+    json spheres = json::array();
+    for (const engine::TemplateSphere& s : t.spheres) spheres.push_back({{"centre", vec3_json(s.centre)}, {"radius", s.radius}});
+    out[t.name] = {{"spheres", std::move(spheres)}};
+  }
+  return out;
+}
+
+json walls_json(const std::vector<engine::WallSpec>& walls, const std::vector<engine::Vec3>& displacements) {
+  json out = json::array();
+  for (std::size_t w = 0; w < walls.size(); ++w) {
+    const engine::Vec3 moved = w < displacements.size() ? displacements[w] : engine::Vec3::Zero();
+    json wall = {{"material", walls[w].material}};
+    if (const auto* plane = std::get_if<engine::PlaneShape>(&walls[w].shape)) {
+      wall.update({{"type", "plane"}, {"point", vec3_json(plane->point + moved)}, {"normal", vec3_json(plane->normal)}});
+    } else if (const auto* tube = std::get_if<engine::CylinderShape>(&walls[w].shape)) {
+      wall.update({{"type", "cylinder"},
+                   {"base", vec3_json(tube->base + moved)},
+                   {"axis", vec3_json(tube->axis)},
+                   {"radius", tube->radius},
+                   {"height", tube->height}});
+    } else {
+      const auto& mesh = std::get<engine::MeshShape>(walls[w].shape);
+      wall.update({{"type", "mesh"}, {"stl", mesh.source}, {"displacement", vec3_json(moved)}});
+    }
+    out.push_back(std::move(wall));
+  }
+  return out;
+}
+
+json state_json(const engine::ParticleSnapshot& snapshot, const std::vector<engine::ClumpTemplate>& templates,
+                const std::vector<engine::WallSpec>& walls) {
+  return {{"format", "ballast-state-1"},
+          {"label", snapshot.label},
+          {"time", snapshot.time},
+          {"templates", templates_json(templates)},
+          {"walls", walls_json(walls, snapshot.wall_displacements)},
+          {"particles", particles_json(snapshot.particles, templates)}};
 }
 
 json fill_json(const engine::FillResult& f) {

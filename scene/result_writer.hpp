@@ -13,6 +13,15 @@ nlohmann::json vec3_json(const engine::Vec3& v);
 /// angular_velocity, and radius (lone spheres) or template name, scale and orientation [w, x, y, z] (clumps).
 nlohmann::json particles_json(const engine::ParticleArrays& particles,
                               const std::vector<engine::ClumpTemplate>& templates);
+/// Templates by name: {"name": {"spheres": [{"centre": [x, y, z], "radius": r}, ...]}} (template frame, m).
+nlohmann::json templates_json(const std::vector<engine::ClumpTemplate>& templates);
+/// Walls as a scene file gives them (type, material index, shape fields), moved by `displacements` (m, per
+/// wall; empty: not moved). A mesh wall gives its STL path and displacement instead of its triangles.
+nlohmann::json walls_json(const std::vector<engine::WallSpec>& walls, const std::vector<engine::Vec3>& displacements);
+/// A particle state a renderer or a new scene can read: {"format": "ballast-state-1", "label", "time",
+/// "templates", "walls", "particles"} (see particles_json, templates_json, walls_json).
+nlohmann::json state_json(const engine::ParticleSnapshot& snapshot, const std::vector<engine::ClumpTemplate>& templates,
+                          const std::vector<engine::WallSpec>& walls);
 /// Particles that left the domain: id, time, position.
 nlohmann::json lost_particles_json(const std::vector<engine::LostParticle>& lost);
 /// What a rain fill produced, with its target and realised grading.

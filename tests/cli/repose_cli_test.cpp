@@ -40,6 +40,26 @@ TEST_CASE("ballast repose runs a scaled test and writes the measured heap", "[cl
   CHECK(r["simulated_time"].get<double>() > 1.0);
   CHECK(r["wall_time"].get<double>() > 0.0);
   CHECK(read_text(out_dir / "config.json") == read_text(kData + "/repose_small.json"));
+
+  // Snapshots for pictures: the filled cylinder, mid-lift and the final heap, each a renderable state.
+  REQUIRE(r["snapshots"].size() == 3);
+  const char* labels[] = {"filled", "lift", "final"};
+  double previous = 0.0;
+  for (int k = 0; k < 3; ++k) {
+    const json& entry = r["snapshots"][k];
+    CHECK(entry["label"] == labels[k]);
+    CHECK(entry["time"].get<double>() > previous);
+    previous = entry["time"].get<double>();
+    const json state = json::parse(read_text(out_dir / entry["file"].get<std::string>()));
+    CHECK(state["format"] == "ballast-state-1");
+    CHECK(state["particles"].size() == r["particle_count"].get<std::size_t>());
+    REQUIRE(state["walls"].size() == 2);
+    CHECK(state["walls"][1]["type"] == "cylinder");
+  }
+  // The cylinder stands on the floor when filled and is lifted clear of the heap at the end.
+  const json filled = json::parse(read_text(out_dir / "snapshots/filled.json"));
+  CHECK(filled["walls"][1]["base"][2] == 0.0);
+  CHECK(r["walls"][1]["base"][2].get<double>() > r["apex_height"].get<double>() - 0.03);
 }
 
 TEST_CASE("ballast repose refuses a bad config naming the field, and writes nothing", "[cli][repose]") {

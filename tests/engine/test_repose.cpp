@@ -71,6 +71,27 @@ TEST_CASE("a scaled repose test fills, strikes off, lifts, settles and measures 
   CHECK(r.heap.heap_bodies + r.heap.stray_bodies == r.body_count);
   CHECK(r.mass == Approx(r.fill.mass).margin(r.fill.mass * 0.5));
   CHECK(r.sphere_steps > static_cast<double>(r.steps));
+  REQUIRE(r.snapshots.size() == 3);
+  CHECK(r.snapshots[0].label == "filled");
+  CHECK(r.snapshots[0].time == r.lift_start_time);
+  CHECK(r.snapshots[1].label == "lift");
+  CHECK(r.snapshots[1].time > r.lift_start_time);
+  CHECK(r.snapshots[1].time < r.cylinder_clear_time);
+  CHECK(r.snapshots[2].label == "final");
+  CHECK(r.snapshots[2].time == r.simulated_time);
+  CHECK(r.snapshots[2].particles.position == r.final_particles.position);
+}
+
+TEST_CASE("a repose test keeps snapshots at requested times", "[repose]") {
+  ReposeTest t = small_test(0.56, 0.27, 1, false);
+  t.snapshot_times = {1.5, 0.5};
+  const ReposeResult r = run_repose_test(t);
+  REQUIRE(r.snapshots.size() == 5);
+  CHECK(r.snapshots[2].label == "t=0.500000");
+  CHECK(r.snapshots[2].time >= 0.5);
+  CHECK(r.snapshots[3].label == "t=1.500000");
+  CHECK(r.snapshots[3].time >= 1.5);
+  CHECK(r.snapshots[3].time < 1.5 + 0.25);  // the fill looks at the run at least every batch's fall
 }
 
 TEST_CASE("the same repose config and seed give the same heap, on one thread or two", "[repose]") {
