@@ -14,10 +14,17 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(valijson REQUIRED)
 find_package(Threads REQUIRED)
+# The job service: SQLite for its store, Debian's compiled cpp-httplib (through pkg-config, so that the
+# header's feature macros match the library) for its HTTP.
+find_package(SQLite3 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 
 add_subdirectory(engine)
 add_subdirectory(scene)
 add_subdirectory(stats)
+add_subdirectory(jobs)
+add_subdirectory(server)
 add_subdirectory(cli)
 add_subdirectory(bench)
 

@@ -3,7 +3,9 @@ add_executable(ballast
   main.cpp
   repose_command.cpp
   run_command.cpp
+  serve_command.cpp
   shapes_command.cpp
   stats_commands.cpp
+  submit_command.cpp
 )
-target_link_libraries(ballast PRIVATE ballast_scene ballast_stats)
+target_link_libraries(ballast PRIVATE ballast_scene ballast_stats ballast_server)

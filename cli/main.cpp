@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "cli/commands.hpp"
+#include "cli/service_commands.hpp"
 #include "cli/stats_commands.hpp"
 #include "engine/errors.hpp"
 #include "engine/simulation.hpp"
@@ -50,6 +51,9 @@ constexpr Command kCommands[] = {
     {"desirability", "--goal FIT=GOAL", "several responses at once (Derringer-Suich)", desirability_command},
     {"ttest", "--sample X,.. --mu M", "t tests and equivalence (TOST) for verification runs", ttest_command},
     {"lab", "repose DATA.json", "laboratory angle of repose, seed paper Eqs. (2)-(7)", lab_command},
+    {"serve", "[--db FILE] [--port N] [--workers N] [--data DIR]", "the job service (HTTP API under /api/v1)", serve_command},
+    {"submit", "REQUEST.json [--wait] [--server URL]", "submit a job to the service; --wait follows it", submit_command},
+    {"status", "ID [--server URL]", "print a job of the service", status_command},
     {"version", "", "print the engine version", version_command},
     {"help", "", "print this help", help_command},
 };

@@ -29,3 +29,18 @@ target_compile_definitions(ballast_cli_tests PRIVATE BALLAST_EXE="$<TARGET_FILE:
                                                      BALLAST_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 add_dependencies(ballast_cli_tests ballast)
 catch_discover_tests(ballast_cli_tests TEST_PREFIX "cli: ")
+
+# The job service without HTTP: store, queue, workers, pipeline (tiny repose runs).
+file(GLOB JOBS_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/jobs/*.cpp)
+add_executable(ballast_jobs_tests ${JOBS_TESTS})
+target_link_libraries(ballast_jobs_tests PRIVATE ballast_test_main ballast_jobs)
+target_compile_definitions(ballast_jobs_tests PRIVATE BALLAST_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+catch_discover_tests(ballast_jobs_tests TEST_PREFIX "jobs: ")
+
+# The HTTP edge in process: request validation, problem mapping, and agreement with schemas/openapi.json.
+file(GLOB SERVER_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/server/*.cpp)
+add_executable(ballast_server_tests ${SERVER_TESTS})
+target_link_libraries(ballast_server_tests PRIVATE ballast_test_main ballast_server)
+target_include_directories(ballast_server_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(ballast_server_tests PRIVATE BALLAST_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+catch_discover_tests(ballast_server_tests TEST_PREFIX "server: ")

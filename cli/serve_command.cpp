@@ -1,0 +1,83 @@
+// `ballast serve`: the job service on one SQLite file. Signals are blocked before any thread starts and
+// taken by sigwait in this thread, which then stops the server and the workers: cpp-httplib's stop() is not
+// safe from a signal handler.
+#include <signal.h>
+
+#include <iostream>
+#include <thread>
+
+#include "cli/commands.hpp"
+#include "cli/service_commands.hpp"
+#include "jobs/service.hpp"
+#include "server/api_server.hpp"
+
+namespace ballast::cli {
+
+namespace {
+
+int whole(const std::string& option, const std::string& text, int low, int high) {
+  std::size_t used = 0;
+  int value = 0;
+  try {
+    value = std::stoi(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != text.size() || value < low || value > high)
+    throw UsageError(option + ": '" + text + "' must be a whole number from " + std::to_string(low) + " to " +
+                     std::to_string(high));
+  return value;
+}
+
+}  // namespace
+
+int serve_command(const std::vector<std::string>& args) {
+  jobs::ServiceOptions options;
+  std::string host = "127.0.0.1";
+  int port = 8080;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    if (i + 1 == args.size()) throw UsageError("serve: " + a + " needs a value (or is not an option)");
+    const std::string& v = args[++i];
+    if (a == "--db") {
+      options.database = v;
+    } else if (a == "--data") {
+      options.data_dir = v;
+    } else if (a == "--host") {
+      host = v;
+    } else if (a == "--port") {
+      port = whole("--port", v, 0, 65535);
+    } else if (a == "--workers") {
+      options.workers = whole("--workers", v, 0, 256);
+    } else {
+      throw UsageError("serve: unknown option '" + a + "'");
+    }
+  }
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGINT);
+  sigaddset(&signals, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+
+  jobs::Service service(options);
+  server::ApiServer api(service);
+  const int bound = api.bind(host, port);
+  if (bound < 0) {
+    std::cerr << "error: serve: cannot listen on " << host << ":" << port << "\n";
+    return kExitFailure;
+  }
+  service.start();
+  std::thread http([&] { api.listen(); });
+  // Tests and scripts read this line for the port (with --port 0 the system picks a free one).
+  std::cerr << "ballast serve: listening on http://" << host << ":" << bound << " (database " << options.database
+            << ", data " << options.data_dir << ", " << options.workers << " workers)" << std::endl;
+  int received = 0;
+  sigwait(&signals, &received);
+  std::cerr << "ballast serve: signal " << received << ", stopping (running runs go back to the queue)" << std::endl;
+  api.stop();
+  http.join();
+  service.stop();
+  return kExitOk;
+}
+
+}  // namespace ballast::cli

@@ -1,0 +1,76 @@
+#include "jobs/repose_runner.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+#include "engine/errors.hpp"
+#include "engine/repose_test.hpp"
+#include "scene/json_fields.hpp"
+#include "scene/repose_config.hpp"
+#include "scene/repose_result_writer.hpp"
+#include "scene/sha256.hpp"
+
+namespace ballast::jobs {
+
+using nlohmann::json;
+
+RunOutcome run_repose(const json& config, const std::string& run_dir, const std::atomic<bool>* stop,
+                      const std::function<void(const RunProgress&)>& progress) {
+  RunOutcome outcome;
+  const std::string bytes = config.dump(2);
+  scene::ReposeConfig parsed;
+  try {
+    parsed = scene::parse_repose_config(config, ".");
+  } catch (const scene::SceneFileError& error) {
+    outcome.state = RunState::Failed;
+    outcome.error = std::string("repose config: ") + error.what();
+    return outcome;
+  }
+  parsed.test.stop = stop;
+  const double lift_duration = parsed.test.cylinder_height / parsed.test.lift_speed;
+  const double settle = parsed.test.max_settle_time;
+  double lift_start = -1.0;
+  const auto report = [&](engine::ReposePhase phase, const engine::Simulation& sim) {
+    if (!progress) return;
+    const double t = sim.time();
+    if (phase != engine::ReposePhase::Fill && lift_start < 0.0) lift_start = t;
+    const double expected = (lift_start < 0.0 ? t : lift_start) + lift_duration + settle;
+    progress({engine::phase_name(phase), t, std::clamp(t / expected, 0.0, 1.0)});
+  };
+  engine::ReposeResult result;
+  try {
+    result = engine::run_repose_test(parsed.test, report);
+  } catch (const engine::SimulationError& error) {
+    outcome.state = RunState::Failed;
+    outcome.error = std::string("simulation stopped: ") + error.what();
+    return outcome;
+  } catch (const engine::SceneError& error) {
+    outcome.state = RunState::Failed;
+    outcome.error = std::string("scene: ") + error.what();
+    return outcome;
+  }
+  const std::string sha = scene::sha256_hex(bytes);
+  std::filesystem::create_directories(run_dir);
+  scene::write_repose_result(run_dir, result, parsed, bytes, sha);
+  json stored = scene::repose_result_to_json(result, parsed, sha);
+  // The particles (megabytes for a full-size heap) stay in the result folder; the row keeps the rest.
+  stored.erase("particles");
+  stored["result_folder"] = run_dir;
+  const engine::HeapMeasurement& h = result.heap;
+  outcome.state = RunState::Succeeded;
+  outcome.wall_time = result.wall_time;
+  outcome.heap = h.heap;
+  if (h.heap && std::isfinite(h.angle_of_repose_deg)) outcome.angle_deg = h.angle_of_repose_deg;
+  if (h.heap && std::isfinite(h.slope_fit_angle_deg)) outcome.slope_fit_angle_deg = h.slope_fit_angle_deg;
+  outcome.apex_height = h.apex_height;
+  outcome.base_radii = h.base_radii;
+  outcome.direction_angles_deg = h.direction_angles_deg;
+  for (double a : h.slope_fit_angles_deg) {
+    outcome.slope_fit_angles_deg.push_back(h.heap && std::isfinite(a) ? std::optional<double>(a) : std::nullopt);
+  }
+  outcome.result = stored.dump();
+  return outcome;
+}
+
+}  // namespace ballast::jobs

@@ -1,0 +1,29 @@
+#pragma once
+/// One DEM repose run of a job: the config in, the measured heap out, the full result folder written under
+/// the data folder. Progress goes to a callback as an estimated fraction of the run's simulated time.
+#include <atomic>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "jobs/store.hpp"
+
+namespace ballast::jobs {
+
+/// Where a running run is.
+struct RunProgress {
+  std::string phase;            ///< "fill", "lift" or "settle"
+  double simulated_time = 0.0;  ///< s
+  /// Simulated time over an upper estimate of the run's whole simulated time (the fill so far, the lift,
+  /// cylinder_height / lift_speed, and max_settle_time): rises steadily, and ends below 1 when the heap
+  /// comes to rest early.
+  double fraction = 0.0;
+};
+
+/// Runs the repose test of `config` (a repose CONFIG.json object) and writes DATA_DIR/runs/RUN_ID/
+/// (config.json, result.json). A simulation that stops on a guard is a failed outcome, not an exception;
+/// a set `stop` throws engine::RunCancelled.
+RunOutcome run_repose(const nlohmann::json& config, const std::string& run_dir, const std::atomic<bool>* stop,
+                      const std::function<void(const RunProgress&)>& progress);
+
+}  // namespace ballast::jobs

@@ -1,0 +1,196 @@
+#include "jobs/service.hpp"
+
+#include <chrono>
+#include <filesystem>
+#include <iostream>
+
+#include "engine/errors.hpp"
+#include "engine/simulation.hpp"
+#include "jobs/errors.hpp"
+#include "jobs/pipeline.hpp"
+#include "stats/errors.hpp"
+
+namespace ballast::jobs {
+
+using nlohmann::json;
+
+Service::Service(ServiceOptions options) : options_(std::move(options)), store_(options_.database) {
+  if (options_.workers < 0) throw std::invalid_argument("workers must be >= 0");
+}
+
+Service::~Service() { stop(); }
+
+void Service::start() {
+  std::filesystem::create_directories(options_.data_dir);
+  const std::int64_t requeued = store_.requeue_interrupted_runs();
+  if (requeued > 0) std::cerr << "ballast serve: " << requeued << " interrupted run(s) queued again\n";
+  for (std::int64_t job : store_.stalled_jobs()) store_.transaction([&] { advance(job); });
+  stopping_ = false;
+  for (int i = 0; i < options_.workers; ++i) threads_.emplace_back([this] { work(); });
+}
+
+void Service::stop() {
+  stopping_ = true;
+  {
+    std::lock_guard lock(runs_mutex_);
+    for (auto& [id, flag] : stop_flags_) *flag = true;
+  }
+  wake_.notify_all();
+  for (std::thread& t : threads_) t.join();
+  threads_.clear();
+}
+
+std::int64_t Service::submit(const JobRequest& request) {
+  const std::int64_t id = store_.create_job(request.kind, request.name, request.priority, request.full.dump(),
+                                            first_stage(request.kind), planned_run_count(request),
+                                            first_stage_runs(request), engine::engine_version());
+  if (!request.target.lab_angles_deg.empty() && request.full.contains("lab")) {
+    store_.save_lab_set(id, request.full["lab"].dump(), request.target.lab_angles_deg.size(), request.target.mean_deg,
+                        request.target.lab_sd_deg.value_or(0.0), request.target.tolerance_deg);
+  }
+  wake_.notify_all();
+  return id;
+}
+
+JobRow Service::cancel(std::int64_t job_id) {
+  {
+    std::lock_guard lock(runs_mutex_);
+    for (std::int64_t run : store_.cancel_job(job_id)) {
+      const auto it = stop_flags_.find(run);
+      if (it != stop_flags_.end()) *it->second = true;
+    }
+  }
+  return *store_.job(job_id);
+}
+
+std::vector<RunningRun> Service::running_runs(std::int64_t job_id) const {
+  std::lock_guard lock(runs_mutex_);
+  std::vector<RunningRun> out;
+  for (const auto& [id, run] : running_) {
+    if (run.job_id == job_id) out.push_back(run);
+  }
+  return out;
+}
+
+void Service::work() {
+  while (!stopping_) {
+    std::optional<RunRow> run;
+    try {
+      run = store_.claim_next_run(engine::engine_version());
+    } catch (const std::exception& error) {
+      std::cerr << "ballast serve: cannot claim a run: " << error.what() << "\n";
+    }
+    if (!run) {
+      std::unique_lock lock(wake_mutex_);
+      wake_.wait_for(lock, std::chrono::milliseconds(250));
+      continue;
+    }
+    execute(*run);
+  }
+}
+
+void Service::execute(const RunRow& run) {
+  auto flag = std::make_shared<std::atomic<bool>>(false);
+  {
+    // Registered under the same lock cancel() takes, then checked: a cancel between the claim and here
+    // still stops this run.
+    std::lock_guard lock(runs_mutex_);
+    stop_flags_[run.id] = flag;
+    running_[run.id] = {run.id, run.job_id, {"fill", 0.0, 0.0}};
+    const auto job = store_.job(run.job_id);
+    if (!job || job->state == JobState::Cancelled || stopping_) *flag = true;
+  }
+  RunOutcome outcome;
+  bool interrupted = false;
+  try {
+    const std::string dir = (std::filesystem::path(options_.data_dir) / "runs" / std::to_string(run.id)).string();
+    outcome = run_repose(json::parse(run.input), dir, flag.get(), [&](const RunProgress& p) {
+      std::lock_guard lock(runs_mutex_);
+      running_[run.id].progress = p;
+    });
+  } catch (const engine::RunCancelled&) {
+    interrupted = stopping_;
+    outcome.state = RunState::Cancelled;
+    outcome.error = "cancelled";
+  } catch (const std::exception& error) {
+    outcome.state = RunState::Failed;
+    outcome.error = error.what();
+  }
+  {
+    std::lock_guard lock(runs_mutex_);
+    stop_flags_.erase(run.id);
+    running_.erase(run.id);
+  }
+  try {
+    if (interrupted) {
+      store_.requeue_run(run.id);
+      return;
+    }
+    store_.transaction([&] {
+      store_.record_run(run.id, outcome);
+      advance(run.job_id);
+    });
+  } catch (const std::exception& error) {
+    std::cerr << "ballast serve: cannot record run " << run.id << ": " << error.what() << "\n";
+  }
+  wake_.notify_all();
+}
+
+void Service::advance(std::int64_t job_id) {
+  const auto job = store_.job(job_id);
+  if (!job || is_final(job->state)) return;
+  std::vector<RunRow> stage_runs;
+  for (RunRow& r : store_.runs_of(job_id)) {
+    if (r.stage != job->stage) continue;
+    if (r.state == RunState::Queued || r.state == RunState::Running) return;
+    stage_runs.push_back(std::move(r));
+  }
+  try {
+    start_next_stage(*job, stored_request(job->request), stage_runs);
+  } catch (const stats::InputError& error) {
+    store_.finish_job(job_id, JobState::Failed, "", std::string(job->stage) + " stage: " + error.what());
+  } catch (const RequestError& error) {
+    store_.finish_job(job_id, JobState::Failed, "", std::string("stored request: ") + error.what());
+  } catch (const nlohmann::json::exception& error) {
+    store_.finish_job(job_id, JobState::Failed, "", std::string("stored data: ") + error.what());
+  }
+}
+
+void Service::start_next_stage(const JobRow& job, const JobRequest& request, const std::vector<RunRow>& runs) {
+  if (job.stage == "single") {
+    const RunRow& run = runs.at(0);
+    if (run.state != RunState::Succeeded) {
+      store_.finish_job(job.id, JobState::Failed, "", "run " + std::to_string(run.id) + " " + state_name(run.state) + ": " + run.error);
+      return;
+    }
+    const json result = {{"run_id", run.id}, {"heap", run.heap},
+                         {"angle_of_repose_deg", run.angle_deg ? json(*run.angle_deg) : json(nullptr)},
+                         {"slope_fit_angle_deg", run.slope_fit_angle_deg ? json(*run.slope_fit_angle_deg) : json(nullptr)},
+                         {"parameters", json::parse(run.parameters)}, {"seed", run.seed}};
+    store_.finish_job(job.id, JobState::Succeeded, result.dump(), "");
+    return;
+  }
+  if (job.stage == "design") {
+    CalibrationAnalysis analysis = analyse_design(request, runs, engine::engine_version());
+    analysis.surface.job_id = job.id;
+    store_.save_surface(analysis.surface);
+    if (request.verification.repeats == 0) {
+      store_.finish_job(job.id, JobState::Succeeded, analysis.summary.dump(), "");
+      return;
+    }
+    store_.add_stage(job.id, "verification", verification_runs(request, analysis.best_parameters));
+    return;
+  }
+  // Verification (its own job, or a calibration's last stage).
+  json result = json::object();
+  if (job.kind == JobKind::Calibration) {
+    const auto surface = store_.surface(job.id);
+    const json optimum = json::parse(surface->optimum);
+    result = {{"optimum", optimum.at("best")}, {"optimum_status", optimum.at("status")},
+              {"parameters", json::parse(runs.at(0).parameters)}};
+  }
+  result["verification"] = verification_report(request, runs);
+  store_.finish_job(job.id, JobState::Succeeded, result.dump(), "");
+}
+
+}  // namespace ballast::jobs

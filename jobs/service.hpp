@@ -1,0 +1,80 @@
+#pragma once
+/// The job service without HTTP: the store, the queue of runs and the worker threads that run them. A
+/// job's runs spread over the workers; a run's result is committed in one transaction with whatever the
+/// run completes (the next stage's runs, the surface, the job's end), so a crash at any moment leaves
+/// either the run done and its consequences recorded, or neither.
+#include <atomic>
+#include <condition_variable>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "jobs/job_request.hpp"
+#include "jobs/repose_runner.hpp"
+#include "jobs/store.hpp"
+
+namespace ballast::jobs {
+
+/// Where the service keeps its state and how many runs it makes at once.
+struct ServiceOptions {
+  std::string database = "ballast.db";  ///< the SQLite file
+  std::string data_dir = "ballast-data";  ///< result folders: DATA/runs/RUN_ID/
+  int workers = 2;                        ///< runs at once
+};
+
+/// A running run's progress, for GET /jobs/{id}.
+struct RunningRun {
+  std::int64_t run_id = 0, job_id = 0;
+  RunProgress progress;
+};
+
+/// The queue and its workers over one store.
+class Service {
+ public:
+  /// Opens the store (migrating it); no worker runs until start().
+  explicit Service(ServiceOptions options);
+  /// Stops the workers (their runs go back to the queue).
+  ~Service();
+  Service(const Service&) = delete;
+  Service& operator=(const Service&) = delete;
+
+  /// Re-queues runs a dead process left running, finishes stages a crash left complete, starts workers.
+  void start();
+  /// Stops the workers within a step of their runs; interrupted runs are queued again, not lost.
+  void stop();
+
+  /// Stores the job and its first runs; returns the id. The request must be normalised.
+  std::int64_t submit(const JobRequest& request);
+  /// Cancels a job: queued runs are dropped and running ones stop within a step. Throws NotFound or
+  /// Conflict (already final).
+  JobRow cancel(std::int64_t job_id);
+  /// The progress of the runs now running for a job.
+  std::vector<RunningRun> running_runs(std::int64_t job_id) const;
+
+  /// The store, for reads.
+  Store& store() { return store_; }
+  /// Worker threads.
+  int workers() const { return options_.workers; }
+
+ private:
+  void work();
+  void execute(const RunRow& run);
+  void advance(std::int64_t job_id);
+  void start_next_stage(const JobRow& job, const JobRequest& request, const std::vector<RunRow>& runs);
+
+  ServiceOptions options_;
+  Store store_;
+  std::vector<std::thread> threads_;
+  std::atomic<bool> stopping_{false};
+  std::mutex wake_mutex_;
+  std::condition_variable wake_;
+  mutable std::mutex runs_mutex_;  ///< guards the two maps below, and pairs cancel() with run start
+  std::map<std::int64_t, std::shared_ptr<std::atomic<bool>>> stop_flags_;
+  std::map<std::int64_t, RunningRun> running_;
+};
+
+}  // namespace ballast::jobs

@@ -1,0 +1,423 @@
+#include "jobs/store.hpp"
+
+#include <array>
+
+#include "jobs/errors.hpp"
+
+namespace ballast::jobs {
+
+namespace {
+
+// Migration i takes a file from version i to i + 1. Append, never edit: files in the field went through the
+// old ones.
+const std::array<const char*, 2> kMigrations = {
+    // 0 -> 1: the tables.
+    R"sql(
+CREATE TABLE jobs (
+  id INTEGER PRIMARY KEY,
+  kind TEXT NOT NULL, name TEXT NOT NULL, priority INTEGER NOT NULL,
+  state TEXT NOT NULL, stage TEXT NOT NULL,
+  request TEXT NOT NULL,                       -- the full request, every default filled in
+  planned_runs INTEGER NOT NULL,
+  created_at TEXT NOT NULL, started_at TEXT, finished_at TEXT,
+  error TEXT, result TEXT, engine_version TEXT NOT NULL);
+CREATE TABLE runs (
+  id INTEGER PRIMARY KEY,
+  job_id INTEGER NOT NULL REFERENCES jobs(id),
+  stage TEXT NOT NULL, idx INTEGER NOT NULL,
+  state TEXT NOT NULL,
+  parameters TEXT NOT NULL, seed INTEGER NOT NULL,
+  input TEXT NOT NULL,                         -- the full repose config of the run
+  point TEXT NOT NULL,
+  engine_version TEXT, started_at TEXT, finished_at TEXT, error TEXT,
+  wall_time REAL, angle_deg REAL, slope_fit_angle_deg REAL, heap INTEGER NOT NULL DEFAULT 0,
+  attempts INTEGER NOT NULL DEFAULT 0,
+  result TEXT,                                 -- result.json without the particles
+  UNIQUE (job_id, stage, idx));
+CREATE TABLE measurements (                    -- per run and measuring direction
+  run_id INTEGER NOT NULL REFERENCES runs(id),
+  direction INTEGER NOT NULL,
+  base_radius REAL NOT NULL, direction_angle_deg REAL, slope_fit_angle_deg REAL, apex_height REAL NOT NULL,
+  PRIMARY KEY (run_id, direction));
+CREATE TABLE surfaces (
+  job_id INTEGER PRIMARY KEY REFERENCES jobs(id),
+  response TEXT NOT NULL, terms TEXT NOT NULL, coefficients TEXT NOT NULL, anova TEXT NOT NULL,
+  statistics TEXT NOT NULL, selection TEXT NOT NULL, optimum TEXT NOT NULL, grid TEXT NOT NULL,
+  data TEXT NOT NULL,                          -- the runs the fit used: settings, seed, angle
+  created_at TEXT NOT NULL, engine_version TEXT NOT NULL);
+CREATE TABLE lab_sets (
+  id INTEGER PRIMARY KEY,
+  job_id INTEGER NOT NULL REFERENCES jobs(id),
+  data TEXT NOT NULL, n INTEGER NOT NULL, mean_deg REAL NOT NULL, sd_deg REAL NOT NULL, se_deg REAL NOT NULL,
+  created_at TEXT NOT NULL);
+)sql",
+    // 1 -> 2: the queue's claim looks runs up by state; without the index each claim scans every run ever made.
+    R"sql(
+CREATE INDEX runs_by_state ON runs (state, job_id, stage, idx);
+CREATE INDEX jobs_by_state ON jobs (state, kind);
+)sql",
+};
+
+constexpr const char* kJobColumns =
+    "id, kind, name, priority, state, stage, request, planned_runs, created_at, coalesce(started_at, ''), "
+    "coalesce(finished_at, ''), coalesce(error, ''), coalesce(result, ''), engine_version";
+
+JobRow read_job(const Statement& s) {
+  JobRow job;
+  job.id = s.integer(0);
+  job.kind = parse_kind(s.text(1)).value_or(JobKind::Repose);
+  job.name = s.text(2);
+  job.priority = s.integer(3);
+  job.state = parse_job_state(s.text(4)).value_or(JobState::Failed);
+  job.stage = s.text(5);
+  job.request = s.text(6);
+  job.planned_runs = s.integer(7);
+  job.created_at = s.text(8);
+  job.started_at = s.text(9);
+  job.finished_at = s.text(10);
+  job.error = s.text(11);
+  job.result = s.text(12);
+  job.engine_version = s.text(13);
+  return job;
+}
+
+constexpr const char* kRunColumns =
+    "id, job_id, stage, idx, state, parameters, seed, input, point, coalesce(engine_version, ''), "
+    "coalesce(started_at, ''), coalesce(finished_at, ''), coalesce(error, ''), wall_time, angle_deg, "
+    "slope_fit_angle_deg, heap, attempts";
+
+RunRow read_run(const Statement& s) {
+  RunRow run;
+  run.id = s.integer(0);
+  run.job_id = s.integer(1);
+  run.stage = s.text(2);
+  run.index = s.integer(3);
+  run.state = parse_run_state(s.text(4)).value_or(RunState::Failed);
+  run.parameters = s.text(5);
+  run.seed = s.integer(6);
+  run.input = s.text(7);
+  run.point = s.text(8);
+  run.engine_version = s.text(9);
+  run.started_at = s.text(10);
+  run.finished_at = s.text(11);
+  run.error = s.text(12);
+  run.wall_time = s.real(13);
+  run.angle_deg = s.real(14);
+  run.slope_fit_angle_deg = s.real(15);
+  run.heap = s.integer(16) != 0;
+  run.attempts = s.integer(17);
+  return run;
+}
+
+void insert_runs(Database& db, std::int64_t job_id, const std::vector<RunPlan>& runs) {
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    Statement s(db,
+                "INSERT INTO runs (job_id, stage, idx, state, parameters, seed, input, point) "
+                "VALUES (?, ?, ?, 'queued', ?, ?, ?, ?)");
+    s.bind(1, job_id).bind(2, runs[i].stage).bind(3, static_cast<std::int64_t>(i)).bind(4, runs[i].parameters);
+    s.bind(5, runs[i].seed).bind(6, runs[i].input).bind(7, runs[i].point).run();
+  }
+}
+
+}  // namespace
+
+int current_schema_version() { return static_cast<int>(kMigrations.size()); }
+
+Store::Store(const std::string& path) : db_(path) { migrate(); }
+
+void Store::migrate() {
+  std::lock_guard lock(mutex_);
+  db_.execute("CREATE TABLE IF NOT EXISTS schema_version (version INTEGER NOT NULL)");
+  int version = schema_version();
+  if (version > current_schema_version()) {
+    throw StoreError("the database has schema version " + std::to_string(version) + ", newer than this build's " +
+                     std::to_string(current_schema_version()) + ": use a newer ballast");
+  }
+  while (version < current_schema_version()) {
+    transaction([&] {
+      db_.execute(kMigrations[static_cast<std::size_t>(version)]);
+      db_.execute("DELETE FROM schema_version");
+      Statement(db_, "INSERT INTO schema_version (version) VALUES (?)").bind(1, std::int64_t{version + 1}).run();
+    });
+    ++version;
+  }
+}
+
+int Store::schema_version() {
+  std::lock_guard lock(mutex_);
+  Statement s(db_, "SELECT coalesce(max(version), 0) FROM schema_version");
+  s.step();
+  return static_cast<int>(s.integer(0));
+}
+
+void Store::transaction(const std::function<void()>& body) {
+  std::lock_guard lock(mutex_);
+  if (depth_ > 0) {
+    body();
+    return;
+  }
+  db_.execute("BEGIN IMMEDIATE");
+  ++depth_;
+  try {
+    body();
+    db_.execute("COMMIT");
+    --depth_;
+  } catch (...) {
+    --depth_;
+    try {
+      db_.execute("ROLLBACK");
+    } catch (const StoreError&) {
+      // SQLite rolls back by itself after some errors; the original error is the one to report.
+    }
+    throw;
+  }
+}
+
+std::int64_t Store::create_job(JobKind kind, const std::string& name, std::int64_t priority,
+                               const std::string& request, const std::string& stage, std::int64_t planned_runs,
+                               const std::vector<RunPlan>& runs, const std::string& engine_version) {
+  std::int64_t id = 0;
+  transaction([&] {
+    Statement s(db_,
+                "INSERT INTO jobs (kind, name, priority, state, stage, request, planned_runs, created_at, "
+                "engine_version) VALUES (?, ?, ?, 'queued', ?, ?, ?, ?, ?)");
+    s.bind(1, std::string(kind_name(kind))).bind(2, name).bind(3, priority).bind(4, stage).bind(5, request);
+    s.bind(6, planned_runs).bind(7, utc_now()).bind(8, engine_version).run();
+    id = db_.last_insert_id();
+    insert_runs(db_, id, runs);
+  });
+  return id;
+}
+
+void Store::add_stage(std::int64_t job_id, const std::string& stage, const std::vector<RunPlan>& runs) {
+  transaction([&] {
+    Statement(db_, "UPDATE jobs SET stage = ? WHERE id = ?").bind(1, stage).bind(2, job_id).run();
+    insert_runs(db_, job_id, runs);
+  });
+}
+
+std::optional<JobRow> Store::job(std::int64_t id) {
+  std::lock_guard lock(mutex_);
+  Statement s(db_, std::string("SELECT ") + kJobColumns + " FROM jobs WHERE id = ?");
+  s.bind(1, id);
+  if (!s.step()) return std::nullopt;
+  return read_job(s);
+}
+
+std::pair<std::vector<JobRow>, std::int64_t> Store::jobs(const JobQuery& query) {
+  std::lock_guard lock(mutex_);
+  const std::string where = " WHERE (?1 IS NULL OR state = ?1) AND (?2 IS NULL OR kind = ?2)";
+  const auto bind_filter = [&](Statement& s) {
+    s.bind(1, query.state ? std::optional<std::string>(state_name(*query.state)) : std::nullopt);
+    s.bind(2, query.kind ? std::optional<std::string>(kind_name(*query.kind)) : std::nullopt);
+  };
+  Statement s(db_, std::string("SELECT ") + kJobColumns + " FROM jobs" + where + " ORDER BY id DESC LIMIT ?3 OFFSET ?4");
+  bind_filter(s);
+  s.bind(3, query.limit).bind(4, query.offset);
+  std::vector<JobRow> rows;
+  while (s.step()) rows.push_back(read_job(s));
+  Statement count(db_, "SELECT count(*) FROM jobs" + where);
+  bind_filter(count);
+  count.step();
+  return {rows, count.integer(0)};
+}
+
+std::vector<RunRow> Store::runs_of(std::int64_t job_id) {
+  std::lock_guard lock(mutex_);
+  // Stages in the order a job makes them: "design" sorts before "verification", "single" is alone.
+  Statement s(db_, std::string("SELECT ") + kRunColumns + " FROM runs WHERE job_id = ? ORDER BY stage, idx");
+  s.bind(1, job_id);
+  std::vector<RunRow> rows;
+  while (s.step()) rows.push_back(read_run(s));
+  return rows;
+}
+
+std::optional<RunRow> Store::run(std::int64_t id) {
+  std::lock_guard lock(mutex_);
+  Statement s(db_, std::string("SELECT ") + kRunColumns + " FROM runs WHERE id = ?");
+  s.bind(1, id);
+  if (!s.step()) return std::nullopt;
+  return read_run(s);
+}
+
+std::string Store::run_result(std::int64_t id) {
+  std::lock_guard lock(mutex_);
+  Statement s(db_, "SELECT coalesce(result, '') FROM runs WHERE id = ?");
+  s.bind(1, id);
+  return s.step() ? s.text(0) : std::string();
+}
+
+std::pair<std::int64_t, std::int64_t> Store::run_counts() {
+  std::lock_guard lock(mutex_);
+  Statement s(db_,
+              "SELECT coalesce(sum(state = 'queued'), 0), coalesce(sum(state = 'running'), 0) FROM runs "
+              "WHERE state IN ('queued', 'running')");
+  s.step();
+  return {s.integer(0), s.integer(1)};
+}
+
+std::optional<RunRow> Store::claim_next_run(const std::string& engine_version) {
+  std::optional<RunRow> claimed;
+  transaction([&] {
+    Statement s(db_,
+                "SELECT r.id FROM runs r JOIN jobs j ON j.id = r.job_id WHERE r.state = 'queued' AND "
+                "j.state IN ('queued', 'running') ORDER BY j.priority DESC, j.id, r.stage, r.idx LIMIT 1");
+    if (!s.step()) return;
+    const std::int64_t id = s.integer(0);
+    const std::string now = utc_now();
+    Statement(db_,
+              "UPDATE runs SET state = 'running', started_at = ?, engine_version = ?, attempts = attempts + 1 "
+              "WHERE id = ?")
+        .bind(1, now)
+        .bind(2, engine_version)
+        .bind(3, id)
+        .run();
+    claimed = run(id);
+    Statement(db_,
+              "UPDATE jobs SET state = 'running', started_at = coalesce(started_at, ?) WHERE id = ? AND "
+              "state = 'queued'")
+        .bind(1, now)
+        .bind(2, claimed->job_id)
+        .run();
+  });
+  return claimed;
+}
+
+void Store::record_run(std::int64_t run_id, const RunOutcome& o) {
+  transaction([&] {
+    Statement s(db_,
+                "UPDATE runs SET state = ?, finished_at = ?, error = ?, wall_time = ?, angle_deg = ?, "
+                "slope_fit_angle_deg = ?, heap = ?, result = ? WHERE id = ?");
+    s.bind(1, std::string(state_name(o.state))).bind(2, utc_now());
+    s.bind(3, o.error.empty() ? std::optional<std::string>() : o.error).bind(4, o.wall_time);
+    s.bind(5, o.angle_deg).bind(6, o.slope_fit_angle_deg).bind(7, std::int64_t{o.heap ? 1 : 0});
+    s.bind(8, o.result.empty() ? std::optional<std::string>() : o.result).bind(9, run_id).run();
+    Statement(db_, "DELETE FROM measurements WHERE run_id = ?").bind(1, run_id).run();
+    for (std::size_t d = 0; d < o.base_radii.size(); ++d) {
+      Statement m(db_,
+                  "INSERT INTO measurements (run_id, direction, base_radius, direction_angle_deg, "
+                  "slope_fit_angle_deg, apex_height) VALUES (?, ?, ?, ?, ?, ?)");
+      m.bind(1, run_id).bind(2, static_cast<std::int64_t>(d)).bind(3, o.base_radii[d]);
+      m.bind(4, d < o.direction_angles_deg.size() && o.heap ? std::optional<double>(o.direction_angles_deg[d])
+                                                            : std::nullopt);
+      m.bind(5, d < o.slope_fit_angles_deg.size() ? o.slope_fit_angles_deg[d] : std::nullopt);
+      m.bind(6, o.apex_height).run();
+    }
+  });
+}
+
+void Store::requeue_run(std::int64_t run_id) {
+  std::lock_guard lock(mutex_);
+  Statement(db_, "UPDATE runs SET state = 'queued', started_at = NULL WHERE id = ? AND state = 'running'")
+      .bind(1, run_id)
+      .run();
+}
+
+std::int64_t Store::requeue_interrupted_runs() {
+  std::lock_guard lock(mutex_);
+  db_.execute("UPDATE runs SET state = 'queued', started_at = NULL WHERE state = 'running'");
+  return db_.changes();
+}
+
+void Store::finish_job(std::int64_t job_id, JobState state, const std::string& result, const std::string& error) {
+  transaction([&] {
+    Statement s(db_, "UPDATE jobs SET state = ?, finished_at = ?, result = ?, error = ? WHERE id = ?");
+    s.bind(1, std::string(state_name(state))).bind(2, utc_now());
+    s.bind(3, result.empty() ? std::optional<std::string>() : result);
+    s.bind(4, error.empty() ? std::optional<std::string>() : error).bind(5, job_id).run();
+  });
+}
+
+std::vector<std::int64_t> Store::cancel_job(std::int64_t job_id) {
+  std::vector<std::int64_t> running;
+  transaction([&] {
+    const auto row = job(job_id);
+    if (!row) throw NotFound("job " + std::to_string(job_id) + " does not exist");
+    if (is_final(row->state)) {
+      throw Conflict("job " + std::to_string(job_id) + " is already " + state_name(row->state) +
+                     " and cannot be cancelled");
+    }
+    Statement s(db_, "SELECT id FROM runs WHERE job_id = ? AND state = 'running'");
+    s.bind(1, job_id);
+    while (s.step()) running.push_back(s.integer(0));
+    const std::string now = utc_now();
+    Statement(db_, "UPDATE runs SET state = 'cancelled', finished_at = ? WHERE job_id = ? AND state = 'queued'")
+        .bind(1, now)
+        .bind(2, job_id)
+        .run();
+    Statement(db_, "UPDATE jobs SET state = 'cancelled', finished_at = ?, error = 'cancelled by request' WHERE id = ?")
+        .bind(1, now)
+        .bind(2, job_id)
+        .run();
+  });
+  return running;
+}
+
+std::vector<std::int64_t> Store::stalled_jobs() {
+  std::lock_guard lock(mutex_);
+  Statement s(db_,
+              "SELECT j.id FROM jobs j WHERE j.state IN ('queued', 'running') AND NOT EXISTS (SELECT 1 FROM runs r "
+              "WHERE r.job_id = j.id AND r.stage = j.stage AND r.state IN ('queued', 'running')) ORDER BY j.id");
+  std::vector<std::int64_t> ids;
+  while (s.step()) ids.push_back(s.integer(0));
+  return ids;
+}
+
+void Store::save_surface(const SurfaceRow& r) {
+  transaction([&] {
+    Statement s(db_,
+                "INSERT OR REPLACE INTO surfaces (job_id, response, terms, coefficients, anova, statistics, "
+                "selection, optimum, grid, data, created_at, engine_version) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, "
+                "?, ?)");
+    s.bind(1, r.job_id).bind(2, r.response).bind(3, r.terms).bind(4, r.coefficients).bind(5, r.anova);
+    s.bind(6, r.statistics).bind(7, r.selection).bind(8, r.optimum).bind(9, r.grid).bind(10, r.data);
+    s.bind(11, utc_now()).bind(12, r.engine_version).run();
+  });
+}
+
+std::optional<SurfaceRow> Store::surface(std::int64_t job_id) {
+  std::lock_guard lock(mutex_);
+  Statement s(db_,
+              "SELECT job_id, response, terms, coefficients, anova, statistics, selection, optimum, grid, data, "
+              "created_at, engine_version FROM surfaces WHERE job_id = ?");
+  s.bind(1, job_id);
+  if (!s.step()) return std::nullopt;
+  SurfaceRow r;
+  r.job_id = s.integer(0);
+  r.response = s.text(1);
+  r.terms = s.text(2);
+  r.coefficients = s.text(3);
+  r.anova = s.text(4);
+  r.statistics = s.text(5);
+  r.selection = s.text(6);
+  r.optimum = s.text(7);
+  r.grid = s.text(8);
+  r.data = s.text(9);
+  r.created_at = s.text(10);
+  r.engine_version = s.text(11);
+  return r;
+}
+
+void Store::save_lab_set(std::int64_t job_id, const std::string& data, std::size_t n, double mean_deg,
+                         double sd_deg, double se_deg) {
+  transaction([&] {
+    Statement s(db_,
+                "INSERT INTO lab_sets (job_id, data, n, mean_deg, sd_deg, se_deg, created_at) VALUES (?, ?, ?, ?, "
+                "?, ?, ?)");
+    s.bind(1, job_id).bind(2, data).bind(3, static_cast<std::int64_t>(n)).bind(4, mean_deg).bind(5, sd_deg);
+    s.bind(6, se_deg).bind(7, utc_now()).run();
+  });
+}
+
+std::int64_t Store::count_rows(const std::string& table) {
+  static const std::array<const char*, 5> kTables = {"jobs", "runs", "measurements", "surfaces", "lab_sets"};
+  bool known = false;
+  for (const char* name : kTables) known = known || table == name;
+  if (!known) throw StoreError("no table '" + table + "'");
+  std::lock_guard lock(mutex_);
+  Statement s(db_, "SELECT count(*) FROM " + table);
+  s.step();
+  return s.integer(0);
+}
+
+}  // namespace ballast::jobs

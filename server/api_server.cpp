@@ -1,0 +1,228 @@
+#include "server/api_server.hpp"
+
+#include <functional>
+#include <nlohmann/json.hpp>
+
+#include "engine/simulation.hpp"
+#include "jobs/errors.hpp"
+#include "jobs/pipeline.hpp"
+#include "server/json_views.hpp"
+#include "server/problem.hpp"
+#include "server/request_validation.hpp"
+// Last: httplib.h defines a `_res` macro that breaks Eigen, which the headers above bring in.
+#include <httplib.h>
+
+namespace ballast::server {
+
+using nlohmann::json;
+
+namespace {
+
+/// What a handler answers when all is well.
+struct Reply {
+  int status = 200;
+  json body;
+  std::string location;  ///< Location header for 201
+};
+
+using Handler = std::function<Reply(jobs::Service&, const httplib::Request&)>;
+
+/// A route: the OpenAPI method and path, the regex cpp-httplib 0.11 matches (it has no path parameters),
+/// and the handler.
+struct Route {
+  const char* method;
+  const char* path;
+  const char* pattern;
+  Handler handler;
+};
+
+std::int64_t id_of(const httplib::Request& req, const char* what) {
+  try {
+    return std::stoll(req.matches[1].str());
+  } catch (const std::out_of_range&) {
+    throw jobs::NotFound(std::string(what) + " " + req.matches[1].str() + " does not exist");
+  }
+}
+
+jobs::JobRow job_or_404(jobs::Service& s, std::int64_t id) {
+  auto job = s.store().job(id);
+  if (!job) throw jobs::NotFound("job " + std::to_string(id) + " does not exist");
+  return *job;
+}
+
+[[noreturn]] void bad_parameter(const std::string& name, const std::string& detail) {
+  throw HttpError(400, "Bad query parameter", name + ": " + detail,
+                  json::array({{{"parameter", name}, {"detail", detail}}}));
+}
+
+std::int64_t whole_parameter(const httplib::Request& req, const std::string& name, std::int64_t fallback,
+                             std::int64_t low, std::int64_t high) {
+  if (!req.has_param(name.c_str())) return fallback;
+  const std::string text = req.get_param_value(name.c_str());
+  std::size_t used = 0;
+  std::int64_t value = 0;
+  try {
+    value = std::stoll(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != text.size() || value < low || value > high)
+    bad_parameter(name, "must be a whole number from " + std::to_string(low) + " to " + std::to_string(high));
+  return value;
+}
+
+Reply health(jobs::Service& s, const httplib::Request&) {
+  const auto [queued, running] = s.store().run_counts();
+  return {200,
+          {{"status", "ok"},
+           {"engine_version", engine::engine_version()},
+           {"schema_version", s.store().schema_version()},
+           {"workers", s.workers()},
+           {"queued_runs", queued},
+           {"running_runs", running}},
+          ""};
+}
+
+Reply create_job(jobs::Service& s, const httplib::Request& req) {
+  const jobs::JobRequest request = validate_job_request(req.body);
+  const std::int64_t id = s.submit(request);
+  const jobs::JobRow job = job_or_404(s, id);
+  return {201, job_json(job, s.store().runs_of(id), {}, false), job_path(id)};
+}
+
+Reply list_jobs(jobs::Service& s, const httplib::Request& req) {
+  jobs::JobQuery q;
+  if (req.has_param("state")) {
+    q.state = jobs::parse_job_state(req.get_param_value("state"));
+    if (!q.state) bad_parameter("state", "must be queued, running, succeeded, failed or cancelled");
+  }
+  if (req.has_param("kind")) {
+    q.kind = jobs::parse_kind(req.get_param_value("kind"));
+    if (!q.kind) bad_parameter("kind", "must be repose, verification or calibration");
+  }
+  q.limit = whole_parameter(req, "limit", 50, 1, 500);
+  q.offset = whole_parameter(req, "offset", 0, 0, std::int64_t{1} << 40);
+  const auto [rows, total] = s.store().jobs(q);
+  json list = json::array();
+  for (const jobs::JobRow& job : rows) list.push_back(job_json(job, s.store().runs_of(job.id), s.running_runs(job.id), false));
+  return {200, {{"jobs", list}, {"total", total}, {"limit", q.limit}, {"offset", q.offset}}, ""};
+}
+
+Reply get_job(jobs::Service& s, const httplib::Request& req) {
+  const jobs::JobRow job = job_or_404(s, id_of(req, "job"));
+  return {200, job_json(job, s.store().runs_of(job.id), s.running_runs(job.id), true), ""};
+}
+
+Reply cancel_job(jobs::Service& s, const httplib::Request& req) {
+  const jobs::JobRow job = s.cancel(id_of(req, "job"));
+  return {200, job_json(job, s.store().runs_of(job.id), s.running_runs(job.id), false), ""};
+}
+
+Reply job_runs(jobs::Service& s, const httplib::Request& req) {
+  const jobs::JobRow job = job_or_404(s, id_of(req, "job"));
+  json list = json::array();
+  for (const jobs::RunRow& r : s.store().runs_of(job.id)) list.push_back(run_summary_json(r));
+  return {200, {{"job_id", job.id}, {"runs", list}}, ""};
+}
+
+Reply job_surface(jobs::Service& s, const httplib::Request& req) {
+  const jobs::JobRow job = job_or_404(s, id_of(req, "job"));
+  if (job.kind != jobs::JobKind::Calibration)
+    throw jobs::Conflict("job " + std::to_string(job.id) + " is a " + jobs::kind_name(job.kind) + " job: only calibrations fit a surface");
+  const auto surface = s.store().surface(job.id);
+  if (!surface) {
+    throw jobs::NotFound("job " + std::to_string(job.id) + " has no fitted surface yet (it is " +
+                         jobs::state_name(job.state) + ", stage " + job.stage + ")");
+  }
+  return {200, jobs::surface_json(*surface), ""};
+}
+
+Reply get_run(jobs::Service& s, const httplib::Request& req) {
+  const std::int64_t id = id_of(req, "run");
+  const auto run = s.store().run(id);
+  if (!run) throw jobs::NotFound("run " + std::to_string(id) + " does not exist");
+  return {200, run_json(*run, s.store().run_result(id), s.running_runs(run->job_id)), ""};
+}
+
+const std::vector<Route>& route_table() {
+  static const std::vector<Route> table = {
+      {"get", "/api/v1/health", R"(/api/v1/health)", health},
+      {"post", "/api/v1/jobs", R"(/api/v1/jobs)", create_job},
+      {"get", "/api/v1/jobs", R"(/api/v1/jobs)", list_jobs},
+      {"get", "/api/v1/jobs/{id}", R"(/api/v1/jobs/(\d+))", get_job},
+      {"post", "/api/v1/jobs/{id}/cancel", R"(/api/v1/jobs/(\d+)/cancel)", cancel_job},
+      {"get", "/api/v1/jobs/{id}/runs", R"(/api/v1/jobs/(\d+)/runs)", job_runs},
+      {"get", "/api/v1/jobs/{id}/surface", R"(/api/v1/jobs/(\d+)/surface)", job_surface},
+      {"get", "/api/v1/runs/{id}", R"(/api/v1/runs/(\d+))", get_run},
+  };
+  return table;
+}
+
+void send_problem(httplib::Response& res, const Problem& p) {
+  res.status = p.status;
+  res.set_content(p.to_json().dump(2), kProblemMediaType);
+}
+
+}  // namespace
+
+struct ApiServer::Impl {
+  jobs::Service& service;
+  httplib::Server http;
+  explicit Impl(jobs::Service& s) : service(s) {}
+};
+
+ApiServer::ApiServer(jobs::Service& service, std::size_t max_body_bytes) : impl_(std::make_unique<Impl>(service)) {
+  httplib::Server& http = impl_->http;
+  http.set_payload_max_length(max_body_bytes);
+  for (const Route& route : route_table()) {
+    auto handler = [this, &route](const httplib::Request& req, httplib::Response& res) {
+      try {
+        const Reply reply = route.handler(impl_->service, req);
+        res.status = reply.status;
+        if (!reply.location.empty()) res.set_header("Location", reply.location);
+        res.set_content(reply.body.dump(2), "application/json");
+      } catch (...) {
+        send_problem(res, problem_from_current_exception());
+      }
+    };
+    if (std::string(route.method) == "get") {
+      http.Get(route.pattern, handler);
+    } else {
+      http.Post(route.pattern, handler);
+    }
+  }
+  // Statuses the router makes by itself (no route, body too large) get a problem document too; responses
+  // a handler already filled are left as they are.
+  http.set_error_handler(httplib::Server::HandlerWithResponse(
+      [](const httplib::Request& req, httplib::Response& res) {
+        if (!res.body.empty()) return httplib::Server::HandlerResponse::Unhandled;
+        send_problem(res, problem_for_status(res.status, req.path));
+        return httplib::Server::HandlerResponse::Handled;
+      }));
+  http.set_exception_handler([](const httplib::Request&, httplib::Response& res, std::exception_ptr error) {
+    try {
+      std::rethrow_exception(error);
+    } catch (...) {
+      send_problem(res, problem_from_current_exception());
+    }
+  });
+}
+
+ApiServer::~ApiServer() { stop(); }
+
+int ApiServer::bind(const std::string& host, int port) {
+  if (port == 0) return impl_->http.bind_to_any_port(host);
+  return impl_->http.bind_to_port(host, port) ? port : -1;
+}
+
+bool ApiServer::listen() { return impl_->http.listen_after_bind(); }
+
+void ApiServer::stop() { impl_->http.stop(); }
+
+std::vector<RouteSpec> ApiServer::routes() {
+  std::vector<RouteSpec> out;
+  for (const Route& r : route_table()) out.push_back({r.method, r.path});
+  return out;
+}
+
+}  // namespace ballast::server

@@ -1,0 +1,68 @@
+// The service in process with real (tiny) DEM runs: a repose job end to end, and cancel.
+#include <catch2/catch.hpp>
+#include <filesystem>
+
+#include "jobs/errors.hpp"
+#include "jobs/service.hpp"
+#include "jobs_test_support.hpp"
+
+using namespace ballast::jobs;
+using ballast::test::job_data;
+using ballast::test::ServiceDir;
+using ballast::test::wait_for;
+using nlohmann::json;
+
+TEST_CASE("a repose job runs on a worker and stores its angle, measurements and result folder", "[jobs][service]") {
+  ServiceDir dir("service-repose");
+  Service service({dir.db(), dir.data(), 1});
+  service.start();
+  const std::int64_t id = service.submit(normalise_request(job_data("tiny_repose_job.json")));
+  bool saw_progress = false;
+  REQUIRE(wait_for(
+      [&] {
+        for (const RunningRun& r : service.running_runs(id)) saw_progress = saw_progress || r.progress.simulated_time > 0.0;
+        return is_final(service.store().job(id)->state);
+      },
+      120));
+  const JobRow job = *service.store().job(id);
+  INFO(job.error);
+  REQUIRE(job.state == JobState::Succeeded);
+  CHECK(saw_progress);
+  const auto runs = service.store().runs_of(id);
+  REQUIRE(runs.size() == 1);
+  CHECK(runs[0].state == RunState::Succeeded);
+  CHECK(runs[0].engine_version == job.engine_version);
+  CHECK(json::parse(runs[0].input)["seed"] == 3);
+  CHECK(json::parse(runs[0].input)["parameters"]["restitution"] == 0.6);
+  const json result = json::parse(service.store().run_result(runs[0].id));
+  CHECK(result.contains("config_sha256"));
+  CHECK_FALSE(result.contains("particles"));
+  CHECK(std::filesystem::exists(std::filesystem::path(dir.data()) / "runs" / std::to_string(runs[0].id) / "result.json"));
+  const json summary = json::parse(job.result);
+  CHECK(summary["heap"] == runs[0].heap);
+  if (runs[0].heap) {
+    CHECK(summary["angle_of_repose_deg"].get<double>() == *runs[0].angle_deg);
+    CHECK(service.store().count_rows("measurements") == 4);
+  }
+}
+
+TEST_CASE("cancel stops a running job within a second and drops its queued runs", "[jobs][service]") {
+  ServiceDir dir("service-cancel");
+  Service service({dir.db(), dir.data(), 1});
+  service.start();
+  json request = job_data("tiny_repose_job.json");
+  request["kind"] = "verification";
+  request["repeats"] = 3;
+  const std::int64_t id = service.submit(normalise_request(request));
+  REQUIRE(wait_for([&] { return !service.running_runs(id).empty(); }, 30));
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  const auto start = std::chrono::steady_clock::now();
+  const JobRow cancelled = service.cancel(id);
+  CHECK(cancelled.state == JobState::Cancelled);
+  REQUIRE(wait_for([&] { return service.running_runs(id).empty(); }, 1.0));
+  CHECK(std::chrono::steady_clock::now() - start < std::chrono::seconds(1));
+  REQUIRE(wait_for([&] { return service.store().run_counts().second == 0; }, 1.0));
+  for (const RunRow& r : service.store().runs_of(id)) CHECK(r.state == RunState::Cancelled);
+  CHECK_THROWS_AS(service.cancel(id), Conflict);
+  CHECK(service.store().job(id)->state == JobState::Cancelled);
+}
