@@ -1,8 +1,19 @@
-# A Debian 12 image with ballast built from this checkout: docker build -f docker/Dockerfile .
+# A Debian 12 image with ballast built from this checkout, serving the job service by default:
+#   docker build -f docker/Dockerfile -t ballast .   (or: docker compose -f docker/compose.yaml up)
+# It runs the same scripts/setup as the README, so the image and a checkout cannot drift apart.
+# Untested here: no container engine runs on the development machines.
 FROM debian:12
 RUN apt-get update && apt-get install -y --no-install-recommends ca-certificates && rm -rf /var/lib/apt/lists/*
 WORKDIR /opt/ballast
 COPY . .
 RUN scripts/setup && cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DBUILD_TESTING=OFF \
     && cmake --build build -j"$(nproc)" --target ballast && install -m 755 build/cli/ballast /usr/local/bin/ballast
+# The database and the result folders are the service's only state: keep them on a volume.
+VOLUME /var/lib/ballast
+EXPOSE 8080
 ENTRYPOINT ["ballast"]
+# All interfaces inside the container; publish the port to the host as you see fit (compose.yaml binds it
+# to the host's loopback only). `ballast serve` takes SIGTERM (docker stop) and queues its running runs
+# again before it exits.
+CMD ["serve", "--host", "0.0.0.0", "--port", "8080", "--db", "/var/lib/ballast/ballast.db", \
+     "--data", "/var/lib/ballast/data", "--workers", "2"]

@@ -42,5 +42,10 @@ file(GLOB SERVER_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/server/*.cp
 add_executable(ballast_server_tests ${SERVER_TESTS})
 target_link_libraries(ballast_server_tests PRIVATE ballast_test_main ballast_server)
 target_include_directories(ballast_server_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_definitions(ballast_server_tests PRIVATE BALLAST_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
-catch_discover_tests(ballast_server_tests TEST_PREFIX "server: ")
+# End-to-end cases start the real `ballast serve`; the finished tiny calibration's database is left in
+# BALLAST_FIXTURE_DIR for the web-page tests.
+target_compile_definitions(ballast_server_tests PRIVATE BALLAST_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+                                                        BALLAST_EXE="$<TARGET_FILE:ballast>"
+                                                        BALLAST_FIXTURE_DIR="${CMAKE_CURRENT_BINARY_DIR}/fixtures")
+add_dependencies(ballast_server_tests ballast)
+catch_discover_tests(ballast_server_tests TEST_PREFIX "server: " PROPERTIES TIMEOUT 1200)
