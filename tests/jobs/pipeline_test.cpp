@@ -1,0 +1,109 @@
+// The pipeline's statistics on runs whose angles are known: the verification report against the seed
+// paper's figures, and the design stage on a surface made up for the test.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <fstream>
+
+#include "jobs/pipeline.hpp"
+#include "jobs_test_support.hpp"
+#include "stats/errors.hpp"
+
+using namespace ballast::jobs;
+using nlohmann::json;
+
+namespace {
+
+std::vector<RunRow> finished_runs(const std::vector<RunPlan>& plans, const std::function<double(const json&)>& angle) {
+  std::vector<RunRow> runs;
+  for (std::size_t i = 0; i < plans.size(); ++i) {
+    RunRow r;
+    r.id = static_cast<std::int64_t>(i + 1);
+    r.stage = plans[i].stage;
+    r.index = static_cast<std::int64_t>(i);
+    r.state = RunState::Succeeded;
+    r.parameters = plans[i].parameters;
+    r.seed = plans[i].seed;
+    r.heap = true;
+    r.angle_deg = angle(json::parse(plans[i].parameters));
+    runs.push_back(r);
+  }
+  return runs;
+}
+
+std::vector<RunRow> paper_verification(const JobRequest& request) {
+  const double angles[] = {37.9, 41.2, 39.3};  // the seed paper's verification runs
+  std::size_t k = 0;
+  return finished_runs(verification_runs(request, request.parameters), [&](const json&) { return angles[k++]; });
+}
+
+}  // namespace
+
+TEST_CASE("verification against the target mean is the one-sample t test: p = 0.77 on the paper's runs", "[jobs][pipeline]") {
+  const JobRequest request = normalise_request(json{{"kind", "verification"}});
+  const json report = verification_report(request, paper_verification(request));
+  CHECK(report.at("t_test").at("test") == "one-sample t test against the target mean");
+  CHECK(report.at("t_test").at("p").get<double>() == Approx(0.77).margin(0.005));
+  CHECK(report.at("mean_deg").get<double>() == Approx(39.4667).margin(1e-3));
+  CHECK(report.at("equivalence").at("margin_deg") == 1.27);
+  CHECK(report.at("equivalence").at("equivalent") == false);  // three runs cannot show agreement within 1.27
+}
+
+TEST_CASE("verification against raw lab data is Welch's test: p = 0.84 against Table 2", "[jobs][pipeline]") {
+  std::ifstream in(std::string(BALLAST_TEST_DATA) + "/../../examples/lab_table2.json");
+  const JobRequest request = normalise_request(json{{"kind", "verification"}, {"lab", json::parse(in)}});
+  const json report = verification_report(request, paper_verification(request));
+  CHECK(report.at("t_test").at("test") == "two-sample Welch t test against the lab angles");
+  CHECK(report.at("t_test").at("p").get<double>() == Approx(0.84).margin(0.005));
+  CHECK(report.at("target").at("lab_n") == 10);
+  // Within the lab's own scatter (sd 4.00) the runs are shown equivalent.
+  CHECK(report.at("equivalence").at("margin_deg").get<double>() == Approx(4.00).margin(0.01));
+}
+
+TEST_CASE("a verification with fewer than two heaps is refused with the reason", "[jobs][pipeline]") {
+  const JobRequest request = normalise_request(json{{"kind", "verification"}});
+  auto runs = paper_verification(request);
+  runs[0].heap = runs[1].heap = false;
+  CHECK_THROWS_AS(verification_report(request, runs), ballast::stats::InputError);
+}
+
+TEST_CASE("the design stage recovers a known surface, reaches the target and verifies at the optimum", "[jobs][pipeline]") {
+  JobRequest request = normalise_request(json{{"kind", "calibration"}});
+  // angle = 30 + 10 (static friction - 0.75) / 0.25 + 6 (rolling friction - 0.15) / 0.15, restitution inert,
+  // plus a small seeded wobble so that the residual is not zero.
+  std::size_t k = 0;
+  const auto runs = finished_runs(first_stage_runs(request), [&](const json& p) {
+    const double b = (p.at("static_friction").get<double>() - 0.75) / 0.25;
+    const double c = (p.at("rolling_friction").get<double>() - 0.15) / 0.15;
+    return 30.0 + 10.0 * b + 6.0 * c + 0.05 * std::sin(static_cast<double>(++k));
+  });
+  request.target.mean_deg = 33.0;
+  request.target.tolerance_deg = 0.5;
+  const CalibrationAnalysis a = analyse_design(request, runs, "test");
+  const json terms = json::parse(a.surface.terms);
+  CHECK(terms == json::array({"1", "B", "C"}));
+  const json optimum = json::parse(a.surface.optimum);
+  CHECK(optimum.at("target_reached") == true);
+  CHECK(optimum.at("best").at("predicted_deg").get<double>() == Approx(33.0).margin(1e-6));
+  const json coefficients = json::parse(a.surface.coefficients);
+  CHECK(coefficients.at("coded").at("B").at("estimate").get<double>() == Approx(10.0).margin(0.05));
+  const json anova = json::parse(a.surface.anova);
+  CHECK(anova.at("pure_error").at("df") == 2);
+  CHECK(anova.at("total").at("df") == 14);
+  const auto verification = verification_runs(request, a.best_parameters);
+  REQUIRE(verification.size() == 3);
+  CHECK(json::parse(verification[0].parameters) == a.best_parameters);
+  CHECK(verification[0].seed != verification[1].seed);
+
+  // A target no setting reaches is a result: the closest settings, said as such.
+  request.target.mean_deg = 80.0;
+  const json far = json::parse(analyse_design(request, runs, "test").surface.optimum);
+  CHECK(far.at("target_reached") == false);
+  CHECK_THAT(far.at("status").get<std::string>(), Catch::Contains("closest"));
+}
+
+TEST_CASE("the design stage fails with the reason when too few runs measured a heap", "[jobs][pipeline]") {
+  const JobRequest request = normalise_request(json{{"kind", "calibration"}});
+  auto runs = finished_runs(first_stage_runs(request), [](const json&) { return 30.0; });
+  for (std::size_t i = 0; i < 11; ++i) runs[i].heap = false;
+  CHECK_THROWS_WITH(analyse_design(request, runs, "test"), Catch::Contains("only 4 of 15 design runs measured a heap"));
+}
