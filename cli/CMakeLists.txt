@@ -1,6 +1,7 @@
 # The `ballast` command: git-style subcommands over the engine and the scene-file edge.
 add_executable(ballast
   main.cpp
+  render_command.cpp
   repose_command.cpp
   run_command.cpp
   serve_command.cpp
@@ -8,4 +9,4 @@ add_executable(ballast
   stats_commands.cpp
   submit_command.cpp
 )
-target_link_libraries(ballast PRIVATE ballast_scene ballast_stats ballast_server)
+target_link_libraries(ballast PRIVATE ballast_scene ballast_stats ballast_server ballast_render)

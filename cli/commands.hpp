@@ -37,5 +37,6 @@ int run_command(const std::vector<std::string>& args);
 int shapes_command(const std::vector<std::string>& args);  ///< `ballast shapes`: the shape table.
 /// `ballast repose CONFIG.json [--out DIR]`: the injection repose test.
 int repose_command(const std::vector<std::string>& args);
+int render_command(const std::vector<std::string>& args);  ///< `ballast render STATE.json`: PNG and .vtu.
 
 }  // namespace ballast::cli

@@ -21,6 +21,13 @@ target_link_libraries(ballast_stats_tests PRIVATE ballast_test_main ballast_stat
 target_compile_definitions(ballast_stats_tests PRIVATE BALLAST_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 catch_discover_tests(ballast_stats_tests TEST_PREFIX "stats: ")
 
+# The renderer through OSMesa (no display needed); the .vtu test parses with expat.
+find_package(EXPAT REQUIRED)
+file(GLOB RENDER_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/render/*.cpp)
+add_executable(ballast_render_tests ${RENDER_TESTS})
+target_link_libraries(ballast_render_tests PRIVATE ballast_test_main ballast_render EXPAT::EXPAT)
+catch_discover_tests(ballast_render_tests TEST_PREFIX "render: ")
+
 # End-to-end: the real `ballast` executable on a tiny scene.
 file(GLOB CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(ballast_cli_tests ${CLI_TESTS})

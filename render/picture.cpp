@@ -1,0 +1,35 @@
+#include "render/picture.hpp"
+
+#include <stdexcept>
+
+#include "render/scale_bar.hpp"
+
+namespace ballast::render {
+
+Camera request_camera(const PictureRequest& request, const SphereSet& spheres) {
+  const Bounds bounds = sphere_bounds(spheres);
+  const double aspect = static_cast<double>(request.width) / request.height;
+  if (request.eye && request.target) {
+    return look_at_camera(*request.eye, *request.target, bounds, aspect, request.orthographic);
+  }
+  return framed_camera(request.view, bounds, aspect, request.orthographic);
+}
+
+Image render_picture(Renderer& renderer, const ParticleState& state, const PictureRequest& request) {
+  const SphereSet spheres = expand_spheres(state);
+  if (spheres.count() == 0) throw std::invalid_argument("the state has no active particles to draw");
+  if (request.width < 1 || request.height < 1) throw std::invalid_argument("picture size must be positive");
+  const Camera camera = request_camera(request, spheres);
+  Image image = renderer.draw(spheres, sphere_colors(spheres, request.color),
+                              wall_triangles(state.walls, sphere_bounds(spheres)), camera, request.width,
+                              request.height, request.palette);
+  if (request.scale_bar) {
+    const Rgb bg = request.palette.background;
+    const bool dark = bg.r + bg.g + bg.b < 384;
+    draw_scale_bar(image, pixels_per_metre_at_target(camera, request.height),
+                   dark ? Rgb{240, 240, 240} : Rgb{20, 20, 20});
+  }
+  return image;
+}
+
+}  // namespace ballast::render

@@ -1,0 +1,28 @@
+#pragma once
+/// From a particle state and a request to a finished picture: spheres, colours, walls, camera, scale bar.
+#include <optional>
+
+#include "render/camera.hpp"
+#include "render/color_map.hpp"
+#include "render/renderer.hpp"
+
+namespace ballast::render {
+
+/// What picture to make of a state.
+struct PictureRequest {
+  int width = 1024, height = 768;  ///< pixels
+  NamedView view = NamedView::Front;
+  std::optional<engine::Vec3> eye, target;  ///< both given: look from eye to target instead of the named view
+  bool orthographic = false;
+  ColorField color = ColorField::Size;
+  bool scale_bar = true;
+  Palette palette;
+};
+
+/// The camera `request` asks for, framed on `spheres`.
+Camera request_camera(const PictureRequest& request, const SphereSet& spheres);
+
+/// Draws `state` as `request` says. Throws std::invalid_argument for a state without spheres or a bad size.
+Image render_picture(Renderer& renderer, const ParticleState& state, const PictureRequest& request);
+
+}  // namespace ballast::render
