@@ -62,7 +62,7 @@ ParticleSpec clump_spec(const PackedClump& c) {
 }
 
 std::string cache_key(const Options& o) {
-  return "ballast clump pack v2 " + o.shape + " " + std::to_string(o.spheres_per_clump) + " " +
+  return "ballast clump pack v3 " + o.shape + " " + std::to_string(o.spheres_per_clump) + " " +
          std::to_string(o.clumps) + "\n";
 }
 
@@ -108,11 +108,16 @@ std::vector<PackedClump> prepare_pack(const Options& o, const FilledShape& shape
   }
   const auto start = std::chrono::steady_clock::now();
   Simulation sim(s);
+  // Until the last layer has landed, then until the pack rests: kinetic energy under 1e-3 J/kg (a speed
+  // of about 4.5 cm/s), or a second more at most.
   const double fall_time = std::sqrt(2.0 * s.particles.back().position.z() / 9.81);
-  while (sim.time() < fall_time + 0.3) {
+  double mass = 0.0;
+  for (double m : sim.particles().mass) mass += m;
+  while (sim.time() < fall_time + 0.3 || (sim.kinetic_energy() / mass > 1e-3 && sim.time() < fall_time + 1.3)) {
     sim.advance_to(sim.time() + 0.05);
-    std::fprintf(stderr, "preparing the pack: t = %.2f of %.2f s, %.2f contacts per sphere\n", sim.time(),
-                 fall_time + 0.3, static_cast<double>(sim.contact_count()) / static_cast<double>(sim.spheres().size()));
+    std::fprintf(stderr, "preparing the pack: t = %.2f s (landed by %.2f s), %.2f contacts per sphere, %.3g J/kg\n",
+                 sim.time(), fall_time, static_cast<double>(sim.contact_count()) / static_cast<double>(sim.spheres().size()),
+                 sim.kinetic_energy() / mass);
   }
   std::printf("prepared the pack in %.0f s (%.2f s simulated, %llu steps), kinetic energy %.3g J\n",
               std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), sim.time(),
