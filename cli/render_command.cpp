@@ -247,6 +247,7 @@ render::Rgb parse_color(const std::string& text) {
 int render_command(const std::vector<std::string>& args) {
   std::optional<std::string> state_path, png_path, vtu_path;
   render::PictureRequest request;
+  bool draw_walls = true;
   auto value = [&](std::size_t& i) -> const std::string& {
     if (i + 1 == args.size()) throw UsageError(args[i] + " needs a value");
     return args[++i];
@@ -268,6 +269,8 @@ int render_command(const std::vector<std::string>& args) {
       request.orthographic = true;
     } else if (a == "--no-scale-bar") {
       request.scale_bar = false;
+    } else if (a == "--no-walls") {
+      draw_walls = false;
     } else if (a == "-o" || a == "--out") {
       png_path = value(i);
     } else if (a == "--vtu") {
@@ -283,7 +286,8 @@ int render_command(const std::vector<std::string>& args) {
   if (!state_path) throw UsageError("render needs a state file (a snapshot or a result.json)");
   if (!png_path && !vtu_path) throw UsageError("render needs -o PICTURE.png, --vtu FILE.vtu or both");
 
-  const render::ParticleState state = read_state_file(*state_path);
+  render::ParticleState state = read_state_file(*state_path);
+  if (!draw_walls) state.walls.clear();
   if (vtu_path) {
     render::write_vtu_file(*vtu_path, render::expand_spheres(state));
     std::cerr << "wrote " << *vtu_path << "\n";

@@ -25,7 +25,12 @@ catch_discover_tests(ballast_stats_tests TEST_PREFIX "stats: ")
 find_package(EXPAT REQUIRED)
 file(GLOB RENDER_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/render/*.cpp)
 add_executable(ballast_render_tests ${RENDER_TESTS})
-target_link_libraries(ballast_render_tests PRIVATE ballast_test_main ballast_render EXPAT::EXPAT)
+target_link_libraries(ballast_render_tests PRIVATE ballast_test_main ballast_render EXPAT::EXPAT
+                                                   nlohmann_json::nlohmann_json)
+# render_command_test.cpp runs the real `ballast render`.
+target_compile_definitions(ballast_render_tests PRIVATE BALLAST_EXE="$<TARGET_FILE:ballast>"
+                                                        BALLAST_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+add_dependencies(ballast_render_tests ballast)
 catch_discover_tests(ballast_render_tests TEST_PREFIX "render: ")
 
 # End-to-end: the real `ballast` executable on a tiny scene.
