@@ -69,15 +69,17 @@ double seconds_per_picture(render::Renderer& renderer, const render::ParticleSta
 
 int main(int argc, char** argv) {
   int clumps = 20000, spheres = 10000, width = 1024, height = 768, repeat = 3;
+  std::string png;  // --png FILE: also write the clump heap's picture, to look at
   for (int i = 1; i < argc; ++i) {
     const std::string flag = argv[i];
     if (i + 1 >= argc) {
-      std::fprintf(stderr, "usage: ballast_bench_render [--clumps N] [--spheres N] [--size WxH] [--repeat N]\n");
+      std::fprintf(stderr, "usage: ballast_bench_render [--clumps N] [--spheres N] [--size WxH] [--repeat N] [--png FILE]\n");
       return 2;
     }
     const char* value = argv[++i];
     if (flag == "--clumps") clumps = std::atoi(value);
     else if (flag == "--spheres") spheres = std::atoi(value);
+    else if (flag == "--png") png = value;
     else if (flag == "--repeat") repeat = std::max(1, std::atoi(value));
     else if (flag == "--size" && std::sscanf(value, "%dx%d", &width, &height) == 2) {}
     else {
@@ -91,9 +93,13 @@ int main(int argc, char** argv) {
   request.width = width;
   request.height = height;
   const render::ParticleState clump_heap = cone_heap(clumps, true);
+  const auto expand_start = std::chrono::steady_clock::now();
   const auto n_spheres = render::expand_spheres(clump_heap).count();
+  std::printf("expanding %d clumps into spheres (template mass properties included): %.3f s\n", clumps,
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - expand_start).count());
   std::printf("%d clumps (%zu spheres), %dx%d, front: %.3f s per picture\n", clumps, n_spheres, width, height,
               seconds_per_picture(renderer, clump_heap, request, repeat));
+  if (!png.empty()) render::write_png(png, render::render_picture(renderer, clump_heap, request));
   const render::ParticleState sphere_heap = cone_heap(spheres, false);
   std::printf("%d lone spheres, %dx%d, front: %.3f s per picture\n", spheres, width, height,
               seconds_per_picture(renderer, sphere_heap, request, repeat));

@@ -49,9 +49,12 @@ WallTriangles tube_triangles(const engine::CylinderShape& tube) {
     const double phi = 2.0 * kPi * i / kTubeSegments;
     return engine::Vec3(std::cos(phi) * u + std::sin(phi) * v);
   };
+  // Drawn 0.5% wider: spheres pressed against the wall overlap it by a fraction of a millimetre, and at the
+  // true radius each contact would punch a dark dot through the see-through tube.
+  const double radius = 1.005 * tube.radius;
   for (int i = 0; i < kTubeSegments; ++i) {
     const engine::Vec3 r0 = radial(i), r1 = radial(i + 1);
-    const engine::Vec3 p0 = tube.base + tube.radius * r0, p1 = tube.base + tube.radius * r1;
+    const engine::Vec3 p0 = tube.base + radius * r0, p1 = tube.base + radius * r1;
     const engine::Vec3 q0 = p0 + tube.height * axis, q1 = p1 + tube.height * axis;
     add_vertex(out, p0, r0), add_vertex(out, p1, r1), add_vertex(out, q1, r1);
     add_vertex(out, p0, r0), add_vertex(out, q1, r1), add_vertex(out, q0, r0);

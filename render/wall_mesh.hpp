@@ -17,7 +17,8 @@ struct WallTriangles {
 
 /// Triangles for every wall. A plane is infinite, so it is drawn as a square centred under `bounds`' centre,
 /// 1.5 times the box's diagonal across; a plane facing up (normal z > 0.7) is opaque (the floor), any other
-/// see-through. A cylinder is 64 quads around; a mesh is its triangles with face normals.
+/// see-through. A cylinder is 64 quads around (0.5% wider, so that
+/// contact overlaps do not show through); a mesh is its triangles with face normals.
 std::vector<WallTriangles> wall_triangles(const std::vector<engine::WallSpec>& walls, const Bounds& bounds);
 
 }  // namespace ballast::render
