@@ -194,9 +194,9 @@ ApiServer::ApiServer(jobs::Service& service, std::size_t max_body_bytes) : impl_
   // Statuses the router makes by itself (no route, body too large) get a problem document too; responses
   // a handler already filled are left as they are.
   http.set_error_handler(httplib::Server::HandlerWithResponse(
-      [](const httplib::Request& req, httplib::Response& res) {
+      [max_body_bytes](const httplib::Request& req, httplib::Response& res) {
         if (!res.body.empty()) return httplib::Server::HandlerResponse::Unhandled;
-        send_problem(res, problem_for_status(res.status, req.path));
+        send_problem(res, problem_for_status(res.status, req.path, max_body_bytes));
         return httplib::Server::HandlerResponse::Handled;
       }));
   http.set_exception_handler([](const httplib::Request&, httplib::Response& res, std::exception_ptr error) {

@@ -61,10 +61,13 @@ Problem problem_from_current_exception() {
   }
 }
 
-Problem problem_for_status(int status, const std::string& path) {
+Problem problem_for_status(int status, const std::string& path, std::size_t max_body_bytes) {
   switch (status) {
     case 404: return {404, "Not found", "no route " + path, json::array()};
-    case 413: return {413, "Request body too large", "the body is too large: the server takes at most 8 MB", json::array()};
+    case 413:
+      return {413, "Request body too large",
+              "the body is too large: the server takes at most " + std::to_string(max_body_bytes) + " bytes",
+              json::array()};
     case 405: return {405, "Method not allowed", "the method is not allowed on " + path, json::array()};
     default: return {status, "HTTP error", "status " + std::to_string(status) + " on " + path, json::array()};
   }

@@ -31,8 +31,8 @@ struct Problem {
 /// 503; anything else 500.
 Problem problem_from_current_exception();
 
-/// The problem for a status the router itself produced (404 no route, 413 body too large, 405 ...).
-Problem problem_for_status(int status, const std::string& path);
+/// The problem for a status the router itself produced (404 no route, 413 body over `max_body_bytes`, ...).
+Problem problem_for_status(int status, const std::string& path, std::size_t max_body_bytes);
 
 /// The media type of problem documents.
 inline constexpr const char* kProblemMediaType = "application/problem+json";
