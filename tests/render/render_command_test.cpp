@@ -89,6 +89,25 @@ TEST_CASE("ballast render --vtu writes one point per sphere", "[render][cli][vtu
   CHECK(read_text(vtu).find("NumberOfPoints=\"" + std::to_string(n) + "\"") != std::string::npos);
 }
 
+TEST_CASE("ballast render draws a mesh wall from its STL and leaves out one whose STL is missing", "[render][cli]") {
+  TempDir temp("render-mesh");
+  const std::string png = (temp.path / "sleeper.png").string();
+  const std::string sphere = R"({"particles": [{"position": [0, 0, 0.3], "radius": 0.05}], "walls": [)";
+  const std::string with_mesh = write_text(
+      temp, "mesh.json", sphere + R"({"type": "mesh", "stl": ")" + kData + R"(/sleeper.stl", "displacement": [0, 0, 0]}]})");
+  const std::string lone = write_text(temp, "lone.json", sphere + "]}");
+  const Outcome o = run_ballast(temp, {"render", with_mesh, "--view", "iso", "--size", "200x150", "-o", png});
+  INFO(o.err);
+  REQUIRE(o.exit_code == 0);
+  const render::Image mesh_picture = render::read_png(png);
+  REQUIRE(run_ballast(temp, {"render", lone, "--view", "iso", "--size", "200x150", "-o", png}).exit_code == 0);
+  CHECK(mesh_picture.rgba != render::read_png(png).rgba);
+  const Outcome missing = run_ballast(
+      temp, {"render", write_text(temp, "gone.json", sphere + R"({"type": "mesh", "stl": "no-such.stl"}]})"), "-o", png});
+  CHECK(missing.exit_code == 0);
+  CHECK(missing.err.find("/walls/0: mesh wall left out") != std::string::npos);
+}
+
 TEST_CASE("ballast render refuses bad input with exit 2 and names what is wrong", "[render][cli]") {
   TempDir temp("render-bad");
   const std::string png = (temp.path / "x.png").string();
