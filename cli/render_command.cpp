@@ -97,8 +97,9 @@ engine::ParticleArrays read_particles(const StateReader& r, const json& doc,
     if (item.contains("template")) {
       const json& name = item["template"];
       if (!name.is_string()) r.fail(pointer + "/template", "expected a template name");
-      const auto found = std::find_if(templates.begin(), templates.end(),
-                                      [&](const engine::ClumpTemplate& t) { return t.name == name.get<std::string>(); });
+      const auto found =
+          std::find_if(templates.begin(), templates.end(),
+                       [&](const engine::ClumpTemplate& t) { return t.name == name.get<std::string>(); });
       if (found == templates.end()) {
         r.fail(pointer + "/template", "template '" + name.get<std::string>() + "' is not in /templates");
       }
@@ -141,13 +142,15 @@ std::vector<engine::WallSpec> read_walls(const StateReader& r, const json& doc) 
     if (type == "plane") {
       const engine::Vec3 n = r.vec3(r.field(item, "normal", pointer), pointer + "/normal");
       if (!(n.norm() > 0.0)) r.fail(pointer + "/normal", "expected a non-zero vector");
-      wall.shape = engine::PlaneShape{r.vec3(r.field(item, "point", pointer), pointer + "/point"), n.normalized()};
+      wall.shape =
+          engine::PlaneShape{r.vec3(r.field(item, "point", pointer), pointer + "/point"), n.normalized()};
     } else if (type == "cylinder") {
       const engine::Vec3 axis = r.vec3(r.field(item, "axis", pointer), pointer + "/axis");
       if (!(axis.norm() > 0.0)) r.fail(pointer + "/axis", "expected a non-zero vector");
-      wall.shape = engine::CylinderShape{r.vec3(r.field(item, "base", pointer), pointer + "/base"), axis.normalized(),
-                                         r.positive(r.field(item, "radius", pointer), pointer + "/radius"),
-                                         r.positive(r.field(item, "height", pointer), pointer + "/height")};
+      wall.shape =
+          engine::CylinderShape{r.vec3(r.field(item, "base", pointer), pointer + "/base"), axis.normalized(),
+                                r.positive(r.field(item, "radius", pointer), pointer + "/radius"),
+                                r.positive(r.field(item, "height", pointer), pointer + "/height")};
     } else if (type == "mesh") {
       const json& stl = r.field(item, "stl", pointer);
       if (!stl.is_string()) r.fail(pointer + "/stl", "expected a path");
@@ -219,14 +222,16 @@ void parse_view(const std::string& text, render::PictureRequest& request) {
   }
   request.eye = parse_point(text.substr(0, colon), "eye");
   request.target = parse_point(text.substr(colon + 1), "target");
-  if ((*request.eye - *request.target).norm() <= 0.0) throw UsageError("--view: eye and target are the same point");
+  if ((*request.eye - *request.target).norm() <= 0.0)
+    throw UsageError("--view: eye and target are the same point");
 }
 
 void parse_size(const std::string& text, render::PictureRequest& request) {
   int w = 0, h = 0;
   char tail = 0;
   if (std::sscanf(text.c_str(), "%dx%d%c", &w, &h, &tail) != 2 || w < 1 || h < 1 || w > 8192 || h > 8192) {
-    throw UsageError("--size: bad size '" + text + "' (expected WIDTHxHEIGHT, 1..8192 pixels each, e.g. 1024x768)");
+    throw UsageError("--size: bad size '" + text +
+                     "' (expected WIDTHxHEIGHT, 1..8192 pixels each, e.g. 1024x768)");
   }
   request.width = w;
   request.height = h;
@@ -239,7 +244,8 @@ render::Rgb parse_color(const std::string& text) {
   if (hex.size() != 6 || std::sscanf(hex.c_str(), "%6x%c", &value, &tail) != 1) {
     throw UsageError("--background: bad colour '" + text + "' (expected RRGGBB hex, e.g. ffffff)");
   }
-  return {static_cast<std::uint8_t>(value >> 16), static_cast<std::uint8_t>(value >> 8), static_cast<std::uint8_t>(value)};
+  return {static_cast<std::uint8_t>(value >> 16), static_cast<std::uint8_t>(value >> 8),
+          static_cast<std::uint8_t>(value)};
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 // ballast_bench_render: render times of generated heaps (clumps of the repose test's 10-sphere blocky stone,
 // and lone spheres) at a given size, front view, through the same render_picture the `ballast render` command
-// uses. Prints the mean of --repeat timed pictures after one untimed warm-up (which compiles llvmpipe's shaders).
+// uses. Prints the mean of --repeat timed pictures after one untimed warm-up (which compiles llvmpipe's
+// shaders).
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -45,7 +46,8 @@ render::ParticleState cone_heap(int bodies, bool clumps) {
     p.scale.push_back(clumps ? sieve : 1.0);
     p.radius.push_back(0.5 * sieve);
     p.position.push_back(x);
-    p.orientation.push_back(Eigen::Quaterniond(Eigen::Vector4d(unit(random), unit(random), unit(random), 1.0).normalized()));
+    p.orientation.push_back(
+        Eigen::Quaterniond(Eigen::Vector4d(unit(random), unit(random), unit(random), 1.0).normalized()));
     p.principal_frame.push_back(Eigen::Quaterniond::Identity());
     p.velocity.push_back(Vec3(0.0, 0.0, -unit(random)));
     p.angular_velocity.push_back(Vec3::Zero());
@@ -73,16 +75,22 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string flag = argv[i];
     if (i + 1 >= argc) {
-      std::fprintf(stderr, "usage: ballast_bench_render [--clumps N] [--spheres N] [--size WxH] [--repeat N] [--png FILE]\n");
+      std::fprintf(
+          stderr,
+          "usage: ballast_bench_render [--clumps N] [--spheres N] [--size WxH] [--repeat N] [--png FILE]\n");
       return 2;
     }
     const char* value = argv[++i];
-    if (flag == "--clumps") clumps = std::atoi(value);
-    else if (flag == "--spheres") spheres = std::atoi(value);
-    else if (flag == "--png") png = value;
-    else if (flag == "--repeat") repeat = std::max(1, std::atoi(value));
-    else if (flag == "--size" && std::sscanf(value, "%dx%d", &width, &height) == 2) {}
-    else {
+    if (flag == "--clumps")
+      clumps = std::atoi(value);
+    else if (flag == "--spheres")
+      spheres = std::atoi(value);
+    else if (flag == "--png")
+      png = value;
+    else if (flag == "--repeat")
+      repeat = std::max(1, std::atoi(value));
+    else if (flag == "--size" && std::sscanf(value, "%dx%d", &width, &height) == 2) {
+    } else {
       std::fprintf(stderr, "unknown or bad flag %s\n", flag.c_str());
       return 2;
     }

@@ -20,7 +20,8 @@ struct Basis {
 Basis basis(const engine::Vec3& forward, const engine::Vec3& up_hint) {
   const engine::Vec3 f = forward.normalized();
   const engine::Vec3 s = f.cross(up_hint);
-  if (s.norm() < 1e-9 * up_hint.norm()) throw std::invalid_argument("camera up direction is parallel to the view");
+  if (s.norm() < 1e-9 * up_hint.norm())
+    throw std::invalid_argument("camera up direction is parallel to the view");
   const engine::Vec3 right = s.normalized();
   return {right, right.cross(f), -f};
 }
@@ -71,9 +72,18 @@ std::optional<NamedView> parse_named_view(const std::string& name) {
 Camera framed_camera(NamedView view, const Bounds& bounds, double aspect, bool orthographic) {
   engine::Vec3 forward = engine::Vec3::UnitY(), up = engine::Vec3::UnitZ();
   switch (view) {
-    case NamedView::Front: forward = engine::Vec3::UnitY(); up = engine::Vec3::UnitZ(); break;
-    case NamedView::Top: forward = -engine::Vec3::UnitZ(); up = engine::Vec3::UnitY(); break;
-    case NamedView::Iso: forward = engine::Vec3(-1.0, 1.0, -1.0).normalized(); up = engine::Vec3::UnitZ(); break;
+    case NamedView::Front:
+      forward = engine::Vec3::UnitY();
+      up = engine::Vec3::UnitZ();
+      break;
+    case NamedView::Top:
+      forward = -engine::Vec3::UnitZ();
+      up = engine::Vec3::UnitY();
+      break;
+    case NamedView::Iso:
+      forward = engine::Vec3(-1.0, 1.0, -1.0).normalized();
+      up = engine::Vec3::UnitZ();
+      break;
   }
   const Basis e = basis(forward, up);
   Camera camera;
@@ -99,8 +109,8 @@ Camera framed_camera(NamedView view, const Bounds& bounds, double aspect, bool o
   return camera;
 }
 
-Camera look_at_camera(const engine::Vec3& eye, const engine::Vec3& target, const Bounds& bounds, double aspect,
-                      bool orthographic) {
+Camera look_at_camera(const engine::Vec3& eye, const engine::Vec3& target, const Bounds& bounds,
+                      double aspect, bool orthographic) {
   if ((target - eye).norm() <= 0.0) throw std::invalid_argument("camera eye and target are the same point");
   Camera camera;
   camera.eye = eye;

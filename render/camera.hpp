@@ -13,8 +13,9 @@ namespace ballast::render {
 struct Camera {
   engine::Vec3 eye = engine::Vec3(0.0, -1.0, 0.0);
   engine::Vec3 target = engine::Vec3::Zero();
-  engine::Vec3 up = engine::Vec3::UnitZ();  ///< the picture's up direction (need not be orthogonal to the view)
-  double vertical_fov_deg = 30.0;           ///< perspective: full vertical field of view, degrees
+  engine::Vec3 up =
+      engine::Vec3::UnitZ();       ///< the picture's up direction (need not be orthogonal to the view)
+  double vertical_fov_deg = 30.0;  ///< perspective: full vertical field of view, degrees
   bool orthographic = false;
   double ortho_half_height = 0.5;  ///< orthographic: half the picture's height in the world, m
   double near_distance = 0.01;     ///< m, along the view direction
@@ -35,8 +36,8 @@ Camera framed_camera(NamedView view, const Bounds& bounds, double aspect, bool o
 
 /// A camera from `eye` to `target`; up is +z unless the view is nearly vertical (then +y). Orthographic
 /// cameras get the half height that frames `bounds`; near and far planes enclose `bounds`.
-Camera look_at_camera(const engine::Vec3& eye, const engine::Vec3& target, const Bounds& bounds, double aspect,
-                      bool orthographic);
+Camera look_at_camera(const engine::Vec3& eye, const engine::Vec3& target, const Bounds& bounds,
+                      double aspect, bool orthographic);
 
 /// World to view (camera at the origin looking down -z, y up), as gluLookAt builds it (OpenGL 2.1 reference
 /// pages, gluLookAt). Throws std::invalid_argument if eye == target or up is parallel to the view.
@@ -47,7 +48,8 @@ Eigen::Matrix4d view_matrix(const Camera& camera);
 Eigen::Matrix4d projection_matrix(const Camera& camera, double aspect);
 
 /// Pixels per metre at the target's distance (exact everywhere for an orthographic camera), for `height`
-/// pixels: perspective (height / 2) / tan(fovy / 2) / |target - eye|, orthographic (height / 2) / half height.
+/// pixels: perspective (height / 2) / tan(fovy / 2) / |target - eye|, orthographic (height / 2) / half
+/// height.
 double pixels_per_metre_at_target(const Camera& camera, int height);
 
 }  // namespace ballast::render

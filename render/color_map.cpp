@@ -18,10 +18,18 @@ std::vector<double> field_values(const SphereSet& spheres, ColorField field) {
   std::vector<double> values(spheres.count());
   for (std::size_t i = 0; i < values.size(); ++i) {
     switch (field) {
-      case ColorField::Size: values[i] = spheres.size[i]; break;
-      case ColorField::Speed: values[i] = spheres.velocity[i].norm(); break;
-      case ColorField::Height: values[i] = spheres.centre[i].z(); break;
-      case ColorField::Clump: values[i] = spheres.body_id[i]; break;
+      case ColorField::Size:
+        values[i] = spheres.size[i];
+        break;
+      case ColorField::Speed:
+        values[i] = spheres.velocity[i].norm();
+        break;
+      case ColorField::Height:
+        values[i] = spheres.centre[i].z();
+        break;
+      case ColorField::Clump:
+        values[i] = spheres.body_id[i];
+        break;
     }
   }
   return values;
@@ -30,14 +38,14 @@ std::vector<double> field_values(const SphereSet& spheres, ColorField field) {
 Rgb viridis(double t) {
   // matplotlib's _viridis_data at indices 0, 32, ..., 224, 255 (of 256), as 8-bit RGB.
   static constexpr std::array<std::array<int, 3>, 9> kSamples{{{68, 1, 84},
-                                                                {71, 44, 122},
-                                                                {59, 81, 139},
-                                                                {44, 113, 142},
-                                                                {33, 144, 141},
-                                                                {39, 173, 129},
-                                                                {92, 200, 99},
-                                                                {170, 220, 50},
-                                                                {253, 231, 37}}};
+                                                               {71, 44, 122},
+                                                               {59, 81, 139},
+                                                               {44, 113, 142},
+                                                               {33, 144, 141},
+                                                               {39, 173, 129},
+                                                               {92, 200, 99},
+                                                               {170, 220, 50},
+                                                               {253, 231, 37}}};
   const double x = std::clamp(std::isfinite(t) ? t : 0.0, 0.0, 1.0) * (kSamples.size() - 1);
   const std::size_t i = std::min<std::size_t>(static_cast<std::size_t>(x), kSamples.size() - 2);
   const double f = x - static_cast<double>(i);
@@ -54,12 +62,24 @@ Rgb category_color(std::uint32_t id) {
   const double x = c * (1.0 - std::abs(std::fmod(hue, 2.0) - 1.0));
   double r = 0, g = 0, b = 0;
   switch (static_cast<int>(hue)) {
-    case 0: r = c, g = x; break;
-    case 1: r = x, g = c; break;
-    case 2: g = c, b = x; break;
-    case 3: g = x, b = c; break;
-    case 4: r = x, b = c; break;
-    default: r = c, b = x; break;
+    case 0:
+      r = c, g = x;
+      break;
+    case 1:
+      r = x, g = c;
+      break;
+    case 2:
+      g = c, b = x;
+      break;
+    case 3:
+      g = x, b = c;
+      break;
+    case 4:
+      r = x, b = c;
+      break;
+    default:
+      r = c, b = x;
+      break;
   }
   const double m = v - c;
   auto byte = [](double u) { return static_cast<std::uint8_t>(std::lround(255.0 * u)); };

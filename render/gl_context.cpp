@@ -1,9 +1,9 @@
 #define GL_GLEXT_PROTOTYPES 1
 #include "render/gl_context.hpp"
 
-#include <GL/osmesa.h>
 #include <GL/gl.h>
 #include <GL/glext.h>
+#include <GL/osmesa.h>
 
 #include <cstdio>
 
@@ -14,10 +14,21 @@ namespace {
 OSMesaContext create_context() {
   // OSMesaCreateContextAttribs (Mesa 11.2+) is the way to a core profile; see GL/osmesa.h.
   for (const int major_minor : {45, 33}) {
-    const int attribs[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 24, OSMESA_STENCIL_BITS, 0,
-                           OSMESA_ACCUM_BITS, 0, OSMESA_PROFILE, OSMESA_CORE_PROFILE,
-                           OSMESA_CONTEXT_MAJOR_VERSION, major_minor / 10, OSMESA_CONTEXT_MINOR_VERSION,
-                           major_minor % 10, 0};
+    const int attribs[] = {OSMESA_FORMAT,
+                           OSMESA_RGBA,
+                           OSMESA_DEPTH_BITS,
+                           24,
+                           OSMESA_STENCIL_BITS,
+                           0,
+                           OSMESA_ACCUM_BITS,
+                           0,
+                           OSMESA_PROFILE,
+                           OSMESA_CORE_PROFILE,
+                           OSMESA_CONTEXT_MAJOR_VERSION,
+                           major_minor / 10,
+                           OSMESA_CONTEXT_MINOR_VERSION,
+                           major_minor % 10,
+                           0};
     if (OSMesaContext c = OSMesaCreateContextAttribs(attribs, nullptr)) return c;
   }
   return OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, nullptr);
@@ -25,9 +36,11 @@ OSMesaContext create_context() {
 
 std::string shader_log(GLuint object, bool program) {
   GLint length = 0;
-  program ? glGetProgramiv(object, GL_INFO_LOG_LENGTH, &length) : glGetShaderiv(object, GL_INFO_LOG_LENGTH, &length);
+  program ? glGetProgramiv(object, GL_INFO_LOG_LENGTH, &length)
+          : glGetShaderiv(object, GL_INFO_LOG_LENGTH, &length);
   std::string log(static_cast<std::size_t>(length > 0 ? length : 1), '\0');
-  program ? glGetProgramInfoLog(object, length, nullptr, log.data()) : glGetShaderInfoLog(object, length, nullptr, log.data());
+  program ? glGetProgramInfoLog(object, length, nullptr, log.data())
+          : glGetShaderInfoLog(object, length, nullptr, log.data());
   return log;
 }
 
@@ -57,7 +70,8 @@ GlContext::GlContext() {
   if (!version || std::sscanf(version, "%d.%d", &major, &minor) != 2 || major * 10 + minor < 33) {
     OSMesaDestroyContext(c);
     context_ = nullptr;
-    throw RenderError(std::string("OSMesa gives OpenGL ") + (version ? version : "(none)") + "; 3.3 is needed");
+    throw RenderError(std::string("OSMesa gives OpenGL ") + (version ? version : "(none)") +
+                      "; 3.3 is needed");
   }
 }
 
@@ -71,7 +85,8 @@ void GlContext::bind(int width, int height) {
     width_ = width;
     height_ = height;
   }
-  if (!OSMesaMakeCurrent(static_cast<OSMesaContext>(context_), buffer_.data(), GL_UNSIGNED_BYTE, width, height)) {
+  if (!OSMesaMakeCurrent(static_cast<OSMesaContext>(context_), buffer_.data(), GL_UNSIGNED_BYTE, width,
+                         height)) {
     throw RenderError("OSMesa: cannot make the context current at " + std::to_string(width) + "x" +
                       std::to_string(height));
   }

@@ -35,7 +35,8 @@ struct Image {
 void write_png(const std::string& path, const Image& image);
 /// `image` as PNG bytes (for a caller that serves or caches them).
 std::vector<std::uint8_t> encode_png(const Image& image);
-/// Reads a PNG (any bit depth or colour type, converted to 8-bit RGBA). Throws std::runtime_error naming the path.
+/// Reads a PNG (any bit depth or colour type, converted to 8-bit RGBA). Throws std::runtime_error naming the
+/// path.
 Image read_png(const std::string& path);
 
 }  // namespace ballast::render

@@ -1,5 +1,6 @@
 #pragma once
-/// What the renderer reads: the engine's particle arrays, their clump templates and the walls where they stand.
+/// What the renderer reads: the engine's particle arrays, their clump templates and the walls where they
+/// stand.
 #include <vector>
 
 #include "engine/particles.hpp"

@@ -53,8 +53,8 @@ std::string Renderer::description() const { return impl_->context.description();
 
 namespace {
 
-void draw_walls(GLuint program, GLuint vao, GLuint buffer, const std::vector<WallTriangles>& walls, bool translucent,
-                const Palette& palette) {
+void draw_walls(GLuint program, GLuint vao, GLuint buffer, const std::vector<WallTriangles>& walls,
+                bool translucent, const Palette& palette) {
   glUseProgram(program);
   glBindVertexArray(vao);
   const Rgb c = translucent ? palette.see_through_wall : palette.floor;
@@ -69,13 +69,14 @@ void draw_walls(GLuint program, GLuint vao, GLuint buffer, const std::vector<Wal
       std::memcpy(&interleaved[6 * v + 3], &wall.normals[3 * v], 3 * sizeof(float));
     }
     glBindBuffer(GL_ARRAY_BUFFER, buffer);
-    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(interleaved.size() * sizeof(float)), interleaved.data(),
-                 GL_STREAM_DRAW);
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(interleaved.size() * sizeof(float)),
+                 interleaved.data(), GL_STREAM_DRAW);
     glEnableVertexAttribArray(0);
     glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), nullptr);
     glVertexAttribDivisor(0, 0);
     glEnableVertexAttribArray(1);
-    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), reinterpret_cast<void*>(3 * sizeof(float)));
+    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float),
+                          reinterpret_cast<void*>(3 * sizeof(float)));
     glVertexAttribDivisor(1, 0);
     if (translucent) {
       // Back faces, then front faces: the far side of a tube blends first, as order-dependent blending needs.
@@ -93,8 +94,9 @@ void draw_walls(GLuint program, GLuint vao, GLuint buffer, const std::vector<Wal
 
 }  // namespace
 
-Image Renderer::draw(const SphereSet& spheres, const std::vector<Rgb>& colors, const std::vector<WallTriangles>& walls,
-                     const Camera& camera, int width, int height, const Palette& palette) {
+Image Renderer::draw(const SphereSet& spheres, const std::vector<Rgb>& colors,
+                     const std::vector<WallTriangles>& walls, const Camera& camera, int width, int height,
+                     const Palette& palette) {
   if (width < 1 || height < 1 || width > kMaxSide || height > kMaxSide) {
     throw std::invalid_argument("picture size " + std::to_string(width) + "x" + std::to_string(height) +
                                 " outside 1x1..8192x8192");
@@ -106,7 +108,8 @@ Image Renderer::draw(const SphereSet& spheres, const std::vector<Rgb>& colors, c
   const Eigen::Matrix4d view = view_matrix(camera), projection = projection_matrix(camera, aspect);
 
   glViewport(0, 0, width, height);
-  glClearColor(palette.background.r / 255.0f, palette.background.g / 255.0f, palette.background.b / 255.0f, 1.0f);
+  glClearColor(palette.background.r / 255.0f, palette.background.g / 255.0f, palette.background.b / 255.0f,
+               1.0f);
   glClearDepth(1.0);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   glEnable(GL_DEPTH_TEST);
@@ -133,7 +136,8 @@ Image Renderer::draw(const SphereSet& spheres, const std::vector<Rgb>& colors, c
     glUseProgram(g.sphere_program);
     glBindVertexArray(g.vao);
     glBindBuffer(GL_ARRAY_BUFFER, g.sphere_buffer);
-    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(packed.size() * sizeof(float)), packed.data(), GL_STREAM_DRAW);
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(packed.size() * sizeof(float)), packed.data(),
+                 GL_STREAM_DRAW);
     glEnableVertexAttribArray(0);
     glVertexAttribPointer(0, 4, GL_FLOAT, GL_FALSE, 0, nullptr);
     glVertexAttribDivisor(0, 1);

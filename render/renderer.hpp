@@ -31,8 +31,9 @@ class Renderer {
   /// Draws opaque walls, then the spheres as impostors (colours[i] for sphere i), then the see-through walls
   /// back faces first, and reads the picture back. Throws std::invalid_argument for a size outside 1..8192 or
   /// colours that do not match the spheres.
-  Image draw(const SphereSet& spheres, const std::vector<Rgb>& colors, const std::vector<WallTriangles>& walls,
-             const Camera& camera, int width, int height, const Palette& palette = {});
+  Image draw(const SphereSet& spheres, const std::vector<Rgb>& colors,
+             const std::vector<WallTriangles>& walls, const Camera& camera, int width, int height,
+             const Palette& palette = {});
 
   /// GL_VERSION and GL_RENDERER of the context.
   std::string description() const;

@@ -4,13 +4,13 @@ namespace ballast::render {
 
 // Lighting for both programs: a key light from the upper left behind the viewer plus a weaker fill from the
 // right, Lambert diffuse and a Blinn-Phong highlight (Blinn 1977), in view space.
-#define BALLAST_LIGHTING                                                              \
-  "const vec3 kKey = normalize(vec3(-0.4, 0.6, 0.7));\n"                             \
-  "const vec3 kFill = normalize(vec3(0.6, -0.2, 0.5));\n"                            \
-  "vec3 shade(vec3 base, vec3 n, vec3 to_eye) {\n"                                   \
-  "  float diffuse = max(dot(n, kKey), 0.0) * 0.65 + max(dot(n, kFill), 0.0) * 0.2;\n" \
+#define BALLAST_LIGHTING                                                                \
+  "const vec3 kKey = normalize(vec3(-0.4, 0.6, 0.7));\n"                                \
+  "const vec3 kFill = normalize(vec3(0.6, -0.2, 0.5));\n"                               \
+  "vec3 shade(vec3 base, vec3 n, vec3 to_eye) {\n"                                      \
+  "  float diffuse = max(dot(n, kKey), 0.0) * 0.65 + max(dot(n, kFill), 0.0) * 0.2;\n"  \
   "  float highlight = pow(max(dot(n, normalize(kKey + to_eye)), 0.0), 40.0) * 0.25;\n" \
-  "  return base * (0.28 + diffuse) + vec3(highlight);\n"                            \
+  "  return base * (0.28 + diffuse) + vec3(highlight);\n"                               \
   "}\n"
 
 const char* const kSphereVertexShader = R"(#version 330 core

@@ -14,15 +14,16 @@ struct SphereSet {
   std::vector<double> radius;          ///< m
   std::vector<std::uint32_t> body_id;  ///< the body's `id` (its index in the scene file)
   std::vector<engine::Vec3> velocity;  ///< of the sphere's centre, v + omega x arm, m/s
-  std::vector<double> size;            ///< the body's sieve size: a sphere's diameter, a clump's middle extent, m
+  std::vector<double> size;  ///< the body's sieve size: a sphere's diameter, a clump's middle extent, m
 
   std::size_t count() const { return centre.size(); }  ///< number of spheres
 };
 
-/// The spheres of `state`'s active bodies. A clump sphere's centre is position + q * (c - c_m) * scale, with q
-/// the template frame's orientation and c_m the template's centre of mass from engine::union_mass_properties
-/// (the body position is the centre of mass, and the engine's ClumpTemplate spheres are not re-centred).
-/// Throws std::invalid_argument naming the body for a template index outside `state.templates`.
+/// The spheres of `state`'s active bodies. A clump sphere's centre is position + q * (c - c_m) * scale, with
+/// q the template frame's orientation and c_m the template's centre of mass from
+/// engine::union_mass_properties (the body position is the centre of mass, and the engine's ClumpTemplate
+/// spheres are not re-centred). Throws std::invalid_argument naming the body for a template index outside
+/// `state.templates`.
 SphereSet expand_spheres(const ParticleState& state);
 
 /// Axis-aligned bounds of the spheres (centres plus radii), m.

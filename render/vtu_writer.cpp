@@ -38,7 +38,9 @@ void write_vtu(std::ostream& out, const SphereSet& s) {
   data_array(out, "Float64", "radius", 1, [&] { each([&](std::size_t i) { out << s.radius[i]; }); });
   data_array(out, "UInt32", "body_id", 1, [&] { each([&](std::size_t i) { out << s.body_id[i]; }); });
   data_array(out, "Float64", "velocity", 3, [&] {
-    each([&](std::size_t i) { out << s.velocity[i].x() << ' ' << s.velocity[i].y() << ' ' << s.velocity[i].z(); });
+    each([&](std::size_t i) {
+      out << s.velocity[i].x() << ' ' << s.velocity[i].y() << ' ' << s.velocity[i].z();
+    });
   });
   data_array(out, "Float64", "speed", 1, [&] { each([&](std::size_t i) { out << s.velocity[i].norm(); }); });
   data_array(out, "Float64", "size", 1, [&] { each([&](std::size_t i) { out << s.size[i]; }); });

@@ -28,19 +28,22 @@ TEST_CASE("Every named view, perspective and orthographic, keeps the heap inside
   request.width = 240;
   request.height = 160;
   request.scale_bar = false;
-  for (const render::NamedView view : {render::NamedView::Front, render::NamedView::Top, render::NamedView::Iso}) {
+  for (const render::NamedView view :
+       {render::NamedView::Front, render::NamedView::Top, render::NamedView::Iso}) {
     for (const bool ortho : {false, true}) {
       request.view = view;
       request.orthographic = ortho;
       const render::Image image = render::render_picture(renderer, heap, request);
       INFO("view " << static_cast<int>(view) << (ortho ? " orthographic" : " perspective"));
       CHECK(!touches_border(image, request.palette.background));
-      // Framed on the heap's box with a 5% margin: a cone fills less than its box (most in the iso view, where
-      // the box's corners reach out beyond the cone), yet spans well over a third of the width in every view.
+      // Framed on the heap's box with a 5% margin: a cone fills less than its box (most in the iso view,
+      // where the box's corners reach out beyond the cone), yet spans well over a third of the width in every
+      // view.
       int left = image.width, right = -1;
       for (int y = 0; y < image.height; ++y)
         for (int x = 0; x < image.width; ++x)
-          if (!(image.at(x, y) == request.palette.background)) left = std::min(left, x), right = std::max(right, x);
+          if (!(image.at(x, y) == request.palette.background))
+            left = std::min(left, x), right = std::max(right, x);
       CHECK(right - left > 0.4 * image.width);
     }
   }
@@ -85,7 +88,8 @@ TEST_CASE("The floor is drawn under the heap and a tube around it", "[render]") 
   CHECK(with_tube.at(0, 0) == request.palette.background);
 }
 
-TEST_CASE("The scale bar is a round length of at most a quarter of the width, labelled in metres", "[render]") {
+TEST_CASE("The scale bar is a round length of at most a quarter of the width, labelled in metres",
+          "[render]") {
   CHECK(render::scale_bar_length(1000.0, 1000) == Approx(0.2));  // 0.25 m at most: 0.2
   CHECK(render::scale_bar_length(1000.0, 400) == Approx(0.1));   // 0.1 m at most
   CHECK(render::scale_bar_length(10.0, 1000) == Approx(20.0));   // 25 m at most

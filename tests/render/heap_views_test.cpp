@@ -1,7 +1,7 @@
 // A cone heap of spheres: front and top pictures differ, and the front orthographic silhouette is as tall in
 // pixels as the heap's apex height at the camera's scale.
-#include <catch2/catch.hpp>
 #include <algorithm>
+#include <catch2/catch.hpp>
 
 #include "render_test_support.hpp"
 
@@ -47,11 +47,12 @@ TEST_CASE("Front orthographic silhouette height matches the apex height within 3
     for (int x = 0; x < image.width; ++x)
       if (!(image.at(x, y) == white)) top = std::min(top, y), bottom = std::max(bottom, y);
   REQUIRE(bottom >= top);
-  const double ppm = render::pixels_per_metre_at_target(render::request_camera(request, render::expand_spheres(heap)),
-                                                        request.height);
+  const double ppm = render::pixels_per_metre_at_target(
+      render::request_camera(request, render::expand_spheres(heap)), request.height);
   const double expected = apex * ppm;  // the heap stands on z = 0
   const double seen = bottom - top + 1;
-  INFO("apex " << apex << " m, " << ppm << " px/m: expected " << expected << " px, silhouette " << seen << " px");
+  INFO("apex " << apex << " m, " << ppm << " px/m: expected " << expected << " px, silhouette " << seen
+               << " px");
   CHECK(std::abs(seen - expected) < 0.03 * expected);
 }
 

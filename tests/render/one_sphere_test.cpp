@@ -16,7 +16,8 @@ constexpr double kPi = 3.14159265358979323846;
 /// channel, in 8-bit levels.
 double lit_residual(render::Rgb seen, render::Rgb base, double& a) {
   // Least squares over the three channels for the two unknowns a and h.
-  const double b[3] = {double(base.r), double(base.g), double(base.b)}, s[3] = {double(seen.r), double(seen.g), double(seen.b)};
+  const double b[3] = {double(base.r), double(base.g), double(base.b)},
+               s[3] = {double(seen.r), double(seen.g), double(seen.b)};
   double sb = 0, sbb = 0, ss = 0, ssb = 0;
   for (int k = 0; k < 3; ++k) sb += b[k], sbb += b[k] * b[k], ss += s[k], ssb += s[k] * b[k];
   a = (3 * ssb - sb * ss) / (3 * sbb - sb * sb);
@@ -28,7 +29,8 @@ double lit_residual(render::Rgb seen, render::Rgb base, double& a) {
 
 }  // namespace
 
-TEST_CASE("One sphere in front of the camera: size, corners, centre colour and projected radius", "[render]") {
+TEST_CASE("One sphere in front of the camera: size, corners, centre colour and projected radius",
+          "[render]") {
   const double r = 0.3, d = 1.0, fov_deg = 60.0;
   const int width = 640, height = 480;
   render::ParticleState state;
@@ -73,7 +75,8 @@ TEST_CASE("One sphere in front of the camera: size, corners, centre colour and p
   while (left > 0 && !(read.at(left - 1, height / 2) == background)) --left;
   while (right < width - 1 && !(read.at(right + 1, height / 2) == background)) ++right;
   const double from_row = 0.5 * (right - left + 1);
-  INFO("expected " << expected << " px, from area " << from_area << " px, from the centre row " << from_row << " px");
+  INFO("expected " << expected << " px, from area " << from_area << " px, from the centre row " << from_row
+                   << " px");
   CHECK(std::abs(from_area - expected) < 2.0);
   CHECK(std::abs(from_row - expected) < 2.0);
 }

@@ -1,8 +1,8 @@
 // `ballast render` end to end on a real repose heap (tests/data/render/, made once by `ballast repose
 // tests/data/repose_small.json`): pictures of the asked size, the orthographic front silhouette against the
 // result's measured apex height, the .vtu's point count, and every kind of bad input refused with exit 2.
-#include <catch2/catch.hpp>
 #include <algorithm>
+#include <catch2/catch.hpp>
 
 #include "../cli/cli_test_support.hpp"
 #include "render/image.hpp"
@@ -36,21 +36,23 @@ void expect_refused(const TempDir& temp, const std::vector<std::string>& args, c
 TEST_CASE("ballast render draws a repose result and a snapshot at the asked size", "[render][cli]") {
   TempDir temp("render-cli");
   const std::string png = (temp.path / "heap.png").string();
-  const Outcome o = run_ballast(temp, {"render", kHeap, "--view", "iso", "--size", "300x200", "--color", "speed", "-o", png});
+  const Outcome o = run_ballast(
+      temp, {"render", kHeap, "--view", "iso", "--size", "300x200", "--color", "speed", "-o", png});
   INFO(o.err);
   REQUIRE(o.exit_code == 0);
   const render::Image image = render::read_png(png);
   CHECK(image.width == 300);
   CHECK(image.height == 200);
-  const Outcome filled = run_ballast(temp, {"render", kFilled, "--view", "0.3,-0.3,0.3:0,0,0.05", "--size", "64x48",
-                                            "--background", "202020", "-o", png});
+  const Outcome filled = run_ballast(temp, {"render", kFilled, "--view", "0.3,-0.3,0.3:0,0,0.05", "--size",
+                                            "64x48", "--background", "202020", "-o", png});
   INFO(filled.err);
   REQUIRE(filled.exit_code == 0);
   CHECK(render::read_png(png).at(0, 0) == render::Rgb{0x20, 0x20, 0x20});
 }
 
-TEST_CASE("ballast render: the front orthographic silhouette of the repose heap has its apex height within 3%",
-          "[render][cli]") {
+TEST_CASE(
+    "ballast render: the front orthographic silhouette of the repose heap has its apex height within 3%",
+    "[render][cli]") {
   TempDir temp("render-silhouette");
   const json result = json::parse(read_text(kHeap));
   const double apex = result.at("apex_height").get<double>();
@@ -61,8 +63,8 @@ TEST_CASE("ballast render: the front orthographic silhouette of the repose heap 
     lo = std::min(lo, x - r), hi = std::max(hi, x + r), floor = std::min(floor, z - r);
   }
   const std::string png = (temp.path / "front.png").string();
-  const Outcome o = run_ballast(temp, {"render", kHeap, "--view", "front", "--ortho", "--no-walls", "--no-scale-bar",
-                                       "--size", "1024x768", "-o", png});
+  const Outcome o = run_ballast(temp, {"render", kHeap, "--view", "front", "--ortho", "--no-walls",
+                                       "--no-scale-bar", "--size", "1024x768", "-o", png});
   INFO(o.err);
   REQUIRE(o.exit_code == 0);
   const render::Image image = render::read_png(png);
@@ -70,7 +72,8 @@ TEST_CASE("ballast render: the front orthographic silhouette of the repose heap 
   for (int y = 0; y < image.height; ++y)
     for (int x = 0; x < image.width; ++x)
       if (!(image.at(x, y) == render::Rgb{255, 255, 255})) {
-        left = std::min(left, x), right = std::max(right, x), top = std::min(top, y), bottom = std::max(bottom, y);
+        left = std::min(left, x), right = std::max(right, x), top = std::min(top, y),
+        bottom = std::max(bottom, y);
       }
   REQUIRE(right > left);
   const double pixels_per_metre = (right - left + 1) / (hi - lo);
@@ -89,21 +92,25 @@ TEST_CASE("ballast render --vtu writes one point per sphere", "[render][cli][vtu
   CHECK(read_text(vtu).find("NumberOfPoints=\"" + std::to_string(n) + "\"") != std::string::npos);
 }
 
-TEST_CASE("ballast render draws a mesh wall from its STL and leaves out one whose STL is missing", "[render][cli]") {
+TEST_CASE("ballast render draws a mesh wall from its STL and leaves out one whose STL is missing",
+          "[render][cli]") {
   TempDir temp("render-mesh");
   const std::string png = (temp.path / "sleeper.png").string();
   const std::string sphere = R"({"particles": [{"position": [0, 0, 0.3], "radius": 0.05}], "walls": [)";
   const std::string with_mesh = write_text(
-      temp, "mesh.json", sphere + R"({"type": "mesh", "stl": ")" + kData + R"(/sleeper.stl", "displacement": [0, 0, 0]}]})");
+      temp, "mesh.json",
+      sphere + R"({"type": "mesh", "stl": ")" + kData + R"(/sleeper.stl", "displacement": [0, 0, 0]}]})");
   const std::string lone = write_text(temp, "lone.json", sphere + "]}");
   const Outcome o = run_ballast(temp, {"render", with_mesh, "--view", "iso", "--size", "200x150", "-o", png});
   INFO(o.err);
   REQUIRE(o.exit_code == 0);
   const render::Image mesh_picture = render::read_png(png);
-  REQUIRE(run_ballast(temp, {"render", lone, "--view", "iso", "--size", "200x150", "-o", png}).exit_code == 0);
+  REQUIRE(run_ballast(temp, {"render", lone, "--view", "iso", "--size", "200x150", "-o", png}).exit_code ==
+          0);
   CHECK(mesh_picture.rgba != render::read_png(png).rgba);
   const Outcome missing = run_ballast(
-      temp, {"render", write_text(temp, "gone.json", sphere + R"({"type": "mesh", "stl": "no-such.stl"}]})"), "-o", png});
+      temp, {"render", write_text(temp, "gone.json", sphere + R"({"type": "mesh", "stl": "no-such.stl"}]})"),
+             "-o", png});
   CHECK(missing.exit_code == 0);
   CHECK(missing.err.find("/walls/0: mesh wall left out") != std::string::npos);
 }
@@ -118,15 +125,22 @@ TEST_CASE("ballast render refuses bad input with exit 2 and names what is wrong"
   expect_refused(temp, {kHeap, "--view", "1,2:3,4,5", "-o", png}, "--view");
   expect_refused(temp, {kHeap, "--color", "mood", "-o", png}, "--color");
   expect_refused(temp, {kHeap}, "-o");
-  expect_refused(temp, {write_text(temp, "empty.json", R"({"format": "ballast-state-1", "particles": []})"), "-o", png},
+  expect_refused(
+      temp, {write_text(temp, "empty.json", R"({"format": "ballast-state-1", "particles": []})"), "-o", png},
+      "/particles");
+  expect_refused(temp, {write_text(temp, "none.json", R"({"format": "ballast-state-1"})"), "-o", png},
                  "/particles");
-  expect_refused(temp, {write_text(temp, "none.json", R"({"format": "ballast-state-1"})"), "-o", png}, "/particles");
-  expect_refused(temp, {write_text(temp, "radius.json", R"({"particles": [{"position": [0, 0, 0]}]})"), "-o", png},
-                 "/particles/0/radius");
   expect_refused(temp,
-                 {write_text(temp, "tmpl.json", R"({"particles": [{"position": [0, 0, 0], "template": "rock"}]})"), "-o", png},
-                 "/particles/0/template");
-  expect_refused(temp, {write_text(temp, "format.json", R"({"format": "other", "particles": []})"), "-o", png}, "/format");
+                 {write_text(temp, "radius.json", R"({"particles": [{"position": [0, 0, 0]}]})"), "-o", png},
+                 "/particles/0/radius");
+  expect_refused(
+      temp,
+      {write_text(temp, "tmpl.json", R"({"particles": [{"position": [0, 0, 0], "template": "rock"}]})"), "-o",
+       png},
+      "/particles/0/template");
+  expect_refused(temp,
+                 {write_text(temp, "format.json", R"({"format": "other", "particles": []})"), "-o", png},
+                 "/format");
   expect_refused(temp, {write_text(temp, "broken.json", "{\"particles\": ["), "-o", png}, "not JSON");
   expect_refused(temp,
                  {write_text(temp, "wall.json", R"({"particles": [{"position": [0, 0, 0], "radius": 0.1}],

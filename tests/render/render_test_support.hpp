@@ -9,7 +9,8 @@ namespace ballast::test {
 using engine::Vec3;
 
 /// Appends a lone sphere (radius m, centre m) as an active body with velocity v.
-inline void add_sphere(render::ParticleState& state, const Vec3& centre, double radius, const Vec3& v = Vec3::Zero()) {
+inline void add_sphere(render::ParticleState& state, const Vec3& centre, double radius,
+                       const Vec3& v = Vec3::Zero()) {
   auto& p = state.particles;
   p.id.push_back(static_cast<std::uint32_t>(p.size()));
   p.clump_template.push_back(engine::kLoneSphere);

@@ -55,7 +55,9 @@ void on_end(void* data, const XML_Char* name) {
   p.stack.pop_back();
 }
 
-void on_text(void* data, const XML_Char* s, int length) { static_cast<VtuParse*>(data)->text.append(s, length); }
+void on_text(void* data, const XML_Char* s, int length) {
+  static_cast<VtuParse*>(data)->text.append(s, length);
+}
 
 }  // namespace
 
@@ -84,9 +86,9 @@ TEST_CASE("The .vtu of a state parses and has one point and one vertex cell per 
   CHECK(parse.points == n);
   CHECK(parse.cells == n);
   const std::map<std::string, std::pair<std::string, int>> expected = {
-      {"radius", {"PointData", 1}},     {"body_id", {"PointData", 1}},  {"velocity", {"PointData", 3}},
-      {"speed", {"PointData", 1}},      {"size", {"PointData", 1}},     {"position", {"Points", 3}},
-      {"connectivity", {"Cells", 1}},   {"offsets", {"Cells", 1}},      {"types", {"Cells", 1}}};
+      {"radius", {"PointData", 1}},   {"body_id", {"PointData", 1}}, {"velocity", {"PointData", 3}},
+      {"speed", {"PointData", 1}},    {"size", {"PointData", 1}},    {"position", {"Points", 3}},
+      {"connectivity", {"Cells", 1}}, {"offsets", {"Cells", 1}},     {"types", {"Cells", 1}}};
   for (const auto& [name, where] : expected) {
     INFO(name);
     REQUIRE(parse.arrays.count(name) == 1);
