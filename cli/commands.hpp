@@ -29,6 +29,9 @@ class SceneInputError : public std::runtime_error {
 /// scene::read_scene_file, with the path put into the error message. Throws SceneInputError.
 scene::SceneFile load_scene(const std::string& path);
 
+/// The whole of `text` as a finite number, or a UsageError "NAME: 'TEXT' is not a number".
+double parse_number(const std::string& name, const std::string& text);
+
 /// A subcommand: called with the arguments after its name, returns the exit code, reports errors by throwing.
 using CommandFunction = int (*)(const std::vector<std::string>& args);
 

@@ -1,4 +1,5 @@
 // `ballast`: a table of subcommands, and the one place that turns exceptions into messages and exit codes.
+#include <cmath>
 #include <exception>
 #include <iostream>
 #include <string>
@@ -19,6 +20,20 @@ scene::SceneFile load_scene(const std::string& path) {
   } catch (const scene::SceneFileError& error) {
     throw SceneInputError("scene " + path + ": " + error.what());
   }
+}
+
+double parse_number(const std::string& name, const std::string& text) {
+  std::size_t used = 0;
+  double value = 0.0;
+  try {
+    value = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != text.size() || !std::isfinite(value)) {
+    throw UsageError(name + ": '" + text + "' is not a number");
+  }
+  return value;
 }
 
 namespace {

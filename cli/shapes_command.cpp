@@ -27,21 +27,6 @@ std::optional<std::string> option_value(const std::vector<std::string>& args, st
   return std::nullopt;
 }
 
-/// The whole of `text` as a number, or a UsageError naming the option.
-double parse_number(const std::string& name, const std::string& text) {
-  std::size_t used = 0;
-  double value = 0.0;
-  try {
-    value = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != text.size() || !std::isfinite(value)) {
-    throw UsageError(name + ": '" + text + "' is not a number");
-  }
-  return value;
-}
-
 void print_header() {
   std::printf("%-18s %7s %10s %10s %8s %7s %7s %7s %6s %6s %8s %8s\n", "shape", "spheres", "mesh_m3", "clump_m3",
               "error_%", "L_m", "I_m", "S_m", "I/L", "S/I", "sieve_m", "rmin/sv");

@@ -90,21 +90,6 @@ Arguments parse_arguments(const std::string& command, const std::vector<std::str
   return parsed;
 }
 
-/// The whole of `text` as a finite number, or a UsageError naming `what`.
-double parse_number(const std::string& what, const std::string& text) {
-  std::size_t used = 0;
-  double value = 0.0;
-  try {
-    value = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != text.size() || !std::isfinite(value)) {
-    throw UsageError(what + ": '" + text + "' is not a number");
-  }
-  return value;
-}
-
 /// A whole number in [low, high], or a UsageError naming `what`.
 long parse_whole(const std::string& what, const std::string& text, long low, long high) {
   const double value = parse_number(what, text);

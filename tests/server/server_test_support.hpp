@@ -11,20 +11,8 @@
 
 namespace ballast::test {
 
-/// RFC 6901 escaping of one token.
-inline std::string pointer_token(const std::string& text) {
-  std::string out;
-  for (char c : text) {
-    if (c == '~') {
-      out += "~0";
-    } else if (c == '/') {
-      out += "~1";
-    } else {
-      out += c;
-    }
-  }
-  return out;
-}
+/// RFC 6901 escaping of one token (the scene library's, without its leading '/').
+inline std::string pointer_token(const std::string& text) { return scene::child_pointer("", text).substr(1); }
 
 /// A validator of the schema at `pointer` inside the OpenAPI document. The document itself is the root
 /// schema, with a "$ref" to the pointer, so that its own "#/components/..." references resolve in it
