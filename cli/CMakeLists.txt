@@ -10,3 +10,5 @@ add_executable(ballast
   submit_command.cpp
 )
 target_link_libraries(ballast PRIVATE ballast_scene ballast_stats ballast_server ballast_render)
+# `ballast serve` serves the source tree's web page unless --web names another folder.
+target_compile_definitions(ballast PRIVATE BALLAST_WEB_DIR="${PROJECT_SOURCE_DIR}/web")

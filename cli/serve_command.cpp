@@ -3,6 +3,7 @@
 // safe from a signal handler.
 #include <signal.h>
 
+#include <filesystem>
 #include <iostream>
 #include <thread>
 
@@ -33,6 +34,9 @@ int whole(const std::string& option, const std::string& text, int low, int high)
 
 int serve_command(const std::vector<std::string>& args) {
   jobs::ServiceOptions options;
+  server::ApiOptions api_options;
+  api_options.web_dir = BALLAST_WEB_DIR;  // the source tree's web/, where scripts/setup put plotly
+  bool web_given = false;
   std::string host = "127.0.0.1";
   int port = 8080;
   for (std::size_t i = 0; i < args.size(); ++i) {
@@ -43,6 +47,9 @@ int serve_command(const std::vector<std::string>& args) {
       options.database = v;
     } else if (a == "--data") {
       options.data_dir = v;
+    } else if (a == "--web") {
+      api_options.web_dir = v;
+      web_given = true;
     } else if (a == "--host") {
       host = v;
     } else if (a == "--port") {
@@ -60,7 +67,14 @@ int serve_command(const std::vector<std::string>& args) {
   pthread_sigmask(SIG_BLOCK, &signals, nullptr);
 
   jobs::Service service(options);
-  server::ApiServer api(service);
+  api_options.data_dir = options.data_dir;
+  if (!api_options.web_dir.empty() && !std::filesystem::is_directory(api_options.web_dir)) {
+    if (web_given) throw UsageError("serve: --web: '" + api_options.web_dir + "' is not a folder (\"\" serves no page)");
+    std::cerr << "warning: serve: the web page's folder " << api_options.web_dir
+              << " is not there; serving the API only (--web DIR names another)\n";
+    api_options.web_dir.clear();
+  }
+  server::ApiServer api(service, api_options);
   const int bound = api.bind(host, port);
   if (bound < 0) {
     std::cerr << "error: serve: cannot listen on " << host << ":" << port << "\n";
@@ -70,7 +84,8 @@ int serve_command(const std::vector<std::string>& args) {
   std::thread http([&] { api.listen(); });
   // Tests and scripts read this line for the port (with --port 0 the system picks a free one).
   std::cerr << "ballast serve: listening on http://" << host << ":" << bound << " (database " << options.database
-            << ", data " << options.data_dir << ", " << options.workers << " workers)" << std::endl;
+            << ", data " << options.data_dir
+            << ", web " << (api_options.web_dir.empty() ? "none" : api_options.web_dir) << ", " << options.workers << " workers)" << std::endl;
   int received = 0;
   sigwait(&signals, &received);
   std::cerr << "ballast serve: signal " << received << ", stopping (running runs go back to the queue)" << std::endl;

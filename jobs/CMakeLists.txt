@@ -1,16 +1,18 @@
 # The job service without HTTP: job kinds, the SQLite store, the queue, worker threads and the calibration
-# pipeline (design -> DEM repose runs -> fit with term selection -> optimum -> verification -> t test/TOST).
+# pipeline (design -> DEM repose runs -> fit with term selection -> optimum -> verification -> t test/TOST),
+# and pictures of the runs' stored snapshots (render/).
 add_library(ballast_jobs
   job_request.cpp
   job_types.cpp
   pipeline_plan.cpp
   repose_runner.cpp
   service.cpp
+  snapshot_pictures.cpp
   sqlite.cpp
   store.cpp
   surface_analysis.cpp
   verification_report.cpp
 )
 target_include_directories(ballast_jobs PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(ballast_jobs PUBLIC ballast_engine ballast_stats ballast_scene nlohmann_json::nlohmann_json
+target_link_libraries(ballast_jobs PUBLIC ballast_engine ballast_stats ballast_scene ballast_render nlohmann_json::nlohmann_json
                       SQLite::SQLite3 Threads::Threads)

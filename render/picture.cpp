@@ -1,5 +1,6 @@
 #include "render/picture.hpp"
 
+#include <cstdio>
 #include <stdexcept>
 
 #include "render/scale_bar.hpp"
@@ -13,6 +14,14 @@ Camera request_camera(const PictureRequest& request, const SphereSet& spheres) {
     return look_at_camera(*request.eye, *request.target, bounds, aspect, request.orthographic);
   }
   return framed_camera(request.view, bounds, aspect, request.orthographic);
+}
+
+std::optional<std::pair<int, int>> parse_picture_size(const std::string& text) {
+  int width = 0, height = 0;
+  char tail = 0;
+  if (std::sscanf(text.c_str(), "%dx%d%c", &width, &height, &tail) != 2) return std::nullopt;
+  if (width < 1 || height < 1 || width > kMaxPictureSide || height > kMaxPictureSide) return std::nullopt;
+  return std::pair{width, height};
 }
 
 Image render_picture(Renderer& renderer, const ParticleState& state, const PictureRequest& request) {

@@ -1,6 +1,8 @@
 #pragma once
 /// From a particle state and a request to a finished picture: spheres, colours, walls, camera, scale bar.
 #include <optional>
+#include <string>
+#include <utility>
 
 #include "render/camera.hpp"
 #include "render/color_map.hpp"
@@ -18,6 +20,12 @@ struct PictureRequest {
   bool scale_bar = true;
   Palette palette;
 };
+
+/// How a picture size is written, for error messages.
+inline constexpr const char* kPictureSizeRule = "expected WIDTHxHEIGHT, 1..8192 pixels each, e.g. 1024x768";
+
+/// "WIDTHxHEIGHT" as (width, height), each 1..kMaxPictureSide; nullopt for anything else.
+std::optional<std::pair<int, int>> parse_picture_size(const std::string& text);
 
 /// The camera `request` asks for, framed on `spheres`.
 Camera request_camera(const PictureRequest& request, const SphereSet& spheres);

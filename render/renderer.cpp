@@ -14,8 +14,6 @@ namespace ballast::render {
 
 namespace {
 
-constexpr int kMaxSide = 8192;  // well inside OSMesa's 16384 limit (OSMESA_MAX_WIDTH)
-
 void set_matrix(GLuint program, const char* name, const Eigen::Matrix4d& m) {
   const Eigen::Matrix4f f = m.cast<float>();  // column-major, as OpenGL expects with transpose = GL_FALSE
   glUniformMatrix4fv(glGetUniformLocation(program, name), 1, GL_FALSE, f.data());
@@ -97,7 +95,7 @@ void draw_walls(GLuint program, GLuint vao, GLuint buffer, const std::vector<Wal
 Image Renderer::draw(const SphereSet& spheres, const std::vector<Rgb>& colors,
                      const std::vector<WallTriangles>& walls, const Camera& camera, int width, int height,
                      const Palette& palette) {
-  if (width < 1 || height < 1 || width > kMaxSide || height > kMaxSide) {
+  if (width < 1 || height < 1 || width > kMaxPictureSide || height > kMaxPictureSide) {
     throw std::invalid_argument("picture size " + std::to_string(width) + "x" + std::to_string(height) +
                                 " outside 1x1..8192x8192");
   }

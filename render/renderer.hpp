@@ -10,6 +10,9 @@
 
 namespace ballast::render {
 
+/// The largest picture side in pixels, well inside OSMesa's 16384 (OSMESA_MAX_WIDTH).
+inline constexpr int kMaxPictureSide = 8192;
+
 /// Colours of the parts of a picture that do not come from the data.
 struct Palette {
   Rgb background{255, 255, 255};

@@ -15,6 +15,7 @@ add_library(ballast_scene
   result_writer.cpp
   scene_loader.cpp
   sha256.cpp
+  state_reader.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/schemas.cpp
 )
 target_include_directories(ballast_scene PUBLIC ${PROJECT_SOURCE_DIR})

@@ -1,11 +1,16 @@
 #include "server/api_server.hpp"
 
+#include <cmath>
+#include <filesystem>
 #include <functional>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "engine/simulation.hpp"
 #include "jobs/errors.hpp"
 #include "jobs/pipeline.hpp"
+#include "jobs/snapshot_pictures.hpp"
+#include "render/picture.hpp"
 #include "server/json_views.hpp"
 #include "server/problem.hpp"
 #include "server/request_validation.hpp"
@@ -18,14 +23,23 @@ using nlohmann::json;
 
 namespace {
 
-/// What a handler answers when all is well.
+/// What a handler answers when all is well: a JSON body, or bytes of another media type.
 struct Reply {
   int status = 200;
   json body;
   std::string location;  ///< Location header for 201
+  std::string bytes;     ///< sent instead of `body` when `media_type` is set
+  std::string media_type;
+  std::vector<std::pair<std::string, std::string>> headers;
 };
 
-using Handler = std::function<Reply(jobs::Service&, const httplib::Request&)>;
+/// What handlers reach: the service and the pictures of its runs.
+struct Context {
+  jobs::Service& service;
+  jobs::SnapshotPictures& pictures;
+};
+
+using Handler = std::function<Reply(Context&, const httplib::Request&)>;
 
 /// A route: the OpenAPI method and path, the regex cpp-httplib 0.11 matches (it has no path parameters),
 /// and the handler.
@@ -50,6 +64,9 @@ jobs::JobRow job_or_404(jobs::Service& s, std::int64_t id) {
   return *job;
 }
 
+/// The largest side of a snapshot picture served over HTTP, pixels.
+constexpr int kMaxSnapshotSide = 4096;
+
 [[noreturn]] void bad_parameter(const std::string& name, const std::string& detail) {
   throw HttpError(400, "Bad query parameter", name + ": " + detail,
                   json::array({{{"parameter", name}, {"detail", detail}}}));
@@ -71,7 +88,8 @@ std::int64_t whole_parameter(const httplib::Request& req, const std::string& nam
   return value;
 }
 
-Reply health(jobs::Service& s, const httplib::Request&) {
+Reply health(Context& c, const httplib::Request&) {
+  jobs::Service& s = c.service;
   const auto [queued, running] = s.store().run_counts();
   return {200,
           {{"status", "ok"},
@@ -83,14 +101,16 @@ Reply health(jobs::Service& s, const httplib::Request&) {
           ""};
 }
 
-Reply create_job(jobs::Service& s, const httplib::Request& req) {
+Reply create_job(Context& c, const httplib::Request& req) {
+  jobs::Service& s = c.service;
   const jobs::JobRequest request = validate_job_request(req.body);
   const std::int64_t id = s.submit(request);
   const jobs::JobRow job = job_or_404(s, id);
   return {201, job_json(job, s.store().runs_of(id), {}, false), job_path(id)};
 }
 
-Reply list_jobs(jobs::Service& s, const httplib::Request& req) {
+Reply list_jobs(Context& c, const httplib::Request& req) {
+  jobs::Service& s = c.service;
   jobs::JobQuery q;
   if (req.has_param("state")) {
     q.state = jobs::parse_job_state(req.get_param_value("state"));
@@ -108,24 +128,28 @@ Reply list_jobs(jobs::Service& s, const httplib::Request& req) {
   return {200, {{"jobs", list}, {"total", total}, {"limit", q.limit}, {"offset", q.offset}}, ""};
 }
 
-Reply get_job(jobs::Service& s, const httplib::Request& req) {
+Reply get_job(Context& c, const httplib::Request& req) {
+  jobs::Service& s = c.service;
   const jobs::JobRow job = job_or_404(s, id_of(req, "job"));
   return {200, job_json(job, s.store().runs_of(job.id), s.running_runs(job.id), true), ""};
 }
 
-Reply cancel_job(jobs::Service& s, const httplib::Request& req) {
+Reply cancel_job(Context& c, const httplib::Request& req) {
+  jobs::Service& s = c.service;
   const jobs::JobRow job = s.cancel(id_of(req, "job"));
   return {200, job_json(job, s.store().runs_of(job.id), s.running_runs(job.id), false), ""};
 }
 
-Reply job_runs(jobs::Service& s, const httplib::Request& req) {
+Reply job_runs(Context& c, const httplib::Request& req) {
+  jobs::Service& s = c.service;
   const jobs::JobRow job = job_or_404(s, id_of(req, "job"));
   json list = json::array();
   for (const jobs::RunRow& r : s.store().runs_of(job.id)) list.push_back(run_summary_json(r));
   return {200, {{"job_id", job.id}, {"runs", list}}, ""};
 }
 
-Reply job_surface(jobs::Service& s, const httplib::Request& req) {
+Reply job_surface(Context& c, const httplib::Request& req) {
+  jobs::Service& s = c.service;
   const jobs::JobRow job = job_or_404(s, id_of(req, "job"));
   if (job.kind != jobs::JobKind::Calibration)
     throw jobs::Conflict("job " + std::to_string(job.id) + " is a " + jobs::kind_name(job.kind) + " job: only calibrations fit a surface");
@@ -137,11 +161,67 @@ Reply job_surface(jobs::Service& s, const httplib::Request& req) {
   return {200, jobs::surface_json(*surface), ""};
 }
 
-Reply get_run(jobs::Service& s, const httplib::Request& req) {
+Reply get_run(Context& c, const httplib::Request& req) {
+  jobs::Service& s = c.service;
   const std::int64_t id = id_of(req, "run");
   const auto run = s.store().run(id);
   if (!run) throw jobs::NotFound("run " + std::to_string(id) + " does not exist");
   return {200, run_json(*run, s.store().run_result(id), s.running_runs(run->job_id)), ""};
+}
+
+/// "filled", "lift", "final" or a label such as "t=1.5" as stored; a number is a simulated time in seconds.
+jobs::SnapshotChoice snapshot_choice(const std::string& text) {
+  if (text.empty()) bad_parameter("t", "must be filled, lift, final or a simulated time in seconds");
+  std::size_t used = 0;
+  double t = 0.0;
+  try {
+    t = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0) return text;  // a label; the run says which it has
+  if (used != text.size() || !std::isfinite(t) || t < 0.0)
+    bad_parameter("t", "'" + text + "' must be filled, lift, final or a simulated time in seconds (>= 0)");
+  return t;
+}
+
+Reply run_snapshot(Context& c, const httplib::Request& req) {
+  const std::int64_t id = id_of(req, "run");
+  if (!c.service.store().run(id)) throw jobs::NotFound("run " + std::to_string(id) + " does not exist");
+  jobs::SnapshotQuery query;
+  if (req.has_param("view")) {
+    const auto view = render::parse_named_view(req.get_param_value("view"));
+    if (!view) bad_parameter("view", "'" + req.get_param_value("view") + "' must be front, top or iso");
+    query.view = *view;
+  }
+  if (req.has_param("color")) {
+    const auto color = render::parse_color_field(req.get_param_value("color"));
+    if (!color) bad_parameter("color", "'" + req.get_param_value("color") + "' must be size, speed, height or clump");
+    query.color = *color;
+  }
+  if (req.has_param("size")) {
+    const auto size = render::parse_picture_size(req.get_param_value("size"));
+    // Pictures are drawn on the server's cores, so the API allows less than the command line does.
+    if (!size || size->first > kMaxSnapshotSide || size->second > kMaxSnapshotSide)
+      bad_parameter("size", "'" + req.get_param_value("size") + "' must be WIDTHxHEIGHT, 16.." +
+                                std::to_string(kMaxSnapshotSide) + " pixels each, e.g. 800x600");
+    if (size->first < 16 || size->second < 16)
+      bad_parameter("size", "'" + req.get_param_value("size") + "' is too small: at least 16x16 pixels");
+    query.width = size->first;
+    query.height = size->second;
+  }
+  if (req.has_param("t")) query.snapshot = snapshot_choice(req.get_param_value("t"));
+  const jobs::SnapshotPicture picture = c.pictures.picture(id, query);
+  Reply reply;
+  reply.bytes = picture.png;
+  reply.media_type = "image/png";
+  std::ostringstream said;
+  said << picture.label << " t=" << picture.time;
+  reply.headers = {{"X-Ballast-Snapshot", said.str()},
+                   {"X-Ballast-Cache", picture.cached ? "hit" : "miss"},
+                   // A finished run's snapshots never change.
+                   {"Cache-Control", "public, max-age=86400"}};
+  return reply;
 }
 
 const std::vector<Route>& route_table() {
@@ -154,6 +234,7 @@ const std::vector<Route>& route_table() {
       {"get", "/api/v1/jobs/{id}/runs", R"(/api/v1/jobs/(\d+)/runs)", job_runs},
       {"get", "/api/v1/jobs/{id}/surface", R"(/api/v1/jobs/(\d+)/surface)", job_surface},
       {"get", "/api/v1/runs/{id}", R"(/api/v1/runs/(\d+))", get_run},
+      {"get", "/api/v1/runs/{id}/snapshot.png", R"(/api/v1/runs/(\d+)/snapshot\.png)", run_snapshot},
   };
   return table;
 }
@@ -166,21 +247,51 @@ void send_problem(httplib::Response& res, const Problem& p) {
 }  // namespace
 
 struct ApiServer::Impl {
-  jobs::Service& service;
+  jobs::SnapshotPictures pictures;
+  Context context;
   httplib::Server http;
-  explicit Impl(jobs::Service& s) : service(s) {}
+  Impl(jobs::Service& s, const std::string& data_dir) : pictures(data_dir), context{s, pictures} {}
 };
 
-ApiServer::ApiServer(jobs::Service& service, std::size_t max_body_bytes) : impl_(std::make_unique<Impl>(service)) {
+namespace {
+
+/// Serves `web_dir` at / with cpp-httplib's file handler. Debian's cpp-httplib 0.11 gzips every response
+/// whose media type is exactly "application/javascript" (or text/*) on every request, which takes seconds
+/// for plotly's 4.6 MB; a charset parameter makes the type compare unequal, so scripts go out as they are.
+void mount_web_folder(httplib::Server& http, const std::string& web_dir) {
+  if (!std::filesystem::is_directory(web_dir))
+    throw std::runtime_error("web folder '" + web_dir + "' is not a folder");
+  http.set_file_extension_and_mimetype_mapping("js", "application/javascript; charset=utf-8");
+  http.set_file_extension_and_mimetype_mapping("mjs", "application/javascript; charset=utf-8");
+  http.set_file_extension_and_mimetype_mapping("html", "text/html; charset=utf-8");
+  http.set_file_extension_and_mimetype_mapping("css", "text/css; charset=utf-8");
+  if (!http.set_mount_point("/", web_dir)) throw std::runtime_error("cannot serve web folder '" + web_dir + "'");
+  http.set_file_request_handler([](const httplib::Request&, httplib::Response& res) {
+    // The page changes with the server; a short cache keeps reloads cheap without hiding an upgrade.
+    res.set_header("Cache-Control", "public, max-age=300");
+  });
+}
+
+}  // namespace
+
+ApiServer::ApiServer(jobs::Service& service, ApiOptions options)
+    : impl_(std::make_unique<Impl>(service, options.data_dir)) {
   httplib::Server& http = impl_->http;
+  const std::size_t max_body_bytes = options.max_body_bytes;
   http.set_payload_max_length(max_body_bytes);
+  if (!options.web_dir.empty()) mount_web_folder(http, options.web_dir);
   for (const Route& route : route_table()) {
     auto handler = [this, &route](const httplib::Request& req, httplib::Response& res) {
       try {
-        const Reply reply = route.handler(impl_->service, req);
+        const Reply reply = route.handler(impl_->context, req);
         res.status = reply.status;
         if (!reply.location.empty()) res.set_header("Location", reply.location);
-        res.set_content(reply.body.dump(2), "application/json");
+        for (const auto& [name, value] : reply.headers) res.set_header(name.c_str(), value);
+        if (!reply.media_type.empty()) {
+          res.set_content(reply.bytes, reply.media_type.c_str());
+        } else {
+          res.set_content(reply.body.dump(2), "application/json");
+        }
       } catch (...) {
         send_problem(res, problem_from_current_exception());
       }

@@ -1,6 +1,7 @@
 #pragma once
 /// The HTTP API of the job service under /api/v1 (schemas/openapi.json describes it): one table of routes,
-/// every error answered as problem+json by problem.cpp. cpp-httplib stays inside api_server.cpp.
+/// every error answered as problem+json by problem.cpp; and the web page's static files at /.
+/// cpp-httplib stays inside api_server.cpp.
 #include <cstddef>
 #include <memory>
 #include <string>
@@ -16,11 +17,18 @@ struct RouteSpec {
   std::string path;    ///< "/api/v1/jobs/{id}"
 };
 
+/// What the server serves besides the service's API.
+struct ApiOptions {
+  std::size_t max_body_bytes = 8u << 20;  ///< larger request bodies get 413
+  std::string data_dir = "ballast-data";  ///< the service's data folder (run folders and their snapshots)
+  std::string web_dir;                    ///< static files served at / (the web page); empty: none
+};
+
 /// The server over one service.
 class ApiServer {
  public:
-  /// Routes every request to `service`; bodies above `max_body_bytes` get 413.
-  explicit ApiServer(jobs::Service& service, std::size_t max_body_bytes = 8u << 20);
+  /// Routes every request to `service`. Throws std::runtime_error when `web_dir` is given but is not a folder.
+  explicit ApiServer(jobs::Service& service, ApiOptions options = {});
   ~ApiServer();
   ApiServer(const ApiServer&) = delete;
   ApiServer& operator=(const ApiServer&) = delete;

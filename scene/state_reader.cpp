@@ -1,0 +1,196 @@
+#include "scene/state_reader.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "engine/errors.hpp"
+#include "engine/triangle_mesh.hpp"
+#include "scene/json_fields.hpp"
+
+namespace ballast::scene {
+
+namespace {
+
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+/// Checked access to the state document; refusals name the JSON pointer.
+struct StateReader {
+  std::string path;
+
+  [[noreturn]] void fail(const std::string& pointer, const std::string& reason) const {
+    throw SceneFileError(pointer, reason);
+  }
+  double number(const json& v, const std::string& pointer) const {
+    if (!v.is_number()) fail(pointer, "expected a number");
+    const double x = v.get<double>();
+    if (!std::isfinite(x)) fail(pointer, "expected a finite number");
+    return x;
+  }
+  double positive(const json& v, const std::string& pointer) const {
+    const double x = number(v, pointer);
+    if (!(x > 0.0)) fail(pointer, "expected a number > 0");
+    return x;
+  }
+  engine::Vec3 vec3(const json& v, const std::string& pointer) const {
+    if (!v.is_array() || v.size() != 3) fail(pointer, "expected [x, y, z]");
+    return {number(v[0], pointer + "/0"), number(v[1], pointer + "/1"), number(v[2], pointer + "/2")};
+  }
+  const json& field(const json& object, const std::string& name, const std::string& pointer) const {
+    const auto it = object.find(name);
+    if (it == object.end()) fail(pointer + "/" + name, "missing");
+    return *it;
+  }
+};
+
+std::vector<engine::ClumpTemplate> read_templates(const StateReader& r, const json& doc) {
+  std::vector<engine::ClumpTemplate> templates;
+  const auto it = doc.find("templates");
+  if (it == doc.end() || it->is_null()) return templates;
+  if (!it->is_object()) r.fail("/templates", "expected an object of templates by name");
+  for (const auto& [name, item] : it->items()) {
+    const std::string pointer = "/templates/" + name;
+    const json& spheres = r.field(item, "spheres", pointer);
+    if (!spheres.is_array() || spheres.empty()) r.fail(pointer + "/spheres", "expected a non-empty array");
+    engine::ClumpTemplate t{name, {}};
+    for (std::size_t i = 0; i < spheres.size(); ++i) {
+      const std::string p = pointer + "/spheres/" + std::to_string(i);
+      t.spheres.push_back({r.vec3(r.field(spheres[i], "centre", p), p + "/centre"),
+                           r.positive(r.field(spheres[i], "radius", p), p + "/radius")});
+    }
+    templates.push_back(std::move(t));
+  }
+  return templates;
+}
+
+engine::ParticleArrays read_particles(const StateReader& r, const json& doc,
+                                      const std::vector<engine::ClumpTemplate>& templates) {
+  const auto it = doc.find("particles");
+  if (it == doc.end()) r.fail("/particles", "missing: a state without particles cannot be drawn");
+  if (!it->is_array() || it->empty()) r.fail("/particles", "expected a non-empty array of particles");
+  engine::ParticleArrays p;
+  for (std::size_t i = 0; i < it->size(); ++i) {
+    const json& item = (*it)[i];
+    const std::string pointer = "/particles/" + std::to_string(i);
+    if (!item.is_object()) r.fail(pointer, "expected an object");
+    p.id.push_back(item.contains("id") ? static_cast<std::uint32_t>(r.number(item["id"], pointer + "/id"))
+                                       : static_cast<std::uint32_t>(i));
+    p.position.push_back(r.vec3(r.field(item, "position", pointer), pointer + "/position"));
+    p.velocity.push_back(item.contains("velocity") ? r.vec3(item["velocity"], pointer + "/velocity")
+                                                   : engine::Vec3::Zero());
+    p.angular_velocity.push_back(item.contains("angular_velocity")
+                                     ? r.vec3(item["angular_velocity"], pointer + "/angular_velocity")
+                                     : engine::Vec3::Zero());
+    p.principal_frame.push_back(Eigen::Quaterniond::Identity());
+    p.active.push_back(1);
+    if (item.contains("template")) {
+      const json& name = item["template"];
+      if (!name.is_string()) r.fail(pointer + "/template", "expected a template name");
+      const auto found =
+          std::find_if(templates.begin(), templates.end(),
+                       [&](const engine::ClumpTemplate& t) { return t.name == name.get<std::string>(); });
+      if (found == templates.end()) {
+        r.fail(pointer + "/template", "template '" + name.get<std::string>() + "' is not in /templates");
+      }
+      p.clump_template.push_back(static_cast<std::int32_t>(found - templates.begin()));
+      p.scale.push_back(item.contains("scale") ? r.positive(item["scale"], pointer + "/scale") : 1.0);
+      p.radius.push_back(0.0);
+      Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
+      if (item.contains("orientation")) {
+        const json& o = item["orientation"];
+        if (!o.is_array() || o.size() != 4) r.fail(pointer + "/orientation", "expected [w, x, y, z]");
+        const std::string op = pointer + "/orientation/";
+        q = Eigen::Quaterniond(r.number(o[0], op + "0"), r.number(o[1], op + "1"), r.number(o[2], op + "2"),
+                               r.number(o[3], op + "3"));
+        if (!(q.norm() > 0.0)) r.fail(pointer + "/orientation", "expected a non-zero quaternion");
+        q.normalize();
+      }
+      // The file gives the template frame's orientation; with an identity principal frame the engine's
+      // template_orientation() returns it unchanged.
+      p.orientation.push_back(q);
+    } else {
+      p.clump_template.push_back(engine::kLoneSphere);
+      p.scale.push_back(1.0);
+      p.radius.push_back(r.positive(r.field(item, "radius", pointer), pointer + "/radius"));
+      p.orientation.push_back(Eigen::Quaterniond::Identity());
+    }
+  }
+  return p;
+}
+
+std::vector<engine::WallSpec> read_walls(const StateReader& r, const json& doc, std::vector<std::string>& warnings) {
+  std::vector<engine::WallSpec> walls;
+  const auto it = doc.find("walls");
+  if (it == doc.end() || it->is_null()) return walls;
+  if (!it->is_array()) r.fail("/walls", "expected an array");
+  for (std::size_t i = 0; i < it->size(); ++i) {
+    const json& item = (*it)[i];
+    const std::string pointer = "/walls/" + std::to_string(i);
+    const json& type = r.field(item, "type", pointer);
+    engine::WallSpec wall;
+    if (type == "plane") {
+      const engine::Vec3 n = r.vec3(r.field(item, "normal", pointer), pointer + "/normal");
+      if (!(n.norm() > 0.0)) r.fail(pointer + "/normal", "expected a non-zero vector");
+      wall.shape =
+          engine::PlaneShape{r.vec3(r.field(item, "point", pointer), pointer + "/point"), n.normalized()};
+    } else if (type == "cylinder") {
+      const engine::Vec3 axis = r.vec3(r.field(item, "axis", pointer), pointer + "/axis");
+      if (!(axis.norm() > 0.0)) r.fail(pointer + "/axis", "expected a non-zero vector");
+      wall.shape =
+          engine::CylinderShape{r.vec3(r.field(item, "base", pointer), pointer + "/base"), axis.normalized(),
+                                r.positive(r.field(item, "radius", pointer), pointer + "/radius"),
+                                r.positive(r.field(item, "height", pointer), pointer + "/height")};
+    } else if (type == "mesh") {
+      const json& stl = r.field(item, "stl", pointer);
+      if (!stl.is_string()) r.fail(pointer + "/stl", "expected a path");
+      fs::path file = stl.get<std::string>();
+      if (file.is_relative() && !fs::exists(file)) file = fs::path(r.path).parent_path() / file;
+      engine::MeshShape mesh;
+      try {
+        mesh.mesh = engine::read_stl(file.string());
+      } catch (const engine::SceneError& error) {
+        // A picture without a sleeper is still worth having; say so rather than refuse the state.
+        warnings.push_back(pointer + ": mesh wall left out: " + error.what());
+        continue;
+      }
+      mesh.source = file.string();
+      if (item.contains("displacement")) {
+        const engine::Vec3 d = r.vec3(item["displacement"], pointer + "/displacement");
+        for (engine::Vec3& v : mesh.mesh.vertices) v += d;
+      }
+      wall.shape = std::move(mesh);
+    } else {
+      r.fail(pointer + "/type", "expected \"plane\", \"cylinder\" or \"mesh\"");
+    }
+    walls.push_back(std::move(wall));
+  }
+  return walls;
+}
+
+}  // namespace
+
+ParticleStateFile read_state_file(const std::string& path) {
+  const StateReader r{path};
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw SceneFileError("", "cannot open the file");
+  json doc;
+  try {
+    doc = json::parse(in);
+  } catch (const json::parse_error& error) {
+    throw SceneFileError("", std::string("not JSON: ") + error.what());
+  }
+  if (!doc.is_object()) r.fail("", "expected an object");
+  if (const auto f = doc.find("format"); f != doc.end() && *f != "ballast-state-1") {
+    r.fail("/format", "expected \"ballast-state-1\", got " + f->dump());
+  }
+  ParticleStateFile state;
+  state.templates = read_templates(r, doc);
+  state.particles = read_particles(r, doc, state.templates);
+  state.walls = read_walls(r, doc, state.warnings);
+  return state;
+}
+
+}  // namespace ballast::scene
