@@ -54,10 +54,31 @@ file(GLOB SERVER_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/server/*.cp
 add_executable(ballast_server_tests ${SERVER_TESTS})
 target_link_libraries(ballast_server_tests PRIVATE ballast_test_main ballast_server)
 target_include_directories(ballast_server_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-# End-to-end cases start the real `ballast serve`; the finished tiny calibration's database is left in
-# BALLAST_FIXTURE_DIR for the web-page tests.
+# End-to-end cases start the real `ballast serve`; the finished tiny calibration's database and data folder
+# are left in BALLAST_FIXTURE_DIR for the web-page test.
 target_compile_definitions(ballast_server_tests PRIVATE BALLAST_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
                                                         BALLAST_EXE="$<TARGET_FILE:ballast>"
                                                         BALLAST_FIXTURE_DIR="${CMAKE_CURRENT_BINARY_DIR}/fixtures")
 add_dependencies(ballast_server_tests ballast)
-catch_discover_tests(ballast_server_tests TEST_PREFIX "server: " PROPERTIES TIMEOUT 1200)
+# Every case but the tiny calibration ([fixture]), which is registered once below as the set-up of the
+# "tiny_calibration" fixture, so that one ctest run makes one calibration and the web test runs after it.
+catch_discover_tests(ballast_server_tests TEST_PREFIX "server: " TEST_SPEC "~[fixture]" PROPERTIES TIMEOUT 1200)
+add_test(NAME "server:tiny calibration end to end (web fixture)" COMMAND ballast_server_tests "[fixture]")
+set_tests_properties("server:tiny calibration end to end (web fixture)" PROPERTIES
+                     FIXTURES_SETUP tiny_calibration TIMEOUT 1200)
+
+# The web page (web/) in Debian's headless Chromium, driven by playwright-core (web/node_modules, installed by
+# scripts/setup), against the real `ballast serve` on copies of the tiny calibration's database and data
+# folder. Without node, CTest reports the test as failed ("could not find executable"), not skipped.
+find_program(NODE_EXECUTABLE node)
+if(NOT NODE_EXECUTABLE)
+  set(NODE_EXECUTABLE node)
+endif()
+add_test(NAME "web:job page, surface, heap pictures and form errors in headless Chromium"
+         COMMAND ${NODE_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/web/job_page_test.mjs
+                 --ballast $<TARGET_FILE:ballast>
+                 --web ${PROJECT_SOURCE_DIR}/web
+                 --fixture ${CMAKE_CURRENT_BINARY_DIR}/fixtures
+                 --artifacts ${CMAKE_CURRENT_BINARY_DIR}/web-artifacts)
+set_tests_properties("web:job page, surface, heap pictures and form errors in headless Chromium" PROPERTIES
+                     FIXTURES_REQUIRED tiny_calibration TIMEOUT 300)

@@ -62,7 +62,14 @@ void check_problem(const httplib::Result& r, int status, const std::string& need
 
 }  // namespace
 
-TEST_CASE("a tiny calibration end to end: 15 runs, a surface with its ANOVA, an optimum, a verification", "[e2e][calibration]") {
+// [fixture]: CTest runs this case on its own as the setup of the "tiny_calibration" fixture (tests/CMakeLists.txt),
+// once per ctest run, before the web-page tests that read what it leaves behind.
+TEST_CASE("a tiny calibration end to end: 15 runs, a surface with its ANOVA, an optimum, a verification",
+          "[e2e][calibration][fixture]") {
+  // A failed run leaves no fixture behind, rather than last time's.
+  const fs::path fixtures(BALLAST_FIXTURE_DIR);
+  fs::remove(fixtures / "tiny_calibration.db");
+  fs::remove_all(fixtures / "tiny_calibration_data");
   test::ServiceDir dir("e2e-calibration");
   test::ServerProcess server(dir.db(), dir.data(), (dir.path / "serve.log").string());
   httplib::Client c("127.0.0.1", server.port());
@@ -149,7 +156,16 @@ TEST_CASE("a tiny calibration end to end: 15 runs, a surface with its ANOVA, an 
   CHECK(sql_count(dir.db(), "SELECT count(*) FROM surfaces") == 1);
   CHECK(sql_count(dir.db(), "SELECT count(*) FROM measurements") >= 4);
   CHECK(sql_count(dir.db(), "SELECT count(*) FROM jobs WHERE state = 'succeeded' AND result LIKE '%t_test%'") == 1);
-  // Kept for the web-page tests, so that they need not run a calibration of their own.
-  fs::create_directories(BALLAST_FIXTURE_DIR);
-  fs::copy_file(dir.db(), fs::path(BALLAST_FIXTURE_DIR) / "tiny_calibration.db", fs::copy_options::overwrite_existing);
+  // Kept for the web-page tests, so that they need not run a calibration of their own: the database and the
+  // data folder, whose runs/ID/ result folders (result.json, snapshots/) the heap pictures are drawn from (a
+  // server started on the copies finds them as DATA/runs/ID).
+  fs::create_directories(fixtures);
+  fs::copy_file(dir.db(), fixtures / "tiny_calibration.db", fs::copy_options::overwrite_existing);
+  fs::copy(dir.data(), fixtures / "tiny_calibration_data", fs::copy_options::recursive);
+  for (const json& r : runs) {
+    const fs::path folder = fixtures / "tiny_calibration_data" / "runs" / std::to_string(r.at("id").get<std::int64_t>());
+    INFO(folder);
+    CHECK(fs::is_regular_file(folder / "result.json"));
+    CHECK(fs::is_regular_file(folder / "snapshots" / "final.json"));
+  }
 }
