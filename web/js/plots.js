@@ -94,9 +94,8 @@ export function drawSurface(node, grid, factors, z, marks) {
   }];
   if (marks.best) {
     traces.push({
-      type: 'scatter3d', mode: 'markers+text', name: 'optimum', x: [marks.best.x], y: [marks.best.y], z: [marks.best.z],
+      type: 'scatter3d', mode: 'markers', name: 'optimum', x: [marks.best.x], y: [marks.best.y], z: [marks.best.z],
       marker: { size: 6, color: '#d62728', symbol: 'diamond', line: { color: '#fff', width: 1 } },
-      text: ['optimum'], textposition: 'top center', textfont: { color: '#d62728' },
       hovertemplate: `optimum<br>${grid.x} %{x:.3f}, ${grid.y} %{y:.3f}<br>%{z:.2f}°<extra></extra>`,
     });
   }
