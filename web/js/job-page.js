@@ -15,16 +15,18 @@ const state = { job: null, runs: [], surface: null, model: null, heapRun: null, 
 
 // ---- header and summary ---------------------------------------------------------------------------------
 
+/** The lab target: the verification report's (it says what the test used), else the request's, else the fit's. */
 function target() {
-  const t = state.job?.request?.target;
-  return t && t.mean_deg !== undefined ? { mean_deg: t.mean_deg, tolerance_deg: t.tolerance_deg ?? 0 } : null;
+  const optimum = state.surface?.optimum;
+  const candidates = [verificationReport()?.target, state.job?.request?.target,
+    optimum && { mean_deg: optimum.target_deg, tolerance_deg: optimum.tolerance_deg }];
+  const t = candidates.find((c) => c && typeof c.mean_deg === 'number');
+  return t ? { mean_deg: t.mean_deg, tolerance_deg: t.tolerance_deg ?? 0 } : null;
 }
 
+/** The verification report: result.verification of a calibration or of a verification job. */
 function verificationReport() {
-  const { job } = state;
-  if (!job?.result) return null;
-  if (job.kind === 'verification') return job.result;
-  return job.result.verification ?? null;
+  return state.job?.result?.verification ?? null;
 }
 
 function renderHeader() {
