@@ -386,7 +386,8 @@ async function loadSurface() {
   try {
     state.surface = await getJson(`/jobs/${jobId}/surface`);
   } catch (error) {
-    if (error instanceof ApiError && error.status === 409) return; // not fitted yet
+    // 409: not fitted yet; 404: a calibration that stopped before its fit has none.
+    if (error instanceof ApiError && (error.status === 409 || error.status === 404)) return;
     throw error;
   }
   $('#fit').hidden = false;
