@@ -178,6 +178,26 @@ ReposeConfig parse_repose_config(const json& doc, const std::string& base_dir) {
   return config;
 }
 
+std::vector<NamedFile> repose_config_files(const json& doc) {
+  // The same two places read_shape and read_templates open files from.
+  std::vector<NamedFile> files;
+  if (!doc.is_object()) return files;
+  if (const auto shape = doc.find("shape"); shape != doc.end() && shape->is_object()) {
+    if (const auto stl = shape->find("stl"); stl != shape->end() && stl->is_string()) {
+      files.push_back({"/shape/stl", stl->get<std::string>()});
+    }
+  }
+  if (const auto templates = doc.find("templates"); templates != doc.end() && templates->is_object()) {
+    for (const auto& [name, item] : templates->items()) {
+      if (!item.is_object()) continue;
+      if (const auto stl = item.find("stl"); stl != item.end() && stl->is_string()) {
+        files.push_back({child_pointer("/templates", name) + "/stl", stl->get<std::string>()});
+      }
+    }
+  }
+  return files;
+}
+
 ReposeConfigFile read_repose_config(const std::string& path) {
   ReposeConfigFile file;
   file.bytes = read_bytes(path);
