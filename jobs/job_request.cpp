@@ -1,8 +1,10 @@
 #include "jobs/job_request.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <set>
 
+#include "jobs/data_folder.hpp"
 #include "jobs/errors.hpp"
 #include "scene/json_fields.hpp"
 #include "scene/repose_config.hpp"
@@ -59,16 +61,23 @@ TargetSpec lab_target(const json& lab) {
   }
 }
 
-void check_repose(const json& repose) {
+/// Builds the whole test (materials, shapes, grading) once at submission, so that a bad config is a 400 now
+/// rather than fifteen failed runs later; STL names are looked up in `stl_dir`.
+void build_repose(const json& repose, const std::filesystem::path& stl_dir) {
   try {
-    // Builds the whole test (materials, shapes, grading) once at submission, so that a bad config is a 400
-    // now rather than fifteen failed runs later.
-    (void)scene::parse_repose_config(repose, ".");
+    (void)scene::parse_repose_config(repose, stl_dir.string());
   } catch (const scene::SceneFileError& error) {
     throw RequestError("/repose" + error.pointer(), error.reason());
   } catch (const std::exception& error) {
     throw RequestError("/repose", error.what());
   }
+}
+
+void check_repose(const json& repose) {
+  check_file_names(repose, "/repose");
+  // A config that names files is built by check_request_files, which knows the server's STL folder; opening
+  // them here, relative to the working folder, would let a request read any file on the machine.
+  if (scene::repose_config_files(repose).empty()) build_repose(repose, std::filesystem::path());
 }
 
 json parameters_of(const json& doc) {
@@ -176,6 +185,13 @@ JobRequest normalise_request(const json& doc) {
   }
   r.full = full;
   return r;
+}
+
+void check_request_files(const JobRequest& request, const std::filesystem::path& stl_dir) {
+  const json config = run_config(request, request.parameters, base_seed(request));
+  if (scene::repose_config_files(config).empty()) return;
+  check_files_in(config, stl_dir, "/repose");
+  build_repose(config, stl_dir);
 }
 
 JobRequest stored_request(const std::string& full_json) {

@@ -4,6 +4,7 @@
 /// here come the checks a schema cannot make (limits in order, a parameter named twice, a lab data set
 /// that has no spread) and the defaults (the seed paper's Table 1 limits and lab target).
 #include <cstdint>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -54,8 +55,14 @@ struct JobRequest {
 };
 
 /// Fills the defaults and checks what the schema cannot; throws RequestError with the JSON pointer.
-/// `doc` must already satisfy the kind's schema (the server checks that first).
+/// `doc` must already satisfy the kind's schema (the server checks that first). File names in the repose
+/// config are checked for form only (relative, no '..'; data_folder.hpp), and a config that names files is
+/// not opened here: check_request_files does that against the server's STL folder.
 JobRequest normalise_request(const nlohmann::json& doc);
+
+/// Checks that every file the request's repose config names is inside `stl_dir` (DATA/stl/) and exists, and
+/// builds the config with them. Service::submit calls it; throws RequestError ("/repose/shape/stl: ...").
+void check_request_files(const JobRequest& request, const std::filesystem::path& stl_dir);
 
 /// Reads a stored normalised request back (the pipeline's view of a job).
 JobRequest stored_request(const std::string& full_json);

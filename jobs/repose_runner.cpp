@@ -6,6 +6,8 @@
 
 #include "engine/errors.hpp"
 #include "engine/repose_test.hpp"
+#include "jobs/data_folder.hpp"
+#include "jobs/errors.hpp"
 #include "scene/json_fields.hpp"
 #include "scene/repose_config.hpp"
 #include "scene/repose_result_writer.hpp"
@@ -15,18 +17,27 @@ namespace ballast::jobs {
 
 using nlohmann::json;
 
-RunOutcome run_repose(const json& config, const std::string& run_dir, const std::atomic<bool>* stop,
+RunOutcome run_repose(const json& config, const std::filesystem::path& data_dir, std::int64_t run_id,
+                      const std::atomic<bool>* stop,
                       const std::function<void(const RunProgress&)>& progress) {
   RunOutcome outcome;
   const std::string bytes = config.dump(2);
+  const std::filesystem::path stl_dir = stl_folder(data_dir);
   scene::ReposeConfig parsed;
   try {
-    parsed = scene::parse_repose_config(config, ".");
+    check_files_in(config, stl_dir, "");
+    parsed = scene::parse_repose_config(config, stl_dir.string());
+  } catch (const RequestError& error) {
+    outcome.state = RunState::Failed;
+    outcome.error = std::string("repose config: ") + error.what();
+    return outcome;
   } catch (const scene::SceneFileError& error) {
     outcome.state = RunState::Failed;
     outcome.error = std::string("repose config: ") + error.what();
     return outcome;
   }
+  // Filling an STL stone can take a while: a cancel in the meantime need not wait for the first step.
+  if (stop && *stop) throw engine::RunCancelled("the run was cancelled before it started");
   parsed.test.stop = stop;
   const double lift_duration = parsed.test.cylinder_height / parsed.test.lift_speed;
   const double settle = parsed.test.max_settle_time;
@@ -51,12 +62,14 @@ RunOutcome run_repose(const json& config, const std::string& run_dir, const std:
     return outcome;
   }
   const std::string sha = scene::sha256_hex(bytes);
+  const std::filesystem::path run_dir = run_folder(data_dir, run_id);
   std::filesystem::create_directories(run_dir);
-  scene::write_repose_result(run_dir, result, parsed, bytes, sha);
+  scene::write_repose_result(run_dir.string(), result, parsed, bytes, sha);
   json stored = scene::repose_result_to_json(result, parsed, sha);
   // The particles (megabytes for a full-size heap) stay in the result folder; the row keeps the rest.
   stored.erase("particles");
-  stored["result_folder"] = run_dir;
+  // Relative to the data folder, so that the database and the data folder can move together.
+  stored["result_folder"] = run_folder_name(run_id);
   const engine::HeapMeasurement& h = result.heap;
   outcome.state = RunState::Succeeded;
   outcome.wall_time = result.wall_time;

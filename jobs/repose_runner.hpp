@@ -2,6 +2,8 @@
 /// One DEM repose run of a job: the config in, the measured heap out, the full result folder written under
 /// the data folder. Progress goes to a callback as an estimated fraction of the run's simulated time.
 #include <atomic>
+#include <cstdint>
+#include <filesystem>
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -20,10 +22,13 @@ struct RunProgress {
   double fraction = 0.0;
 };
 
-/// Runs the repose test of `config` (a repose CONFIG.json object) and writes DATA_DIR/runs/RUN_ID/
-/// (config.json, result.json). A simulation that stops on a guard is a failed outcome, not an exception;
-/// a set `stop` throws engine::RunCancelled.
-RunOutcome run_repose(const nlohmann::json& config, const std::string& run_dir, const std::atomic<bool>* stop,
+/// Runs the repose test of `config` (a repose CONFIG.json object, its STL names relative to DATA/stl/ and
+/// checked again here: the folder may have changed since submission) and writes DATA/runs/RUN_ID/
+/// (config.json, result.json); the result's "result_folder" is "runs/RUN_ID", relative to the data folder.
+/// A config that cannot be built or a simulation that stops on a guard is a failed outcome, not an
+/// exception; a set `stop` throws engine::RunCancelled.
+RunOutcome run_repose(const nlohmann::json& config, const std::filesystem::path& data_dir,
+                      std::int64_t run_id, const std::atomic<bool>* stop,
                       const std::function<void(const RunProgress&)>& progress);
 
 }  // namespace ballast::jobs

@@ -6,6 +6,7 @@
 
 #include "engine/errors.hpp"
 #include "engine/simulation.hpp"
+#include "jobs/data_folder.hpp"
 #include "jobs/errors.hpp"
 #include "jobs/pipeline.hpp"
 #include "stats/errors.hpp"
@@ -22,6 +23,7 @@ Service::~Service() { stop(); }
 
 void Service::start() {
   std::filesystem::create_directories(options_.data_dir);
+  std::filesystem::create_directories(stl_folder(options_.data_dir));
   const std::int64_t requeued = store_.requeue_interrupted_runs();
   if (requeued > 0) std::cerr << "ballast serve: " << requeued << " interrupted run(s) queued again\n";
   for (std::int64_t job : store_.stalled_jobs()) store_.transaction([&] { advance(job); });
@@ -41,6 +43,7 @@ void Service::stop() {
 }
 
 std::int64_t Service::submit(const JobRequest& request) {
+  check_request_files(request, stl_folder(options_.data_dir));
   const std::int64_t id = store_.create_job(request.kind, request.name, request.priority, request.full.dump(),
                                             first_stage(request.kind), planned_run_count(request),
                                             first_stage_runs(request), engine::engine_version());
@@ -103,11 +106,11 @@ void Service::execute(const RunRow& run) {
   RunOutcome outcome;
   bool interrupted = false;
   try {
-    const std::string dir = (std::filesystem::path(options_.data_dir) / "runs" / std::to_string(run.id)).string();
-    outcome = run_repose(json::parse(run.input), dir, flag.get(), [&](const RunProgress& p) {
-      std::lock_guard lock(runs_mutex_);
-      running_[run.id].progress = p;
-    });
+    outcome =
+        run_repose(json::parse(run.input), options_.data_dir, run.id, flag.get(), [&](const RunProgress& p) {
+          std::lock_guard lock(runs_mutex_);
+          running_[run.id].progress = p;
+        });
   } catch (const engine::RunCancelled&) {
     interrupted = stopping_;
     outcome.state = RunState::Cancelled;

@@ -22,7 +22,7 @@ namespace ballast::jobs {
 /// Where the service keeps its state and how many runs it makes at once.
 struct ServiceOptions {
   std::string database = "ballast.db";  ///< the SQLite file
-  std::string data_dir = "ballast-data";  ///< result folders: DATA/runs/RUN_ID/
+  std::string data_dir = "ballast-data";  ///< result folders DATA/runs/RUN_ID/, STL stones DATA/stl/
   int workers = 2;                        ///< runs at once
 };
 
@@ -42,12 +42,14 @@ class Service {
   Service(const Service&) = delete;
   Service& operator=(const Service&) = delete;
 
-  /// Re-queues runs a dead process left running, finishes stages a crash left complete, starts workers.
+  /// Makes DATA/ and DATA/stl/, re-queues runs a dead process left running, finishes stages a crash left
+  /// complete, starts workers.
   void start();
   /// Stops the workers within a step of their runs; interrupted runs are queued again, not lost.
   void stop();
 
-  /// Stores the job and its first runs; returns the id. The request must be normalised.
+  /// Stores the job and its first runs; returns the id. The request must be normalised; throws
+  /// RequestError when a file it names is not inside DATA/stl/ (check_request_files).
   std::int64_t submit(const JobRequest& request);
   /// Cancels a job: queued runs are dropped and running ones stop within a step. Throws NotFound or
   /// Conflict (already final).

@@ -1,9 +1,11 @@
 // The service in process with real (tiny) DEM runs: a repose job end to end, and cancel.
+#include "jobs/service.hpp"
+
 #include <catch2/catch.hpp>
 #include <filesystem>
 
+#include "jobs/data_folder.hpp"
 #include "jobs/errors.hpp"
-#include "jobs/service.hpp"
 #include "jobs_test_support.hpp"
 
 using namespace ballast::jobs;
@@ -37,7 +39,12 @@ TEST_CASE("a repose job runs on a worker and stores its angle, measurements and 
   const json result = json::parse(service.store().run_result(runs[0].id));
   CHECK(result.contains("config_sha256"));
   CHECK_FALSE(result.contains("particles"));
-  CHECK(std::filesystem::exists(std::filesystem::path(dir.data()) / "runs" / std::to_string(runs[0].id) / "result.json"));
+  // The folder is named relative to the data folder, so the database and the data folder can move together.
+  CHECK(result.at("result_folder") == "runs/" + std::to_string(runs[0].id));
+  CHECK(std::filesystem::exists(std::filesystem::path(dir.data()) /
+                                result.at("result_folder").get<std::string>() / "result.json"));
+  CHECK(run_folder(dir.data(), runs[0].id) ==
+        std::filesystem::path(dir.data()) / "runs" / std::to_string(runs[0].id));
   const json summary = json::parse(job.result);
   CHECK(summary["heap"] == runs[0].heap);
   if (runs[0].heap) {
