@@ -306,17 +306,34 @@ void Store::record_run(std::int64_t run_id, const RunOutcome& o) {
   });
 }
 
+namespace {
+// A running run whose job was cancelled meanwhile is cancelled, not queued: queued under a final job it would
+// never be taken and would count as waiting for ever. `which` narrows the running runs ("1" for all).
+std::int64_t requeue_running(Database& db, const std::string& which, std::optional<std::int64_t> run_id) {
+  Statement cancel(
+      db,
+      "UPDATE runs SET state = 'cancelled', finished_at = ?1, error = 'cancelled' WHERE state = 'running' "
+      "AND " +
+          which + " AND job_id IN (SELECT id FROM jobs WHERE state NOT IN ('queued', 'running'))");
+  cancel.bind(1, utc_now());
+  if (run_id) cancel.bind(2, *run_id);
+  cancel.run();
+  Statement requeue(
+      db, "UPDATE runs SET state = 'queued', started_at = NULL WHERE state = 'running' AND " + which);
+  if (run_id) requeue.bind(2, *run_id);
+  requeue.run();
+  return db.changes();
+}
+}  // namespace
+
 void Store::requeue_run(std::int64_t run_id) {
-  std::lock_guard lock(mutex_);
-  Statement(db_, "UPDATE runs SET state = 'queued', started_at = NULL WHERE id = ? AND state = 'running'")
-      .bind(1, run_id)
-      .run();
+  transaction([&] { requeue_running(db_, "id = ?2", run_id); });
 }
 
 std::int64_t Store::requeue_interrupted_runs() {
-  std::lock_guard lock(mutex_);
-  db_.execute("UPDATE runs SET state = 'queued', started_at = NULL WHERE state = 'running'");
-  return db_.changes();
+  std::int64_t requeued = 0;
+  transaction([&] { requeued = requeue_running(db_, "1", std::nullopt); });
+  return requeued;
 }
 
 void Store::finish_job(std::int64_t job_id, JobState state, const std::string& result, const std::string& error) {

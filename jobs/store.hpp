@@ -83,9 +83,10 @@ class Store {
   std::optional<RunRow> claim_next_run(const std::string& engine_version);
   /// Stores a finished run: its state, angle, measurements and result, in the caller's transaction.
   void record_run(std::int64_t run_id, const RunOutcome& outcome);
-  /// Puts a running run back in the queue (a shutdown interrupted it).
+  /// Puts a running run back in the queue (a shutdown interrupted it); cancelled instead when its job was.
   void requeue_run(std::int64_t run_id);
-  /// At start-up: every run left running by a process that died goes back to the queue; returns how many.
+  /// At start-up: every run left running by a process that died goes back to the queue (or is cancelled,
+  /// when its job was cancelled before the run could stop); returns how many were queued.
   std::int64_t requeue_interrupted_runs();
 
   /// Marks a job final with its result or error (in the caller's transaction).

@@ -139,3 +139,30 @@ TEST_CASE("a failing transaction leaves nothing behind", "[jobs][store]") {
   CHECK(store.count_rows("jobs") == 0);
   CHECK(store.count_rows("runs") == 0);
 }
+
+TEST_CASE("a run still running when its job was cancelled is cancelled on requeue, not queued for ever",
+          "[jobs][store]") {
+  ServiceDir dir("store-requeue-cancelled");
+  std::int64_t cancelled = 0, live = 0;
+  {
+    Store store(dir.db());
+    cancelled = store.create_job(JobKind::Verification, "c", 0, "{}", "verification", 2,
+                                 {plan("verification", 1), plan("verification", 2)}, "t");
+    live = store.create_job(JobKind::Repose, "l", 0, "{}", "single", 1, {plan("single", 3)}, "t");
+    const auto a = store.claim_next_run("v1");
+    const auto b = store.claim_next_run("v1");
+    const auto c = store.claim_next_run("v1");
+    REQUIRE(c);
+    CHECK(store.cancel_job(cancelled).size() == 2);
+    // A shutdown stops one of the cancelled job's runs before the worker records it: it is not queued again.
+    store.requeue_run(a->id);
+    CHECK(store.run(a->id)->state == RunState::Cancelled);
+    (void)b;
+  }
+  // The process dies with the other two running; the next start queues only the live job's run.
+  Store store(dir.db());
+  CHECK(store.requeue_interrupted_runs() == 1);
+  for (const RunRow& r : store.runs_of(cancelled)) CHECK(r.state == RunState::Cancelled);
+  CHECK(store.runs_of(live).at(0).state == RunState::Queued);
+  CHECK(store.run_counts() == std::pair<std::int64_t, std::int64_t>{1, 0});
+}
