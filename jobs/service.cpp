@@ -44,13 +44,19 @@ void Service::stop() {
 
 std::int64_t Service::submit(const JobRequest& request) {
   check_request_files(request, stl_folder(options_.data_dir));
-  const std::int64_t id = store_.create_job(request.kind, request.name, request.priority, request.full.dump(),
-                                            first_stage(request.kind), planned_run_count(request),
-                                            first_stage_runs(request), engine::engine_version());
-  if (!request.target.lab_angles_deg.empty() && request.full.contains("lab")) {
-    store_.save_lab_set(id, request.full["lab"].dump(), request.target.lab_angles_deg.size(), request.target.mean_deg,
-                        request.target.lab_sd_deg.value_or(0.0), request.target.tolerance_deg);
-  }
+  std::int64_t id = 0;
+  // The job and its lab data set together: a crash between the two would leave a job without the data its
+  // target came from.
+  store_.transaction([&] {
+    id = store_.create_job(request.kind, request.name, request.priority, request.full.dump(),
+                           first_stage(request.kind), planned_run_count(request), first_stage_runs(request),
+                           engine::engine_version());
+    if (!request.target.lab_angles_deg.empty() && request.full.contains("lab")) {
+      store_.save_lab_set(id, request.full["lab"].dump(), request.target.lab_angles_deg.size(),
+                          request.target.mean_deg, request.target.lab_sd_deg.value_or(0.0),
+                          request.target.tolerance_deg);
+    }
+  });
   wake_.notify_all();
   return id;
 }

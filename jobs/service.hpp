@@ -48,8 +48,8 @@ class Service {
   /// Stops the workers within a step of their runs; interrupted runs are queued again, not lost.
   void stop();
 
-  /// Stores the job and its first runs; returns the id. The request must be normalised; throws
-  /// RequestError when a file it names is not inside DATA/stl/ (check_request_files).
+  /// Stores the job, its first runs and its lab data set; returns the id. The request must be normalised;
+  /// throws RequestError when a file it names is not inside DATA/stl/ (check_request_files).
   std::int64_t submit(const JobRequest& request);
   /// Cancels a job: queued runs are dropped and running ones stop within a step. Throws NotFound or
   /// Conflict (already final).

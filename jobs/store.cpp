@@ -426,6 +426,26 @@ void Store::save_lab_set(std::int64_t job_id, const std::string& data, std::size
   });
 }
 
+std::optional<LabSetRow> Store::lab_set(std::int64_t job_id) {
+  std::lock_guard lock(mutex_);
+  Statement s(
+      db_,
+      "SELECT id, job_id, data, n, mean_deg, sd_deg, se_deg, created_at FROM lab_sets WHERE job_id = ? "
+      "ORDER BY id DESC LIMIT 1");
+  s.bind(1, job_id);
+  if (!s.step()) return std::nullopt;
+  LabSetRow r;
+  r.id = s.integer(0);
+  r.job_id = s.integer(1);
+  r.data = s.text(2);
+  r.n = s.integer(3);
+  r.mean_deg = s.real(4).value_or(0.0);
+  r.sd_deg = s.real(5).value_or(0.0);
+  r.se_deg = s.real(6).value_or(0.0);
+  r.created_at = s.text(7);
+  return r;
+}
+
 std::int64_t Store::count_rows(const std::string& table) {
   static const std::array<const char*, 5> kTables = {"jobs", "runs", "measurements", "surfaces", "lab_sets"};
   bool known = false;

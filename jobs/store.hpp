@@ -47,6 +47,15 @@ struct SurfaceRow {
       engine_version;
 };
 
+/// A job's lab data set as stored: the raw measurements and their summary (Eqs. 2-7).
+struct LabSetRow {
+  std::int64_t id = 0, job_id = 0;
+  std::string data;    ///< the request's "lab" object as JSON text
+  std::int64_t n = 0;  ///< tests
+  double mean_deg = 0.0, sd_deg = 0.0, se_deg = 0.0;
+  std::string created_at;
+};
+
 /// The database of the service.
 class Store {
  public:
@@ -105,6 +114,8 @@ class Store {
   /// Stores the lab data set a job was given and its summary.
   void save_lab_set(std::int64_t job_id, const std::string& data, std::size_t n, double mean_deg, double sd_deg,
                     double se_deg);
+  /// The lab data set a job was given, or nullopt.
+  std::optional<LabSetRow> lab_set(std::int64_t job_id);
   /// How many rows a table has (for tests and /health).
   std::int64_t count_rows(const std::string& table);
 

@@ -41,21 +41,39 @@ json verification_report(const JobRequest& r, const std::vector<RunRow>& runs) {
   }
   const stats::EquivalenceResult e = stats::equivalence_test(t, v.margin_deg, v.alpha);
   const json parameters = runs.empty() ? r.parameters : json::parse(runs.front().parameters);
+  json target = {{"mean_deg", r.target.mean_deg},
+                 {"tolerance_deg", r.target.tolerance_deg},
+                 {"source", r.target.source},
+                 {"lab_n", r.target.lab_angles_deg.size()}};
+  if (!r.target.lab_angles_deg.empty()) {
+    // What the Welch test compared with: each lab test's angle (Eq. 2) and their spread.
+    target["lab_angles_deg"] = r.target.lab_angles_deg;
+    target["lab_sd_deg"] = r.target.lab_sd_deg ? json(*r.target.lab_sd_deg) : json(nullptr);
+  }
   return {{"parameters", parameters},
           {"runs", per_run},
           {"angles_deg", angles},
           {"n", angles.size()},
           {"mean_deg", stats::mean_of(angles)},
           {"sd_deg", stats::sample_sd(angles)},
-          {"target", {{"mean_deg", r.target.mean_deg}, {"tolerance_deg", r.target.tolerance_deg},
-                      {"source", r.target.source}, {"lab_n", r.target.lab_angles_deg.size()}}},
-          {"t_test", {{"test", test}, {"difference_deg", number(t.difference)}, {"std_error_deg", number(t.std_error)},
-                      {"t", number(t.t)}, {"df", number(t.df)}, {"p", number(t.p)}, {"confidence", t.confidence},
-                      {"confidence_interval_deg", {number(t.ci_low), number(t.ci_high)}}}},
-          {"equivalence", {{"method", "two one-sided tests (Schuirmann 1987)"}, {"margin_deg", e.margin},
-                           {"alpha", e.alpha}, {"p", number(e.p)}, {"equivalent", e.equivalent},
-                           {"interval_deg", {number(e.ci_low), number(e.ci_high)}},
-                           {"interval_confidence", 1.0 - 2.0 * e.alpha}}},
+          {"target", target},
+          {"t_test",
+           {{"test", test},
+            {"difference_deg", number(t.difference)},
+            {"std_error_deg", number(t.std_error)},
+            {"t", number(t.t)},
+            {"df", number(t.df)},
+            {"p", number(t.p)},
+            {"confidence", t.confidence},
+            {"confidence_interval_deg", {number(t.ci_low), number(t.ci_high)}}}},
+          {"equivalence",
+           {{"method", "two one-sided tests (Schuirmann 1987)"},
+            {"margin_deg", e.margin},
+            {"alpha", e.alpha},
+            {"p", number(e.p)},
+            {"equivalent", e.equivalent},
+            {"interval_deg", {number(e.ci_low), number(e.ci_high)}},
+            {"interval_confidence", 1.0 - 2.0 * e.alpha}}},
           {"in_band", std::abs(stats::mean_of(angles) - r.target.mean_deg) <= r.target.tolerance_deg},
           {"warnings", warnings}};
 }
