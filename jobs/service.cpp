@@ -15,6 +15,11 @@ namespace ballast::jobs {
 
 using nlohmann::json;
 
+namespace {
+// Times a finished run's transaction is tried before the run is left for the next start to queue again.
+constexpr int kRecordAttempts = 3;
+}  // namespace
+
 Service::Service(ServiceOptions options) : options_(std::move(options)), store_(options_.database) {
   if (options_.workers < 0) throw std::invalid_argument("workers must be >= 0");
 }
@@ -94,7 +99,14 @@ void Service::work() {
       wake_.wait_for(lock, std::chrono::milliseconds(250));
       continue;
     }
-    execute(*run);
+    // execute() handles the run's own failures; this keeps the worker alive whatever else goes wrong.
+    try {
+      execute(*run);
+    } catch (const std::exception& error) {
+      std::cerr << "ballast serve: run " << run->id << ": " << error.what() << "\n";
+    } catch (...) {
+      std::cerr << "ballast serve: run " << run->id << ": unknown exception\n";
+    }
   }
 }
 
@@ -106,11 +118,17 @@ void Service::execute(const RunRow& run) {
     std::lock_guard lock(runs_mutex_);
     stop_flags_[run.id] = flag;
     running_[run.id] = {run.id, run.job_id, {"fill", 0.0, 0.0}};
-    const auto job = store_.job(run.job_id);
-    if (!job || job->state == JobState::Cancelled || stopping_) *flag = true;
+    try {
+      const auto job = store_.job(run.job_id);
+      if (!job || job->state == JobState::Cancelled) *flag = true;
+    } catch (const StoreError& error) {
+      std::cerr << "ballast serve: cannot read job " << run.job_id << ": " << error.what() << "\n";
+    }
+    if (stopping_) *flag = true;
   }
   RunOutcome outcome;
   bool interrupted = false;
+  // Whatever the run throws becomes a failed run with the reason; the worker goes on to the next.
   try {
     outcome =
         run_repose(json::parse(run.input), options_.data_dir, run.id, flag.get(), [&](const RunProgress& p) {
@@ -119,28 +137,48 @@ void Service::execute(const RunRow& run) {
         });
   } catch (const engine::RunCancelled&) {
     interrupted = stopping_;
+    outcome = RunOutcome{};
     outcome.state = RunState::Cancelled;
     outcome.error = "cancelled";
   } catch (const std::exception& error) {
+    outcome = RunOutcome{};
     outcome.state = RunState::Failed;
-    outcome.error = error.what();
+    outcome.error = std::string("the run stopped on an unexpected error: ") + error.what();
+  } catch (...) {
+    outcome = RunOutcome{};
+    outcome.state = RunState::Failed;
+    outcome.error = "the run stopped on an unexpected error of unknown type";
   }
   {
     std::lock_guard lock(runs_mutex_);
     stop_flags_.erase(run.id);
     running_.erase(run.id);
   }
-  try {
-    if (interrupted) {
+  if (interrupted) {
+    try {
       store_.requeue_run(run.id);
-      return;
+    } catch (const std::exception& error) {
+      std::cerr << "ballast serve: cannot queue run " << run.id
+                << " again (the next start will): " << error.what() << "\n";
     }
-    store_.transaction([&] {
-      store_.record_run(run.id, outcome);
-      advance(run.job_id);
-    });
-  } catch (const std::exception& error) {
-    std::cerr << "ballast serve: cannot record run " << run.id << ": " << error.what() << "\n";
+    return;
+  }
+  // The run, its measurements and what it completes commit together. advance() turns the pipeline's own
+  // errors into a failed job, so what fails here is the database (busy, full): try again a little later, and
+  // if it still fails leave the run marked running, which the next start queues again.
+  for (int attempt = 1;; ++attempt) {
+    try {
+      store_.transaction([&] {
+        store_.record_run(run.id, outcome);
+        advance(run.job_id);
+      });
+      break;
+    } catch (const std::exception& error) {
+      std::cerr << "ballast serve: cannot record run " << run.id << " (attempt " << attempt
+                << "): " << error.what() << "\n";
+      if (attempt == kRecordAttempts) break;
+      std::this_thread::sleep_for(std::chrono::seconds(1));
+    }
   }
   wake_.notify_all();
 }
@@ -162,6 +200,12 @@ void Service::advance(std::int64_t job_id) {
     store_.finish_job(job_id, JobState::Failed, "", std::string("stored request: ") + error.what());
   } catch (const nlohmann::json::exception& error) {
     store_.finish_job(job_id, JobState::Failed, "", std::string("stored data: ") + error.what());
+  } catch (const StoreError&) {
+    throw;  // the database, not the job: the caller's transaction rolls back and is tried again
+  } catch (const std::exception& error) {
+    // A defect or a hand-edited file must not leave the job waiting for ever, nor stop the server.
+    store_.finish_job(job_id, JobState::Failed, "",
+                      std::string(job->stage) + " stage: unexpected error: " + error.what());
   }
 }
 
@@ -194,6 +238,7 @@ void Service::start_next_stage(const JobRow& job, const JobRequest& request, con
   json result = json::object();
   if (job.kind == JobKind::Calibration) {
     const auto surface = store_.surface(job.id);
+    if (!surface) throw std::runtime_error("the design stage's surface is missing from the database");
     const json optimum = json::parse(surface->optimum);
     result = {{"optimum", optimum.at("best")}, {"optimum_status", optimum.at("status")},
               {"parameters", json::parse(runs.at(0).parameters)}};

@@ -43,7 +43,7 @@ class Service {
   Service& operator=(const Service&) = delete;
 
   /// Makes DATA/ and DATA/stl/, re-queues runs a dead process left running, finishes stages a crash left
-  /// complete, starts workers.
+  /// complete (or fails their jobs with the reason), starts workers.
   void start();
   /// Stops the workers within a step of their runs; interrupted runs are queued again, not lost.
   void stop();
