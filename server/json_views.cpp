@@ -1,11 +1,14 @@
 #include "server/json_views.hpp"
 
+#include "server/problem.hpp"
+
 namespace ballast::server {
 
 using nlohmann::json;
 
 namespace {
-json text_or_null(const std::string& text) { return text.empty() ? json(nullptr) : json(text); }
+// Errors may quote what a run read (a file's bytes); the rest of a row came from parsed, valid JSON.
+json text_or_null(const std::string& text) { return text.empty() ? json(nullptr) : json(valid_utf8(text)); }
 json number_or_null(const std::optional<double>& value) { return value ? json(*value) : json(nullptr); }
 
 json running_json(const jobs::RunningRun& r) {

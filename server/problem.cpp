@@ -31,12 +31,18 @@ Problem pointed(int status, const std::string& title, const std::string& pointer
 
 }  // namespace
 
+std::string valid_utf8(const std::string& text) {
+  return json::parse(json(text).dump(-1, ' ', false, json::error_handler_t::replace)).get<std::string>();
+}
+
 json Problem::to_json() const {
-  return {{"type", std::string("https://ballast.invalid/problems/") + slug(status)},
-          {"title", title},
-          {"status", status},
-          {"detail", detail},
-          {"errors", errors}};
+  const json doc = {{"type", std::string("https://ballast.invalid/problems/") + slug(status)},
+                    {"title", title},
+                    {"status", status},
+                    {"detail", detail},
+                    {"errors", errors}};
+  // A parse error quotes the bytes it stopped at, which may be the invalid UTF-8 it refused.
+  return json::parse(doc.dump(-1, ' ', false, json::error_handler_t::replace));
 }
 
 Problem problem_from_current_exception() {

@@ -22,7 +22,8 @@ struct Problem {
   int status = 500;
   std::string title, detail;
   nlohmann::json errors = nlohmann::json::array();
-  /// The document, its "type" a URI naming the kind of problem.
+  /// The document, its "type" a URI naming the kind of problem; its text is valid UTF-8 whatever the
+  /// messages quoted.
   nlohmann::json to_json() const;
 };
 
@@ -33,6 +34,10 @@ Problem problem_from_current_exception();
 
 /// The problem for a status the router itself produced (404 no route, 413 body over `max_body_bytes`, ...).
 Problem problem_for_status(int status, const std::string& path, std::size_t max_body_bytes);
+
+/// `text` with every byte that is not part of valid UTF-8 replaced by U+FFFD, so that it can be sent as
+/// JSON (nlohmann's dump throws on invalid UTF-8). Messages may quote bytes of a malformed body or a file.
+std::string valid_utf8(const std::string& text);
 
 /// The media type of problem documents.
 inline constexpr const char* kProblemMediaType = "application/problem+json";
