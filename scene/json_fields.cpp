@@ -63,16 +63,23 @@ bool is_unknown_property_error(const valijson::ValidationResults::Error& error) 
   return error.description.rfind("Object contains a property", 0) == 0;
 }
 
+/// Deeper than any input of ours; a file nested further is refused before the recursion below can exhaust
+/// the stack (a schema leaves some values open, such as free-form notes, so validation does not bound it).
+constexpr int kMaxNesting = 64;
+
 // Programmatically built documents can hold inf or NaN (parsed text cannot), which the schema's range checks
-// let through. Run after validation, whose closed objects and typed arrays bound the depth of this recursion.
-void check_finite(const json& value, const std::string& pointer) {
+// let through. Run after validation.
+void check_finite(const json& value, const std::string& pointer, int depth = 0) {
   if (value.is_number_float() && !std::isfinite(value.get<double>())) {
     throw SceneFileError(pointer, "must be a finite number");
   }
+  if ((value.is_object() || value.is_array()) && depth >= kMaxNesting) {
+    throw SceneFileError(pointer, "nested more than " + std::to_string(kMaxNesting) + " levels deep");
+  }
   if (value.is_object()) {
-    for (const auto& [key, child] : value.items()) check_finite(child, child_pointer(pointer, key));
+    for (const auto& [key, child] : value.items()) check_finite(child, child_pointer(pointer, key), depth + 1);
   } else if (value.is_array()) {
-    for (std::size_t i = 0; i < value.size(); ++i) check_finite(value[i], child_pointer(pointer, i));
+    for (std::size_t i = 0; i < value.size(); ++i) check_finite(value[i], child_pointer(pointer, i), depth + 1);
   }
 }
 

@@ -321,3 +321,19 @@ TEST_CASE("the schema's rolling models are the engine's", "[scene]") {
   for (const auto& entry : engine::kRollingModels) engine_names.emplace_back(entry.name);
   CHECK(schema["definitions"]["interaction"]["properties"]["rolling_model"]["enum"] == json(engine_names));
 }
+
+TEST_CASE("a document nested absurdly deep is refused, not a stack overflow", "[scene]") {
+  // An open schema ({}) lets any value through, as the open parts of a request do; the finite-number scan
+  // after validation must still stop at a stated depth. 100,000 levels overflowed the stack before.
+  const ballast::scene::SchemaValidator open_schema("{}", {});
+  const int levels = 100000;
+  const json deep = json::parse(std::string(levels, '[') + std::string(levels, ']'));
+  try {
+    open_schema.validate(deep);
+    FAIL("accepted");
+  } catch (const SceneFileError& error) {
+    CHECK_THAT(error.reason(), Catch::Contains("nested more than 64 levels"));
+  }
+  // 64 levels are fine.
+  CHECK_NOTHROW(open_schema.validate(json::parse(std::string(64, '[') + std::string(64, ']'))));
+}
