@@ -13,6 +13,7 @@
 #include <thread>
 #include <vector>
 
+#include "jobs/data_folder.hpp"
 #include "jobs/errors.hpp"
 #include "render/picture.hpp"
 #include "scene/json_fields.hpp"
@@ -180,7 +181,7 @@ SnapshotPictures::~SnapshotPictures() {
 }
 
 SnapshotPicture SnapshotPictures::picture(std::int64_t run_id, const SnapshotQuery& query) {
-  const fs::path folder = fs::path(impl_->data_dir) / "runs" / std::to_string(run_id);
+  const fs::path folder = run_folder(impl_->data_dir, run_id);
   const std::vector<StoredSnapshot> snapshots = stored_snapshots(run_id, folder);
   const StoredSnapshot& snapshot = choose(run_id, snapshots, query.snapshot);
   SnapshotPicture out{"", snapshot.label, snapshot.time, false};
