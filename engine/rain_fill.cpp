@@ -101,6 +101,21 @@ FillShape fill_shape(const Scene& scene, const FillSpec& fill) {
 void prepare_fill_scene(Scene& scene, const FillSpec& fill) {
   if (fill.material >= scene.materials.size()) throw SceneError("fill/material: unknown material index");
   const FillShape shape = fill_shape(scene, fill);
+  // The largest stone must fit the region with room to spare, or the fill would stop at its first batch
+  // (random_spot finds no place); say so before the run rather than after it started.
+  if (!fill.grading.bands.empty()) {
+    const double largest_bound = shape.bound_per_size * largest_size(fill.grading);
+    const bool cylinder = fill.region.shape == FillRegion::Shape::Cylinder;
+    const double room = cylinder ? fill.region.radius
+                                 : 0.5 * std::min(fill.region.box_max.x() - fill.region.box_min.x(),
+                                                  fill.region.box_max.y() - fill.region.box_min.y());
+    if (room > 0.0 && largest_bound >= room) {
+      std::ostringstream m;
+      m << "fill/region: too narrow for the largest particle of the grading: its bounding radius is "
+        << largest_bound << " m, the region's " << (cylinder ? "radius" : "half width") << " " << room << " m";
+      throw SceneError(m.str());
+    }
+  }
   const double smallest_sphere = shape.smallest_sphere_per_size * smallest_size(fill.grading);
   if (!scene.time.time_step) {
     scene.time.time_step = scene.time.rayleigh_fraction * rayleigh_time(smallest_sphere, scene.materials[fill.material]);

@@ -116,4 +116,10 @@ TEST_CASE("a bad repose config is refused at the offending field", "[scene][repo
               "static_friction": 0.5, "rolling_friction": 0}]})")), Catch::StartsWith("/interactions/0/materials/1"));
   CHECK_THAT(refusal(json::parse(R"({"directions": 0})")), Catch::StartsWith("/directions"));
   CHECK_THAT(refusal(json::parse(R"({"threads": 1.5})")), Catch::StartsWith("/threads"));
+  // A cylinder narrower than the largest stone is refused before the run: a 10 mm tube cannot take the
+  // default grading's 63 mm stones (it used to fail only once the fill had started).
+  CHECK_THAT(refusal(json::parse(R"({"cylinder": {"diameter": 0.01}})")),
+             Catch::StartsWith("/cylinder") && Catch::Contains("too narrow"));
+  CHECK_THAT(refusal(json::parse(R"({"cylinder": {"diameter": 0.03}, "shape": "sphere"})")),
+             Catch::StartsWith("/cylinder") && Catch::Contains("too narrow"));
 }
