@@ -60,6 +60,7 @@ struct RunRow {
   std::optional<double> angle_deg;            ///< Eq. 2; none without a heap
   std::optional<double> slope_fit_angle_deg;  ///< the second estimate
   bool heap = false;
+  std::string heap_reason;    ///< why a finished run measured no heap ("" when it did, or has not finished)
   std::int64_t attempts = 0;  ///< times a worker took it (more than 1 after a restart)
 };
 

@@ -84,7 +84,9 @@ JobRow read_job(const Statement& s) {
 constexpr const char* kRunColumns =
     "id, job_id, stage, idx, state, parameters, seed, input, point, coalesce(engine_version, ''), "
     "coalesce(started_at, ''), coalesce(finished_at, ''), coalesce(error, ''), wall_time, angle_deg, "
-    "slope_fit_angle_deg, heap, attempts";
+    "slope_fit_angle_deg, heap, attempts, "
+    // The reason is in the stored result (result.json's heap_reason); read it there rather than keep a copy.
+    "coalesce(CASE WHEN json_valid(result) THEN json_extract(result, '$.heap_reason') END, '')";
 
 RunRow read_run(const Statement& s) {
   RunRow run;
@@ -106,6 +108,7 @@ RunRow read_run(const Statement& s) {
   run.slope_fit_angle_deg = s.real(15);
   run.heap = s.integer(16) != 0;
   run.attempts = s.integer(17);
+  run.heap_reason = s.text(18);
   return run;
 }
 

@@ -73,6 +73,7 @@ json run_summary_json(const jobs::RunRow& r) {
           {"parameters", json::parse(r.parameters)},
           {"seed", r.seed},
           {"heap", r.heap},
+          {"heap_reason", r.heap || r.heap_reason.empty() ? json(nullptr) : json(r.heap_reason)},
           {"angle_of_repose_deg", number_or_null(r.angle_deg)},
           {"slope_fit_angle_deg", number_or_null(r.slope_fit_angle_deg)},
           {"wall_time", number_or_null(r.wall_time)},

@@ -106,11 +106,32 @@ TEST_CASE("runs left running by a dead process are queued again, finished ones k
   CHECK(runs[0].angle_deg == 31.5);
   CHECK(store.run_result(runs[0].id) == R"({"angle_of_repose_deg":31.5})");
   CHECK(store.count_rows("measurements") == 2);
+  CHECK(runs[0].heap_reason.empty());
   CHECK(runs[1].state == RunState::Queued);
   const auto again = store.claim_next_run("v1");
   REQUIRE(again);
   CHECK(again->id == runs[1].id);
   CHECK(again->attempts == 2);
+}
+
+TEST_CASE("a run without a heap keeps the reason its result gives", "[jobs][store]") {
+  ServiceDir dir("store-heap-reason");
+  Store store(dir.db());
+  const std::int64_t job = store.create_job(JobKind::Verification, "v", 0, "{}", "verification", 2,
+                                            {plan("verification", 1), plan("verification", 2)}, "test");
+  RunOutcome flat;
+  flat.heap = false;
+  flat.result = R"({"heap":false,"heap_reason":"apex height 0.01 m is under 2 mean diameters"})";
+  store.record_run(store.claim_next_run("v1")->id, flat);
+  RunOutcome damaged;  // a result that is not JSON must not break the listing
+  damaged.heap = false;
+  damaged.result = "{not json";
+  store.record_run(store.claim_next_run("v1")->id, damaged);
+  const auto runs = store.runs_of(job);
+  REQUIRE(runs.size() == 2);
+  CHECK(runs[0].heap_reason == "apex height 0.01 m is under 2 mean diameters");
+  CHECK(runs[1].heap_reason.empty());
+  CHECK(store.run(runs[0].id)->heap_reason == runs[0].heap_reason);
 }
 
 TEST_CASE("cancelling drops queued runs, names running ones, and refuses a final job", "[jobs][store]") {

@@ -166,6 +166,13 @@ try {
     const measured = runs.runs.find((r) => r.stage === 'design' && r.angle_of_repose_deg !== null);
     const cell = await page.locator(`#runs tr[data-run-id="${measured.id}"] td.angle`).innerText();
     assert(cell === `${measured.angle_of_repose_deg.toFixed(2)}°`, `run ${measured.id} shows ${cell}, the API says ${measured.angle_of_repose_deg}`);
+    // A run without a heap says why when pointed at (the fixture's tiny heaps give a few).
+    const noHeap = runs.runs.find((r) => r.state === 'succeeded' && !r.heap);
+    if (noHeap) {
+      assert(typeof noHeap.heap_reason === 'string' && noHeap.heap_reason.length > 0, `run ${noHeap.id} has no heap_reason in the API`);
+      const title = await page.locator(`#runs tr[data-run-id="${noHeap.id}"] td.angle`).getAttribute('title');
+      assert(title === noHeap.heap_reason, `run ${noHeap.id}'s cell says '${title}', the API '${noHeap.heap_reason}'`);
+    }
   });
   await check('the ANOVA table (Table 4) shows the model, every term, residual and total with the server\'s figures', async () => {
     const model = page.locator('#anova tr[data-source="Model"]');

@@ -126,7 +126,8 @@ function renderRuns() {
     PARAMETERS.map((p) => el('td', { class: 'num' }, num(run.parameters[p], 3))),
     el('td', { class: 'num' }, run.seed),
     el('td', {}, runState(run), run.error ? el('div', { class: 'error-text' }, run.error) : null),
-    el('td', { class: 'num angle' }, noHeap ? 'no heap' : deg(run.angle_of_repose_deg)),
+    el('td', { class: 'num angle', title: noHeap && run.heap_reason ? run.heap_reason : null },
+      noHeap ? 'no heap' : deg(run.angle_of_repose_deg)),
     el('td', { class: 'num' }, deg(run.slope_fit_angle_deg)),
     el('td', {}, inBand(run.angle_of_repose_deg)),
     el('td', { class: 'num' }, duration(run.wall_time))));
