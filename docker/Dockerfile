@@ -3,10 +3,13 @@
 # It runs the same scripts/setup as the README, so the image and a checkout cannot drift apart.
 # Untested here: no container engine runs on the development machines.
 FROM debian:12
-RUN apt-get update && apt-get install -y --no-install-recommends ca-certificates && rm -rf /var/lib/apt/lists/*
+# Debian's Node.js and npm are fine here (the image has no other Node.js); the page needs them only to
+# install plotly from web/package-lock.json.
+RUN apt-get update && apt-get install -y --no-install-recommends ca-certificates nodejs npm \
+    && rm -rf /var/lib/apt/lists/*
 WORKDIR /opt/ballast
 COPY . .
-RUN scripts/setup && cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DBUILD_TESTING=OFF \
+RUN scripts/setup --runtime && cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DBUILD_TESTING=OFF \
     && cmake --build build -j"$(nproc)" --target ballast && install -m 755 build/cli/ballast /usr/local/bin/ballast
 # The database and the result folders are the service's only state: keep them on a volume.
 VOLUME /var/lib/ballast
