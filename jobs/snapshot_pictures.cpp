@@ -34,25 +34,6 @@ struct StoredSnapshot {
   std::string file;  ///< relative to the run folder, "snapshots/final.json"
 };
 
-const char* view_name(render::NamedView view) {
-  switch (view) {
-    case render::NamedView::Front: return "front";
-    case render::NamedView::Top: return "top";
-    case render::NamedView::Iso: return "iso";
-  }
-  return "front";
-}
-
-const char* color_name(render::ColorField field) {
-  switch (field) {
-    case render::ColorField::Size: return "size";
-    case render::ColorField::Speed: return "speed";
-    case render::ColorField::Height: return "height";
-    case render::ColorField::Clump: return "clump";
-  }
-  return "size";
-}
-
 std::string read_bytes(const fs::path& file) {
   std::ifstream in(file, std::ios::binary);
   std::ostringstream bytes;
@@ -187,8 +168,8 @@ SnapshotPicture SnapshotPictures::picture(std::int64_t run_id, const SnapshotQue
   SnapshotPicture out{"", snapshot.label, snapshot.time, false};
 
   const fs::path cache_dir = folder / "pictures";
-  const std::string cache_name = fs::path(snapshot.file).stem().string() + "-" + view_name(query.view) + "-" +
-                                 color_name(query.color) + "-" + std::to_string(query.width) + "x" +
+  const std::string cache_name = fs::path(snapshot.file).stem().string() + "-" + render::named_view_name(query.view) + "-" +
+                                 render::color_field_name(query.color) + "-" + std::to_string(query.width) + "x" +
                                  std::to_string(query.height) + ".png";
   if (fs::exists(cache_dir / cache_name)) {
     out.png = read_bytes(cache_dir / cache_name);

@@ -62,10 +62,18 @@ void set_clip_planes(Camera& camera, const Bounds& b) {
 
 }  // namespace
 
+const char* named_view_name(NamedView view) {
+  switch (view) {
+    case NamedView::Front: return "front";
+    case NamedView::Top: return "top";
+    case NamedView::Iso: return "iso";
+  }
+  return "front";
+}
+
 std::optional<NamedView> parse_named_view(const std::string& name) {
-  if (name == "front") return NamedView::Front;
-  if (name == "top") return NamedView::Top;
-  if (name == "iso") return NamedView::Iso;
+  for (NamedView view : {NamedView::Front, NamedView::Top, NamedView::Iso})
+    if (name == named_view_name(view)) return view;
   return std::nullopt;
 }
 

@@ -26,6 +26,9 @@ struct Camera {
 /// from (+x, -y, +z) toward the centre.
 enum class NamedView { Front, Top, Iso };
 
+/// "front", "top" or "iso".
+const char* named_view_name(NamedView view);
+
 /// Parses "front", "top" or "iso"; empty for anything else.
 std::optional<NamedView> parse_named_view(const std::string& name);
 

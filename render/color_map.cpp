@@ -6,11 +6,19 @@
 
 namespace ballast::render {
 
+const char* color_field_name(ColorField field) {
+  switch (field) {
+    case ColorField::Size: return "size";
+    case ColorField::Speed: return "speed";
+    case ColorField::Height: return "height";
+    case ColorField::Clump: return "clump";
+  }
+  return "size";
+}
+
 std::optional<ColorField> parse_color_field(const std::string& name) {
-  if (name == "size") return ColorField::Size;
-  if (name == "speed") return ColorField::Speed;
-  if (name == "height") return ColorField::Height;
-  if (name == "clump") return ColorField::Clump;
+  for (ColorField field : {ColorField::Size, ColorField::Speed, ColorField::Height, ColorField::Clump})
+    if (name == color_field_name(field)) return field;
   return std::nullopt;
 }
 

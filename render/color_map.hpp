@@ -12,6 +12,9 @@ namespace ballast::render {
 /// What a sphere's colour shows.
 enum class ColorField { Size, Speed, Height, Clump };
 
+/// "size", "speed", "height" or "clump".
+const char* color_field_name(ColorField field);
+
 /// Parses "size", "speed", "height" or "clump"; empty for anything else.
 std::optional<ColorField> parse_color_field(const std::string& name);
 
