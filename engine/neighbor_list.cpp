@@ -68,7 +68,7 @@ void build_pair_list(const SphereArrays& particles, double skin, ThreadPool& poo
 
   const std::size_t chunks = (n + kChunk - 1) / kChunk;
   std::vector<std::vector<std::uint32_t>> chunk_first(chunks), chunk_second(chunks);
-  pool.for_each_chunk(chunks, [&](std::size_t chunk) {
+  pool.for_each_chunk(chunks, n, [&](std::size_t chunk) {
     std::vector<std::uint32_t> partners;
     auto& firsts = chunk_first[chunk];
     auto& seconds = chunk_second[chunk];

@@ -154,7 +154,7 @@ void Simulation::Impl::setup(const Scene& scene) {
   gravity = scene.gravity;
   domain = scene.domain;
   guards = scene.guards;
-  pool = std::make_unique<ThreadPool>(std::max(1, scene.threads));
+  pool = std::make_unique<ThreadPool>(std::max(1, scene.threads), scene.min_items_to_share);
   walls = scene.walls;
   wall_offsets.assign(walls.size(), Vec3::Zero());
   material_count = scene.materials.size();
@@ -388,7 +388,7 @@ void Simulation::Impl::rebuild_neighbors() {
   if (!walls.empty()) {
     const std::size_t chunks = (n + kSphereChunk - 1) / kSphereChunk;
     std::vector<std::vector<WallCandidate>> per_chunk(chunks);
-    pool->for_each_chunk(chunks, [&](std::size_t chunk) {
+    pool->for_each_chunk(chunks, n, [&](std::size_t chunk) {
       std::vector<std::uint32_t> found;
       const std::size_t end = std::min(n, (chunk + 1) * kSphereChunk);
       for (std::size_t i = chunk * kSphereChunk; i < end; ++i) {
@@ -439,7 +439,7 @@ void Simulation::Impl::compute_forces(bool finish_step) {
   ParticleArrays& B = bodies;
 
   // Pass 1: every candidate pair's contact force, stored per pair.
-  pool->for_each_chunk(pair_chunks, [&](std::size_t chunk) {
+  pool->for_each_chunk(pair_chunks, pair_count, [&](std::size_t chunk) {
     ChunkTally tally;
     const std::size_t end = std::min(pair_count, (chunk + 1) * kPairChunk);
     for (std::size_t p = chunk * kPairChunk; p < end; ++p) {
@@ -501,7 +501,7 @@ void Simulation::Impl::compute_forces(bool finish_step) {
 
   // Pass 2: per body, per sphere: gather its pairs in fixed order, then its wall contacts; sum the spheres
   // into the body's force and torque about its centre of mass.
-  pool->for_each_chunk(body_chunks, [&](std::size_t chunk) {
+  pool->for_each_chunk(body_chunks, S.size(), [&](std::size_t chunk) {  // a body's cost is its spheres
     ChunkTally tally;
     std::vector<std::uint32_t> triangles;
     std::vector<MeshContact> mesh_contacts;
@@ -663,7 +663,7 @@ void Simulation::Impl::kick_and_drift() {
   std::vector<double> chunk_max_move(chunks, 0.0);
   std::vector<std::uint8_t> chunk_flag(chunks, 0);  // 1: non-finite, 2: outside the domain
   ParticleArrays& B = bodies;
-  pool->for_each_chunk(chunks, [&](std::size_t chunk) {
+  pool->for_each_chunk(chunks, spheres.size(), [&](std::size_t chunk) {  // a clump moves all its spheres
     double max_move = 0.0;
     std::uint8_t flag = 0;
     const std::size_t end = std::min(n, (chunk + 1) * kBodyChunk);

@@ -38,7 +38,7 @@ std::uint64_t next_of(std::uint64_t ticket) { return ticket & kFieldMask; }
 
 }  // namespace
 
-ThreadPool::ThreadPool(int threads) {
+ThreadPool::ThreadPool(int threads, std::size_t min_items_to_share) : min_items_to_share_(min_items_to_share) {
   for (int k = 1; k < threads; ++k) workers_.emplace_back([this] { work_loop(); });
 }
 

@@ -15,9 +15,14 @@ class ThreadPool {
  public:
   /// Loops with fewer chunks run on the calling thread alone: waking workers costs more than they save.
   static constexpr std::size_t kMinChunksToShare = 8;
+  /// Nor, by default, are loops over fewer items (spheres or pairs). Measured with ballast_bench_repose (886
+  /// spheres, about 5,000 candidate pairs): sharing its loops made two threads 1.5x slower than one (3.32
+  /// against 4.55-4.92 M sphere-steps/s), while loops over 20,000-50,000 items gain 1.2-1.7x.
+  static constexpr std::size_t kDefaultMinItemsToShare = 8192;
 
   /// A pool of `threads` threads in all: the caller of for_each_chunk plus threads - 1 workers.
-  explicit ThreadPool(int threads);
+  /// Loops over fewer than `min_items_to_share` items run on the caller alone.
+  explicit ThreadPool(int threads, std::size_t min_items_to_share = kDefaultMinItemsToShare);
   ~ThreadPool();
   ThreadPool(const ThreadPool&) = delete;
   ThreadPool& operator=(const ThreadPool&) = delete;
@@ -27,10 +32,11 @@ class ThreadPool {
   /// Calls body(chunk) once for every chunk in [0, chunks), spread over the pool, and returns when all are
   /// done. Which thread runs a chunk varies from call to call; callers make each chunk write only its own
   /// slots, so results do not depend on it.
+  /// `items` is what the loop works through (spheres, pairs), which says whether sharing it pays.
   template <class Body>
-  void for_each_chunk(std::size_t chunks, Body&& body) {
+  void for_each_chunk(std::size_t chunks, std::size_t items, Body&& body) {
     if (chunks == 0) return;
-    if (workers_.empty() || chunks < kMinChunksToShare) {
+    if (workers_.empty() || chunks < kMinChunksToShare || items < min_items_to_share_) {
       for (std::size_t c = 0; c < chunks; ++c) body(c);
       return;
     }
@@ -48,6 +54,7 @@ class ThreadPool {
   std::vector<std::thread> workers_;
   ChunkFunction function_ = nullptr;
   void* context_ = nullptr;
+  std::size_t min_items_to_share_;  // see kDefaultMinItemsToShare
   // The job ticket packs the job number (high 24 bits), its chunk count and the next unclaimed chunk
   // (20 bits each), so a worker that wakes late can never claim a chunk of a job that has ended.
   std::atomic<std::uint64_t> ticket_{0};

@@ -25,6 +25,9 @@ namespace {
 
 /// What a handler answers when all is well: a JSON body, or bytes of another media type.
 struct Reply {
+  Reply() = default;
+  Reply(int status, json body, std::string location)
+      : status(status), body(std::move(body)), location(std::move(location)) {}
   int status = 200;
   json body;
   std::string location;  ///< Location header for 201

@@ -97,6 +97,7 @@ engine::Scene settling_scene(int threads) {
   add_box(s, 0.12);
   fill_box(s, 1000, 0.12, 0.008, 0.3, 11);
   s.threads = threads;
+  s.min_items_to_share = 0;  // 1000 spheres would otherwise run on one thread whatever `threads` says
   return s;
 }
 

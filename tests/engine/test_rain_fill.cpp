@@ -21,6 +21,7 @@ engine::Scene tube_scene(double radius) {
   s.domain.min = Vec3(-0.5, -0.5, -0.05);
   s.domain.max = Vec3(0.5, 0.5, 2.0);
   s.threads = 2;
+  s.min_items_to_share = 0;  // share the loops even at this size, so the fill is tested on two threads
   return s;
 }
 
