@@ -4,12 +4,10 @@
 #include <condition_variable>
 #include <deque>
 #include <filesystem>
-#include <fstream>
 #include <functional>
 #include <future>
 #include <mutex>
 #include <nlohmann/json.hpp>
-#include <sstream>
 #include <thread>
 #include <vector>
 
@@ -34,11 +32,13 @@ struct StoredSnapshot {
   std::string file;  ///< relative to the run folder, "snapshots/final.json"
 };
 
-std::string read_bytes(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::ostringstream bytes;
-  bytes << in.rdbuf();
-  return bytes.str();
+/// A file of the run's folder; one that cannot be read is a damaged store, not a bad request.
+std::string read_run_file(std::int64_t run_id, const fs::path& file) {
+  try {
+    return scene::read_bytes(file.string());
+  } catch (const scene::SceneFileError& error) {
+    throw StoreError("run " + std::to_string(run_id) + ": " + file.filename().string() + ": " + error.what());
+  }
 }
 
 /// The snapshots a run's result.json lists; empty when the run stored none. A file entry that would leave
@@ -51,7 +51,7 @@ std::vector<StoredSnapshot> stored_snapshots(std::int64_t run_id, const fs::path
   }
   json doc;
   try {
-    doc = json::parse(read_bytes(result));
+    doc = json::parse(read_run_file(run_id, result));
   } catch (const json::parse_error& error) {
     throw StoreError("run " + std::to_string(run_id) + ": result.json is not JSON: " + error.what());
   }
@@ -172,7 +172,7 @@ SnapshotPicture SnapshotPictures::picture(std::int64_t run_id, const SnapshotQue
                                  render::color_field_name(query.color) + "-" + std::to_string(query.width) + "x" +
                                  std::to_string(query.height) + ".png";
   if (fs::exists(cache_dir / cache_name)) {
-    out.png = read_bytes(cache_dir / cache_name);
+    out.png = read_run_file(run_id, cache_dir / cache_name);
     out.cached = true;
     return out;
   }

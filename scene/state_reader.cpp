@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "engine/errors.hpp"
@@ -174,11 +173,10 @@ std::vector<engine::WallSpec> read_walls(const StateReader& r, const json& doc, 
 
 ParticleStateFile read_state_file(const std::string& path) {
   const StateReader r{path};
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw SceneFileError("", "cannot open the file");
+  const std::string bytes = read_bytes(path);  // refuses a folder or an unreadable file
   json doc;
   try {
-    doc = json::parse(in);
+    doc = json::parse(bytes);
   } catch (const json::parse_error& error) {
     throw SceneFileError("", std::string("not JSON: ") + error.what());
   }
