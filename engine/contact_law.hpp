@@ -1,7 +1,12 @@
 #pragma once
 /// The contact laws: Hertz-Mindlin (no slip) with restitution damping and Coulomb friction, and the two
 /// rolling-resistance models. Plain functions of the pair's parameters, the contact geometry and its
-/// history, used alike by particle pairs, walls and tests.
+/// history, used alike by particle pairs and walls. The two per-contact laws are defined in this header so
+/// the pair and wall loops inline them: square roots and divisions are what a contact costs, so each law
+/// takes no more of them than its equations need.
+#include <algorithm>
+#include <cmath>
+
 #include "engine/material.hpp"
 #include "engine/vec.hpp"
 
@@ -12,6 +17,9 @@ struct PairParameters {
   double effective_youngs_modulus = 0.0;  ///< E*, Eq. (9), Pa
   double effective_shear_modulus = 0.0;   ///< G*, 1/G* = (2-nu_i)/G_i + (2-nu_j)/G_j, Pa
   double damping_ratio = 0.0;             ///< beta, Eq. (16); <= 0
+  /// sqrt(S_t / S_n) = sqrt(4 G* / E*), the same for every contact of the pair (Eqs. 12 and 17), so the
+  /// tangential damping of Eq. (14) is the normal damping of Eq. (13) times this.
+  double tangential_damping_scale = 0.0;
   double static_friction = 0.0;
   double rolling_friction = 0.0;
   RollingModel rolling_model = RollingModel::None;
@@ -42,7 +50,8 @@ struct TangentialHistory {
 /// Force on body i from one contact (body j receives the opposite).
 struct ContactForce {
   Vec3 force = Vec3::Zero();   ///< N
-  double normal_force = 0.0;   ///< N, the normal component (elastic plus damping), >= 0 after clamping
+  double normal_force = 0.0;   ///< N, the normal component (elastic plus damping); may be < 0 as the contact opens
+  double normal_stiffness = 0.0;  ///< S_n = 2 E* sqrt(R* delta_n), Eq. (17), N/m
 };
 
 /// Hertz-Mindlin (no slip), Eqs. (8)-(17) of the seed paper, with the tangential force capped by
@@ -59,7 +68,8 @@ struct RollingGeometry {
   double inverse_inertia_i = 0.0;  ///< 1/I_i, 1/(kg m^2)
   double inverse_inertia_j = 0.0;  ///< 1/I_j; 0 for a wall
   double rolling_radius = 0.0;     ///< R_r = R*, m
-  double rolling_inertia = 0.0;    ///< I_r, about the contact point (Ai et al. 2011, Eq. 12), kg m^2
+  /// I_r, about the contact point (Ai et al. 2011, Eq. 12), kg m^2; only the elastic-plastic model reads it.
+  double rolling_inertia = 0.0;
   double normal_stiffness = 0.0;   ///< S_n of the contact, N/m
 };
 
@@ -77,5 +87,112 @@ struct RollingTorque {
 /// The rolling-resistance torque of the interaction's model for a contact carrying `normal_force`.
 RollingTorque rolling_resistance(const PairParameters& p, const RollingGeometry& g, double normal_force,
                                  RollingHistory& history, double dt);
+
+// ---- Definitions of the per-contact laws (inline, see the top of the file) ----
+
+namespace contact_detail {
+
+// Damping prefactor of Eqs. (13)-(14). The paper prints 2 sqrt(5/3) in Eq. (13) and 2 sqrt(5/6) in (14);
+// with 2 sqrt(5/6) in both, two spheres colliding head-on rebound with the set restitution (set 0.5, 0.72,
+// 0.9 -> measured 0.500, 0.720, 0.900; test "head-on collisions rebound with the set restitution"), while
+// 2 sqrt(5/3) gives 0.366, 0.627, 0.862. The normal force is not clamped at zero before the overlap
+// closes: clamping raises the realised restitution (set 0.5 -> 0.55), and EDEM-calibrated values would not
+// carry over.
+inline constexpr double kDampingFactor = 1.8257418583505538;  // 2 sqrt(5/6)
+
+// Keeps a history vector in the current contact plane without changing its length, so a contact whose
+// plane turns keeps its stored elongation (the usual treatment, e.g. LIGGGHTS' shear history). The plane
+// turns little in one step, so the length is restored by a series when the out-of-plane part u is tiny:
+// sqrt(1 + u) = 1 + u/2 - u^2/8 + O(u^3), exact to rounding for u < 1e-6.
+inline Vec3 rotate_into_plane(const Vec3& v, const Vec3& normal) {
+  const double along = normal.dot(v);
+  if (along == 0.0) return v;
+  const Vec3 in_plane = v - normal * along;
+  const double in_plane_sq = in_plane.squaredNorm();
+  if (in_plane_sq == 0.0) return Vec3::Zero();
+  const double u = along * along / in_plane_sq;  // |v|^2 / |in_plane|^2 - 1
+  const double scale = u < 1e-6 ? 1.0 + u * (0.5 - 0.125 * u) : std::sqrt(1.0 + u);
+  return in_plane * scale;
+}
+
+}  // namespace contact_detail
+
+[[gnu::always_inline]] inline ContactForce hertz_mindlin(const PairParameters& p, const ContactGeometry& g,
+                                                         TangentialHistory& history, double dt) {
+  const double sqrt_r_delta = std::sqrt(g.effective_radius * g.overlap);
+  // Eq. (8): F_n = 4/3 E* sqrt(R*) delta^1.5 = 4/3 E* sqrt(R* delta) delta.
+  const double elastic_normal = 4.0 / 3.0 * p.effective_youngs_modulus * sqrt_r_delta * g.overlap;
+  const double normal_stiffness = 2.0 * p.effective_youngs_modulus * sqrt_r_delta;  // Eq. (17)
+  const double tangential_stiffness = 8.0 * p.effective_shear_modulus * sqrt_r_delta;  // Eq. (12)
+  // Eqs. (13)-(14): beta <= 0, so these coefficients are >= 0.
+  const double normal_damping =
+      -contact_detail::kDampingFactor * p.damping_ratio * std::sqrt(normal_stiffness * g.effective_mass);
+  const double tangential_damping = normal_damping * p.tangential_damping_scale;
+
+  const double normal_speed = g.normal.dot(g.relative_velocity);  // < 0 while approaching
+  const Vec3 tangential_velocity = g.relative_velocity - g.normal * normal_speed;
+  const double normal_force = elastic_normal - normal_damping * normal_speed;
+
+  // Eq. (11): F_t = -S_t delta_t, the elongation accumulated in the current contact plane.
+  history.displacement = contact_detail::rotate_into_plane(history.displacement, g.normal) + tangential_velocity * dt;
+  Vec3 tangential = -tangential_stiffness * history.displacement - tangential_damping * tangential_velocity;
+  const double coulomb_limit = p.static_friction * std::max(normal_force, 0.0);
+  const double tangential_sq = tangential.squaredNorm();
+  if (tangential_sq > coulomb_limit * coulomb_limit) {
+    // Sliding: the force sits on the Coulomb cone, and the spring is shortened to carry it alone, so the
+    // contact does not store energy it could not hold.
+    tangential *= coulomb_limit / std::sqrt(tangential_sq);
+    history.displacement = tangential_stiffness > 0.0 ? Vec3(tangential * (-1.0 / tangential_stiffness)) : Vec3::Zero();
+  }
+  return {g.normal * normal_force + tangential, normal_force, normal_stiffness};
+}
+
+[[gnu::always_inline]] inline RollingTorque rolling_resistance(const PairParameters& p, const RollingGeometry& g,
+                                                               double normal_force, RollingHistory& history,
+                                                               double dt) {
+  RollingTorque out;
+  const double load = std::max(normal_force, 0.0);
+  if (p.rolling_model == RollingModel::ConstantTorque) {
+    // Eq. (18): tau_i = -mu_r F_n R_i w/|w|, with w the relative angular velocity of the pair.
+    if (load == 0.0) return out;
+    const double spin_sq = g.relative_angular_velocity.squaredNorm();
+    if (spin_sq == 0.0) return out;
+    const double spin = std::sqrt(spin_sq);
+    double magnitude = p.rolling_friction * load;
+    // A constant torque would overshoot through zero within a step and chatter; cap it so that this
+    // contact alone can at most bring the relative rotation to rest in one step, never reverse it.
+    const double spin_change_per_torque = dt * (g.lever_i * g.inverse_inertia_i + g.lever_j * g.inverse_inertia_j);
+    if (magnitude * spin_change_per_torque > spin) magnitude = spin / spin_change_per_torque;
+    const double per_spin = magnitude / spin;  // |tau| / |w|: the torque along -w without normalising w
+    out.on_i = g.relative_angular_velocity * (-per_spin * g.lever_i);
+    out.on_j = g.relative_angular_velocity * (per_spin * g.lever_j);
+    return out;
+  }
+  if (p.rolling_model == RollingModel::ElasticPlastic) {
+    // Ai, Chen, Rotter & Ooi (2011), model C. Only the rolling part of the relative rotation loads the spring;
+    // twisting about the normal is left out.
+    const Vec3 rolling_velocity = g.relative_angular_velocity - g.normal * g.normal.dot(g.relative_angular_velocity);
+    const double stiffness = p.rolling_stiffness_override > 0.0
+                                 ? p.rolling_stiffness_override
+                                 : 2.25 * g.normal_stiffness * p.rolling_friction * p.rolling_friction *
+                                       g.rolling_radius * g.rolling_radius;  // Eq. (13), Ai et al.
+    history.spring_torque =
+        contact_detail::rotate_into_plane(history.spring_torque, g.normal) - stiffness * rolling_velocity * dt;
+    const double limit = p.rolling_friction * g.rolling_radius * load;  // Eq. (15), Ai et al.
+    const double spring_sq = history.spring_torque.squaredNorm();
+    Vec3 torque = history.spring_torque;
+    if (spring_sq > limit * limit) {
+      // Fully mobilised: the spring torque rides at the limit and the dashpot is off (f = 0).
+      history.spring_torque *= limit / std::sqrt(spring_sq);
+      torque = history.spring_torque;
+    } else {
+      const double damping = 2.0 * p.rolling_damping_ratio * std::sqrt(g.rolling_inertia * stiffness);
+      torque -= damping * rolling_velocity;
+    }
+    out.on_i = torque;
+    out.on_j = -torque;
+  }
+  return out;
+}
 
 }  // namespace ballast::engine

@@ -11,7 +11,6 @@
 namespace ballast::engine {
 namespace {
 
-constexpr std::size_t kFloorWall = 0, kCylinderWall = 1;
 // How often (s simulated) the lift and settle loops look at the heap: short against the 0.1 s a particle
 // needs to move a diameter at the lift speed, long against the time step.
 constexpr double kCheckInterval = 0.01;
@@ -173,7 +172,7 @@ ReposeResult run_repose_test(const ReposeTest& t, const ReposeProgress& progress
 
   // 3. Lift until the cylinder's lower rim clears every particle, then stop it there.
   r.lift_start_time = sim.time();
-  sim.set_wall_velocity(kCylinderWall, Vec3(0, 0, t.lift_speed));
+  sim.set_wall_velocity(kReposeCylinderWall, Vec3(0, 0, t.lift_speed));
   const double lift_limit = r.lift_start_time + (t.cylinder_height + 0.5 * t.cylinder_diameter) / t.lift_speed;
   // Frames every kLiftFrameInterval, thinned to every other one when there are too many, so the one
   // nearest the middle of the lift can be kept without knowing in advance when the lift ends.
@@ -194,14 +193,14 @@ ReposeResult run_repose_test(const ReposeTest& t, const ReposeProgress& progress
       }
     }
     if (progress) progress(ReposePhase::Lift, sim);
-    const double rim = sim.wall_displacement(kCylinderWall).z();
+    const double rim = sim.wall_displacement(kReposeCylinderWall).z();
     if (rim > highest_top_under_cylinder(sim.spheres(), radius)) break;
     if (sim.time() > lift_limit) {
       r.warnings.push_back("the cylinder was lifted by its height plus its radius and particles still reach into it");
       break;
     }
   }
-  sim.set_wall_velocity(kCylinderWall, Vec3::Zero());
+  sim.set_wall_velocity(kReposeCylinderWall, Vec3::Zero());
   r.cylinder_clear_time = sim.time();
   if (!lift_frames.empty()) {
     const double middle = 0.5 * (r.lift_start_time + r.cylinder_clear_time);

@@ -19,6 +19,8 @@ namespace ballast::engine {
 
 /// Material indices of a repose test's materials.
 inline constexpr std::uint32_t kReposeBallast = 0, kReposeFloor = 1, kReposeCylinder = 2;
+/// Wall indices of a repose scene: the floor plane and the cylinder.
+inline constexpr std::size_t kReposeFloorWall = 0, kReposeCylinderWall = 1;
 
 /// Everything a repose test needs, in SI units (the config file's defaults live in its schema).
 struct ReposeTest {

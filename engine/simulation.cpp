@@ -55,12 +55,20 @@ struct OverlapRecord {
 struct ChunkTally {
   OverlapRecord worst;
   std::size_t contacts = 0;
+  /// Counts a contact of `sphere` overlapping `partner` by `overlap`, keeping the worst overlap relative to
+  /// the smaller radius; the division is taken only for a new worst.
+  void note(double overlap, double smaller_radius, std::uint32_t sphere, std::int64_t partner) {
+    ++contacts;
+    if (overlap > worst.ratio * smaller_radius) worst = {overlap / smaller_radius, sphere, partner};
+  }
 };
 
-/// World-frame angular velocity of a body from its angular momentum: omega = R I^-1 R^T L.
-Vec3 angular_velocity_of(const Eigen::Quaterniond& orientation, const Vec3& principal_inertia, const Vec3& momentum) {
+/// World-frame angular velocity of a body from its angular momentum: omega = R I^-1 R^T L, with I^-1 given
+/// as the reciprocals of the principal moments.
+Vec3 angular_velocity_of(const Eigen::Quaterniond& orientation, const Vec3& inverse_principal_inertia,
+                         const Vec3& momentum) {
   const Eigen::Matrix3d r = orientation.toRotationMatrix();
-  return r * (r.transpose() * momentum).cwiseQuotient(principal_inertia);
+  return r * (r.transpose() * momentum).cwiseProduct(inverse_principal_inertia);
 }
 
 /// Rotation by omega dt (world frame) applied to `orientation`.
@@ -92,6 +100,10 @@ struct Simulation::Impl {
   ParticleArrays bodies;
   SphereArrays spheres;
   std::vector<double> smallest_inertia;  // per body, kg m^2: the conservative moment for rolling caps
+  // Reciprocals of constant body properties, so a step multiplies where it would divide: 1/m, 1/I per
+  // principal axis, 1/smallest moment.
+  std::vector<double> inverse_mass, inverse_smallest_inertia;
+  std::vector<Vec3> inverse_inertia;
   double time = 0.0;
   std::uint64_t steps = 0;
   const std::atomic<bool>* stop = nullptr;  // set from outside (a cancelled job); checked every step
@@ -105,6 +117,8 @@ struct Simulation::Impl {
   std::vector<RollingHistory> pair_rolling;
   std::vector<Vec3> pair_force, pair_torque_first, pair_torque_second;  // force on `first`
   std::vector<std::uint8_t> pair_touching;  // 1 while the pair overlaps; the three loads above are valid
+  // Constants of each candidate pair, set at the rebuild: R* (Eq. 10) and m* (Eq. 15).
+  std::vector<double> pair_effective_radius, pair_effective_mass;
   std::vector<Vec3> position_at_build;      // per sphere
   std::vector<Vec3> wall_offset_at_build;
   std::vector<std::uint32_t> wall_candidate_start;  // CSR per sphere
@@ -273,6 +287,9 @@ void Simulation::Impl::append_bodies(const std::vector<ParticleSpec>& added) {
   b.sphere_count.resize(n);
   b.active.resize(n, 1);
   smallest_inertia.resize(n);
+  inverse_mass.resize(n);
+  inverse_smallest_inertia.resize(n);
+  inverse_inertia.resize(n);
   auto add_sphere = [&](std::uint32_t body, std::uint32_t material, double radius, const Vec3& offset) {
     spheres.body.push_back(body);
     spheres.material.push_back(material);
@@ -317,6 +334,9 @@ void Simulation::Impl::append_bodies(const std::vector<ParticleSpec>& added) {
     }
     b.sphere_count[i] = static_cast<std::uint32_t>(spheres.body.size()) - b.first_sphere[i];
     smallest_inertia[i] = b.inertia[i].minCoeff();
+    inverse_mass[i] = 1.0 / b.mass[i];
+    inverse_smallest_inertia[i] = 1.0 / smallest_inertia[i];
+    inverse_inertia[i] = b.inertia[i].cwiseInverse();
     b.position[i] = s.position;
     b.velocity[i] = s.velocity;
     b.angular_velocity[i] = s.angular_velocity;
@@ -380,6 +400,14 @@ void Simulation::Impl::rebuild_neighbors() {
   pair_force.assign(count, Vec3::Zero());
   pair_torque_first.assign(count, Vec3::Zero());
   pair_torque_second.assign(count, Vec3::Zero());
+  pair_effective_radius.resize(count);
+  pair_effective_mass.resize(count);
+  for (std::size_t p = 0; p < count; ++p) {
+    const std::uint32_t i = pairs.first[p], j = pairs.second[p];
+    const std::uint32_t bi = spheres.body[i], bj = spheres.body[j];
+    pair_effective_radius[p] = spheres.radius[i] * spheres.radius[j] / (spheres.radius[i] + spheres.radius[j]);
+    pair_effective_mass[p] = bodies.mass[bi] * bodies.mass[bj] / (bodies.mass[bi] + bodies.mass[bj]);
+  }
 
   // Walls and mesh triangles within reach of each sphere until the next rebuild, in wall order.
   const std::size_t n = spheres.size();
@@ -438,63 +466,100 @@ void Simulation::Impl::compute_forces(bool finish_step) {
   const SphereArrays& S = spheres;
   ParticleArrays& B = bodies;
 
-  // Pass 1: every candidate pair's contact force, stored per pair.
+  // Pass 1: every candidate pair's contact force, stored per pair. The list holds active spheres only (a
+  // lost body forces a rebuild).
   pool->for_each_chunk(pair_chunks, pair_count, [&](std::size_t chunk) {
+    // Plain local pointers: the stores to the byte flags below may alias any object as far as the compiler
+    // knows, so reading through the vectors would reload every base address after each of them.
+    const std::uint32_t* const first = pairs.first.data();
+    const std::uint32_t* const second = pairs.second.data();
+    const Vec3* const position = S.position.data();
+    const Vec3* const velocity = S.velocity.data();
+    const Vec3* const arm = S.arm.data();
+    const double* const radius = S.radius.data();
+    const std::uint32_t* const body = S.body.data();
+    const std::uint32_t* const material = S.material.data();
+    const Vec3* const angular_velocity = B.angular_velocity.data();
+    const std::uint32_t* const sphere_count = B.sphere_count.data();
+    const double* const mass = B.mass.data();
+    const double* const inverse_inertia = inverse_smallest_inertia.data();
+    const double* const least_inertia = smallest_inertia.data();
+    const double* const effective_radius = pair_effective_radius.data();
+    const double* const effective_mass = pair_effective_mass.data();
+    const PairParameters* const table = pair_table.data();
+    const std::size_t materials = material_count;
+    const double step = dt;
+    std::uint8_t* const touching = pair_touching.data();
+    TangentialHistory* const tangential = pair_tangential.data();
+    RollingHistory* const rolling = pair_rolling.data();
+    Vec3* const force_out = pair_force.data();
+    Vec3* const torque_first_out = pair_torque_first.data();
+    Vec3* const torque_second_out = pair_torque_second.data();
+
     ChunkTally tally;
     const std::size_t end = std::min(pair_count, (chunk + 1) * kPairChunk);
     for (std::size_t p = chunk * kPairChunk; p < end; ++p) {
-      const std::uint32_t i = pairs.first[p], j = pairs.second[p];
-      const Vec3 d = S.position[i] - S.position[j];
-      const double contact_distance = S.radius[i] + S.radius[j];
+      const std::uint32_t i = first[p], j = second[p];
+      const Vec3 d = position[i] - position[j];
+      const double radius_i = radius[i], radius_j = radius[j];
+      const double contact_distance = radius_i + radius_j;
       const double distance_sq = d.squaredNorm();
-      if (!S.active[i] || !S.active[j] || distance_sq >= contact_distance * contact_distance) {
+      if (distance_sq >= contact_distance * contact_distance) {
         // Most candidate pairs are apart; touch their memory only when a contact has just ended, since
         // this loop is limited by memory traffic more than by arithmetic.
-        if (pair_touching[p]) {
-          pair_touching[p] = 0;
-          pair_tangential[p] = TangentialHistory{};
-          pair_rolling[p] = RollingHistory{};
+        if (touching[p]) {
+          touching[p] = 0;
+          tangential[p] = TangentialHistory{};
+          rolling[p] = RollingHistory{};
         }
         continue;
       }
-      pair_touching[p] = 1;
-      const std::uint32_t bi = S.body[i], bj = S.body[j];
+      touching[p] = 1;
+      const std::uint32_t bi = body[i], bj = body[j];
       const double distance = std::sqrt(distance_sq);
       ContactGeometry g;
-      g.normal = distance > 0.0 ? Vec3(d / distance) : Vec3::UnitZ();
+      g.normal = distance > 0.0 ? Vec3(d * (1.0 / distance)) : Vec3::UnitZ();
       g.overlap = contact_distance - distance;
-      const double ratio = g.overlap / std::min(S.radius[i], S.radius[j]);
-      if (ratio > tally.worst.ratio) tally.worst = {ratio, i, static_cast<std::int64_t>(j)};
-      ++tally.contacts;
-      // The contact point sits midway through the overlap.
-      const Vec3 arm_i = -g.normal * (S.radius[i] - 0.5 * g.overlap);
-      const Vec3 arm_j = g.normal * (S.radius[j] - 0.5 * g.overlap);
-      g.effective_radius = S.radius[i] * S.radius[j] / contact_distance;
-      g.effective_mass = B.mass[bi] * B.mass[bj] / (B.mass[bi] + B.mass[bj]);
-      g.relative_velocity = S.velocity[i] + B.angular_velocity[bi].cross(arm_i) - S.velocity[j] -
-                            B.angular_velocity[bj].cross(arm_j);
-      const PairParameters& params = pair(S.material[i], S.material[j]);
-      const ContactForce cf = hertz_mindlin(params, g, pair_tangential[p], dt);
-      pair_force[p] = cf.force;
-      pair_torque_first[p] = arm_i.cross(cf.force);
-      pair_torque_second[p] = arm_j.cross(-cf.force);
+      tally.note(g.overlap, std::min(radius_i, radius_j), i, static_cast<std::int64_t>(j));
+      // The contact point sits midway through the overlap, at arm_i = -a_i n from i's centre and
+      // arm_j = a_j n from j's. Both arms lie along n, so the surface velocities and the torques each take
+      // one cross product: w_i x arm_i - w_j x arm_j = (a_i w_i + a_j w_j) x (-n), arm_i x F = -a_i (n x F),
+      // and arm_j x (-F) = -a_j (n x F).
+      const double half_overlap = 0.5 * g.overlap;
+      const double reach_i = radius_i - half_overlap, reach_j = radius_j - half_overlap;  // a_i, a_j
+      g.effective_radius = effective_radius[p];
+      g.effective_mass = effective_mass[p];
+      const Vec3& omega_i = angular_velocity[bi];
+      const Vec3& omega_j = angular_velocity[bj];
+      g.relative_velocity = velocity[i] - velocity[j] + g.normal.cross(omega_i * reach_i + omega_j * reach_j);
+      const PairParameters& params = table[material[i] * materials + material[j]];
+      const ContactForce cf = hertz_mindlin(params, g, tangential[p], step);
+      const Vec3 normal_cross_force = g.normal.cross(cf.force);
+      Vec3 torque_first = normal_cross_force * -reach_i;
+      Vec3 torque_second = normal_cross_force * -reach_j;
       if (params.rolling_model != RollingModel::None) {
-        // Eq. (18): R is the distance from the contact point to the body's centre of mass.
+        // Eq. (18): R is the distance from the contact point to the body's centre of mass; a lone sphere's
+        // centre is its body's, so its lever is its radius less half the overlap.
         RollingGeometry r;
         r.normal = g.normal;
-        r.relative_angular_velocity = B.angular_velocity[bi] - B.angular_velocity[bj];
-        r.lever_i = (S.arm[i] + arm_i).norm();
-        r.lever_j = (S.arm[j] + arm_j).norm();
-        r.inverse_inertia_i = 1.0 / smallest_inertia[bi];
-        r.inverse_inertia_j = 1.0 / smallest_inertia[bj];
+        r.relative_angular_velocity = omega_i - omega_j;
+        r.lever_i = sphere_count[bi] == 1 ? reach_i : (arm[i] - g.normal * reach_i).norm();
+        r.lever_j = sphere_count[bj] == 1 ? reach_j : (arm[j] + g.normal * reach_j).norm();
+        r.inverse_inertia_i = inverse_inertia[bi];
+        r.inverse_inertia_j = inverse_inertia[bj];
         r.rolling_radius = g.effective_radius;
-        r.rolling_inertia = 1.0 / (1.0 / (smallest_inertia[bi] + B.mass[bi] * r.lever_i * r.lever_i) +
-                                   1.0 / (smallest_inertia[bj] + B.mass[bj] * r.lever_j * r.lever_j));
-        r.normal_stiffness = 2.0 * params.effective_youngs_modulus * std::sqrt(g.effective_radius * g.overlap);
-        const RollingTorque rt = rolling_resistance(params, r, cf.normal_force, pair_rolling[p], dt);
-        pair_torque_first[p] += rt.on_i;
-        pair_torque_second[p] += rt.on_j;
+        r.normal_stiffness = cf.normal_stiffness;
+        if (params.rolling_model == RollingModel::ElasticPlastic) {
+          r.rolling_inertia = 1.0 / (1.0 / (least_inertia[bi] + mass[bi] * r.lever_i * r.lever_i) +
+                                     1.0 / (least_inertia[bj] + mass[bj] * r.lever_j * r.lever_j));
+        }
+        const RollingTorque rt = rolling_resistance(params, r, cf.normal_force, rolling[p], step);
+        torque_first += rt.on_i;
+        torque_second += rt.on_j;
       }
+      force_out[p] = cf.force;
+      torque_first_out[p] = torque_first;
+      torque_second_out[p] = torque_second;
     }
     pair_tally[chunk] = tally;
   });
@@ -507,6 +572,14 @@ void Simulation::Impl::compute_forces(bool finish_step) {
     std::vector<MeshContact> mesh_contacts;
     std::vector<WallHistory> new_history;
     WallLoad* loads = chunk_wall_loads.data() + chunk * wall_count;
+    // Local pointers for the gather, as in pass 1.
+    const std::uint32_t* const entry_start = pairs.particle_start.data();
+    const std::uint32_t* const entries = pairs.particle_entries.data();
+    const std::uint8_t* const touching = pair_touching.data();
+    const Vec3* const pair_force_in = pair_force.data();
+    const Vec3* const torque_first_in = pair_torque_first.data();
+    const Vec3* const torque_second_in = pair_torque_second.data();
+    const std::uint32_t* const candidate_start = wall_candidate_start.data();
     const std::size_t end = std::min(body_count, (chunk + 1) * kBodyChunk);
     for (std::size_t b = chunk * kBodyChunk; b < end; ++b) {
       if (!B.active[b]) {
@@ -517,23 +590,34 @@ void Simulation::Impl::compute_forces(bool finish_step) {
       Vec3 body_force = B.mass[b] * gravity;
       Vec3 body_torque = Vec3::Zero();
       const std::uint32_t first_sphere = B.first_sphere[b], end_sphere = first_sphere + B.sphere_count[b];
+      const bool lone = B.sphere_count[b] == 1;  // its sphere's centre is the body's
       for (std::uint32_t i = first_sphere; i < end_sphere; ++i) {
         Vec3 force = Vec3::Zero();
         Vec3 torque = Vec3::Zero();
-        for (std::uint32_t k = pairs.particle_start[i]; k < pairs.particle_start[i + 1]; ++k) {
-          const std::uint32_t entry = pairs.particle_entries[k];
+        const std::uint32_t entries_end = entry_start[i + 1];
+        for (std::uint32_t k = entry_start[i]; k < entries_end; ++k) {
+          const std::uint32_t entry = entries[k];
           const std::uint32_t p = entry >> 1;
-          if (!pair_touching[p]) continue;
+          if (!touching[p]) continue;
           if (entry & 1u) {
-            force -= pair_force[p];
-            torque += pair_torque_second[p];
+            force -= pair_force_in[p];
+            torque += torque_second_in[p];
           } else {
-            force += pair_force[p];
-            torque += pair_torque_first[p];
+            force += pair_force_in[p];
+            torque += torque_first_in[p];
           }
         }
 
         // Walls: one history record per (wall, triangle) in contact, looked up in last step's records.
+        // Most spheres have no wall within reach and no record to clear.
+        const std::uint32_t candidates_begin = candidate_start[i], candidates_end = candidate_start[i + 1];
+        if (candidates_begin == candidates_end && wall_history[i].empty()) {
+          spheres.force[i] = force;
+          spheres.torque[i] = torque;
+          body_force += force;
+          body_torque += lone ? torque : Vec3(torque + S.arm[i].cross(force));
+          continue;
+        }
         const std::vector<WallHistory>& old_history = wall_history[i];
         new_history.clear();
         auto wall_contact = [&](std::uint32_t w, std::uint32_t triangle, const Vec3& normal, double overlap) {
@@ -545,16 +629,17 @@ void Simulation::Impl::compute_forces(bool finish_step) {
             }
           }
           const WallSpec& wall = walls[w];
-          const double ratio = overlap / S.radius[i];
-          if (ratio > tally.worst.ratio) tally.worst = {ratio, i, -static_cast<std::int64_t>(w) - 2};
-          ++tally.contacts;
+          const double radius = S.radius[i];
+          tally.note(overlap, radius, i, -static_cast<std::int64_t>(w) - 2);
           ContactGeometry g;
           g.normal = normal;
           g.overlap = overlap;
-          const Vec3 arm = -normal * (S.radius[i] - 0.5 * overlap);
-          g.effective_radius = S.radius[i];  // a wall has infinite radius and mass
+          // The contact point is at arm = -a n from the sphere's centre (see pass 1 for the cross products).
+          const double reach = radius - 0.5 * overlap;  // a
+          const Vec3 arm = normal * -reach;
+          g.effective_radius = radius;  // a wall has infinite radius and mass
           g.effective_mass = B.mass[b];
-          g.relative_velocity = S.velocity[i] + B.angular_velocity[b].cross(arm) - wall.velocity;
+          g.relative_velocity = S.velocity[i] - wall.velocity + normal.cross(B.angular_velocity[b]) * reach;
           const PairParameters& params = pair(S.material[i], wall.material);
           const ContactForce cf = hertz_mindlin(params, g, record.tangential, dt);
           Vec3 rolling_torque = Vec3::Zero();
@@ -562,15 +647,15 @@ void Simulation::Impl::compute_forces(bool finish_step) {
             RollingGeometry r;
             r.normal = normal;
             r.relative_angular_velocity = B.angular_velocity[b];
-            r.lever_i = (S.arm[i] + arm).norm();
-            r.inverse_inertia_i = 1.0 / smallest_inertia[b];
-            r.rolling_radius = S.radius[i];
+            r.lever_i = lone ? reach : (S.arm[i] + arm).norm();  // Eq. (18), as for pairs
+            r.inverse_inertia_i = inverse_smallest_inertia[b];
+            r.rolling_radius = radius;
             r.rolling_inertia = smallest_inertia[b] + B.mass[b] * r.lever_i * r.lever_i;
-            r.normal_stiffness = 2.0 * params.effective_youngs_modulus * std::sqrt(S.radius[i] * overlap);
+            r.normal_stiffness = cf.normal_stiffness;
             rolling_torque = rolling_resistance(params, r, cf.normal_force, record.rolling, dt).on_i;
           }
           force += cf.force;
-          torque += arm.cross(cf.force) + rolling_torque;
+          torque += normal.cross(cf.force) * -reach + rolling_torque;
           // The wall receives the opposite force, and the opposite rolling couple.
           const Vec3 contact_point = S.position[i] + arm;
           const Vec3 lever = contact_point - (wall.torque_point + wall_offset(w));
@@ -580,8 +665,7 @@ void Simulation::Impl::compute_forces(bool finish_step) {
         };
 
         // Candidates come grouped by wall: one analytic entry, or a run of a mesh's triangles.
-        const std::uint32_t candidates_end = wall_candidate_start[i + 1];
-        for (std::uint32_t k = wall_candidate_start[i]; k < candidates_end;) {
+        for (std::uint32_t k = candidates_begin; k < candidates_end;) {
           const std::uint32_t w = wall_candidates[k].wall;
           if (wall_candidates[k].triangle == kNoTriangle) {
             const WallPoint wp = analytic_wall_point(w, S.position[i]);
@@ -601,16 +685,16 @@ void Simulation::Impl::compute_forces(bool finish_step) {
         spheres.force[i] = force;
         spheres.torque[i] = torque;
         body_force += force;
-        body_torque += torque + S.arm[i].cross(force);
+        body_torque += lone ? torque : Vec3(torque + S.arm[i].cross(force));
       }
       B.force[b] = body_force;
       B.torque[b] = body_torque;
       if (finish_step) {
-        B.velocity[b] += body_force * (0.5 * dt / B.mass[b]);
+        B.velocity[b] += body_force * (0.5 * dt * inverse_mass[b]);
         B.angular_momentum[b] += body_torque * (0.5 * dt);
         B.angular_velocity[b] = B.clump_template[b] == kLoneSphere
-                                    ? Vec3(B.angular_momentum[b] / B.inertia[b].x())
-                                    : angular_velocity_of(B.orientation[b], B.inertia[b], B.angular_momentum[b]);
+                                    ? Vec3(B.angular_momentum[b] * inverse_inertia[b].x())
+                                    : angular_velocity_of(B.orientation[b], inverse_inertia[b], B.angular_momentum[b]);
       }
     }
     body_tally[chunk] = tally;
@@ -669,18 +753,20 @@ void Simulation::Impl::kick_and_drift() {
     const std::size_t end = std::min(n, (chunk + 1) * kBodyChunk);
     for (std::size_t b = chunk * kBodyChunk; b < end; ++b) {
       if (!B.active[b]) continue;
-      B.velocity[b] += B.force[b] * (0.5 * dt / B.mass[b]);
+      B.velocity[b] += B.force[b] * (0.5 * dt * inverse_mass[b]);
       B.angular_momentum[b] += B.torque[b] * (0.5 * dt);
       Vec3& x = B.position[b];
       x += B.velocity[b] * dt;
+      const Vec3& inverse_moments = inverse_inertia[b];
       if (B.clump_template[b] == kLoneSphere) {
-        B.angular_velocity[b] = B.angular_momentum[b] / B.inertia[b].x();
+        B.angular_velocity[b] = B.angular_momentum[b] * inverse_moments.x();
       } else {
         const Vec3& momentum = B.angular_momentum[b];
-        const Vec3 start = angular_velocity_of(B.orientation[b], B.inertia[b], momentum);
-        const Vec3 middle = angular_velocity_of(rotated(B.orientation[b], start, 0.5 * dt), B.inertia[b], momentum);
+        const Vec3 start = angular_velocity_of(B.orientation[b], inverse_moments, momentum);
+        const Vec3 middle =
+            angular_velocity_of(rotated(B.orientation[b], start, 0.5 * dt), inverse_moments, momentum);
         B.orientation[b] = rotated(B.orientation[b], middle, dt);
-        B.angular_velocity[b] = angular_velocity_of(B.orientation[b], B.inertia[b], momentum);
+        B.angular_velocity[b] = angular_velocity_of(B.orientation[b], inverse_moments, momentum);
       }
       if (!x.allFinite() || !B.velocity[b].allFinite() || !B.angular_velocity[b].allFinite()) {
         flag |= 1;
@@ -746,7 +832,8 @@ void Simulation::Impl::kick_and_drift() {
     max_wall_move = std::max(max_wall_move, (wall_offset(w) - wall_offset_at_build[w]).norm());
   }
   // A pair can close by twice the largest sphere move; a sphere and a wall by that move plus the wall's.
-  if (2.0 * max_move >= skin || max_move + max_wall_move >= skin) rebuild_neighbors();
+  // A lost body's pairs leave the lists at once, so the pair loop never meets an inactive sphere.
+  if (2.0 * max_move >= skin || max_move + max_wall_move >= skin || (flags & 2)) rebuild_neighbors();
 }
 
 Simulation::Simulation(const Scene& scene) : impl_(std::make_unique<Impl>()) { impl_->setup(scene); }

@@ -38,8 +38,16 @@ inline WallPoint closest_point(const CylinderShape& cylinder, const Vec3& offset
   Vec3 radial = relative - cylinder.axis * axial;
   const double radial_length = radial.norm();
   // On the axis every mantle point is equally near; any perpendicular direction will do.
-  const Vec3 radial_unit = radial_length > 0.0 ? Vec3(radial / radial_length)
+  const Vec3 radial_unit = radial_length > 0.0 ? Vec3(radial * (1.0 / radial_length))
                                                : Vec3(cylinder.axis.unitOrthogonal());
+  if (axial >= 0.0 && axial <= cylinder.height) {
+    // Between the end circles the nearest point is on the mantle, straight out along the radial direction:
+    // the general case below gives the same, with a square root and a division more.
+    const double gap = radial_length - cylinder.radius;
+    const Vec3 point = base + cylinder.axis * axial + radial_unit * cylinder.radius;
+    if (gap > 0.0) return {point, radial_unit, gap};
+    return {point, -radial_unit, -gap};  // inside, or on the surface: the inward side, where the sample sits
+  }
   const double clamped_axial = std::clamp(axial, 0.0, cylinder.height);
   const Vec3 point = base + cylinder.axis * clamped_axial + radial_unit * cylinder.radius;
   Vec3 to_centre = centre - point;
