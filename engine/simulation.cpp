@@ -24,9 +24,11 @@ namespace {
 
 // Work is split into chunks of fixed size, never by thread count, and every chunk writes only its own
 // slots; sums are then taken in chunk order. This makes results bit-identical for any number of threads.
-constexpr std::size_t kBodyChunk = 128;
+// The pair pass is chunked by the same bodies as the body passes (a pair goes with the body of its first
+// sphere), so the thread that owns a block of bodies (ThreadPool) computes most of their pairs too and the
+// forces it gathers are already in its cache.
+constexpr std::size_t kBodyChunk = 32;
 constexpr std::size_t kSphereChunk = 128;
-constexpr std::size_t kPairChunk = 512;
 constexpr std::uint32_t kNoTriangle = 0xffffffffu;
 
 /// History of one sphere-wall contact, kept per sphere sorted by (wall, triangle).
@@ -86,6 +88,10 @@ struct Simulation::Impl {
   Domain domain;
   GuardSettings guards;
   std::unique_ptr<ThreadPool> pool;
+  // How the body chunks split among the threads in each of a step's three loops. Each loop keeps its own
+  // split, balanced for its own work (wall contacts crowd the body pass's first chunks), and the three stay
+  // close, so each thread keeps working on nearly the same bodies and their pairs.
+  ThreadPool::Schedule drift_schedule, pair_schedule, body_schedule;
   double dt = 0.0;
   double skin = 0.0;
   double rayleigh = 0.0;
@@ -119,11 +125,21 @@ struct Simulation::Impl {
   std::vector<std::uint8_t> pair_touching;  // 1 while the pair overlaps; the three loads above are valid
   // Constants of each candidate pair, set at the rebuild: R* (Eq. 10) and m* (Eq. 15).
   std::vector<double> pair_effective_radius, pair_effective_mass;
+  // Pairs of body chunk c (those whose first sphere belongs to one of its bodies): [start[c], start[c + 1]).
+  std::vector<std::uint32_t> pair_chunk_start;
   std::vector<Vec3> position_at_build;      // per sphere
   std::vector<Vec3> wall_offset_at_build;
   std::vector<std::uint32_t> wall_candidate_start;  // CSR per sphere
   std::vector<WallCandidate> wall_candidates;
   std::vector<std::vector<WallHistory>> wall_history;  // per sphere
+
+  // Per-chunk results of a step's loops, kept between steps so a step allocates nothing.
+  struct StepScratch {
+    std::vector<ChunkTally> pair_tally, body_tally;
+    std::vector<WallLoad> wall_loads;
+    std::vector<double> max_move;
+    std::vector<std::uint8_t> flag;
+  } scratch;
 
   // Outputs of the last force pass.
   std::vector<WallLoad> wall_loads;
@@ -400,6 +416,13 @@ void Simulation::Impl::rebuild_neighbors() {
   pair_force.assign(count, Vec3::Zero());
   pair_torque_first.assign(count, Vec3::Zero());
   pair_torque_second.assign(count, Vec3::Zero());
+  const std::size_t body_chunks = (bodies.size() + kBodyChunk - 1) / kBodyChunk;
+  pair_chunk_start.assign(body_chunks + 1, static_cast<std::uint32_t>(count));
+  for (std::size_t c = 0, p = 0; c < body_chunks; ++c) {
+    const std::uint32_t first_sphere = bodies.first_sphere[c * kBodyChunk];
+    while (p < count && pairs.first[p] < first_sphere) ++p;
+    pair_chunk_start[c] = static_cast<std::uint32_t>(p);
+  }
   pair_effective_radius.resize(count);
   pair_effective_mass.resize(count);
   for (std::size_t p = 0; p < count; ++p) {
@@ -458,11 +481,18 @@ void Simulation::Impl::rebuild_neighbors() {
 void Simulation::Impl::compute_forces(bool finish_step) {
   const std::size_t body_count = bodies.size();
   const std::size_t pair_count = pairs.size();
-  const std::size_t pair_chunks = (pair_count + kPairChunk - 1) / kPairChunk;
   const std::size_t body_chunks = (body_count + kBodyChunk - 1) / kBodyChunk;
-  std::vector<ChunkTally> pair_tally(pair_chunks), body_tally(body_chunks);
+  const std::size_t pair_chunks = body_chunks;
+  std::vector<ChunkTally>& pair_tally = scratch.pair_tally;
+  std::vector<ChunkTally>& body_tally = scratch.body_tally;
+  pair_tally.assign(pair_chunks, ChunkTally{});
+  body_tally.assign(body_chunks, ChunkTally{});
   const std::size_t wall_count = walls.size();
-  std::vector<WallLoad> chunk_wall_loads(body_chunks * wall_count);
+  // Each chunk's wall loads start a cache line (or more) away from its neighbours': they are summed per wall
+  // contact, and two threads adding into one line would take it from each other every time.
+  const std::size_t wall_stride = (wall_count + 3) / 4 * 4;  // 4 loads of 48 bytes = 3 cache lines
+  std::vector<WallLoad>& chunk_wall_loads = scratch.wall_loads;
+  chunk_wall_loads.assign(body_chunks * wall_stride, WallLoad{});
   const SphereArrays& S = spheres;
   ParticleArrays& B = bodies;
 
@@ -497,8 +527,8 @@ void Simulation::Impl::compute_forces(bool finish_step) {
     Vec3* const torque_second_out = pair_torque_second.data();
 
     ChunkTally tally;
-    const std::size_t end = std::min(pair_count, (chunk + 1) * kPairChunk);
-    for (std::size_t p = chunk * kPairChunk; p < end; ++p) {
+    const std::size_t end = pair_chunk_start[chunk + 1];
+    for (std::size_t p = pair_chunk_start[chunk]; p < end; ++p) {
       const std::uint32_t i = first[p], j = second[p];
       const Vec3 d = position[i] - position[j];
       const double radius_i = radius[i], radius_j = radius[j];
@@ -562,7 +592,7 @@ void Simulation::Impl::compute_forces(bool finish_step) {
       torque_second_out[p] = torque_second;
     }
     pair_tally[chunk] = tally;
-  });
+  }, &pair_schedule);
 
   // Pass 2: per body, per sphere: gather its pairs in fixed order, then its wall contacts; sum the spheres
   // into the body's force and torque about its centre of mass.
@@ -571,7 +601,7 @@ void Simulation::Impl::compute_forces(bool finish_step) {
     std::vector<std::uint32_t> triangles;
     std::vector<MeshContact> mesh_contacts;
     std::vector<WallHistory> new_history;
-    WallLoad* loads = chunk_wall_loads.data() + chunk * wall_count;
+    WallLoad* loads = chunk_wall_loads.data() + chunk * wall_stride;
     // Local pointers for the gather, as in pass 1.
     const std::uint32_t* const entry_start = pairs.particle_start.data();
     const std::uint32_t* const entries = pairs.particle_entries.data();
@@ -698,7 +728,7 @@ void Simulation::Impl::compute_forces(bool finish_step) {
       }
     }
     body_tally[chunk] = tally;
-  });
+  }, &body_schedule);
 
   // Reduce in chunk order.
   OverlapRecord worst;
@@ -714,8 +744,8 @@ void Simulation::Impl::compute_forces(bool finish_step) {
   for (std::size_t w = 0; w < wall_count; ++w) {
     WallLoad total;
     for (std::size_t chunk = 0; chunk < body_chunks; ++chunk) {
-      total.force += chunk_wall_loads[chunk * wall_count + w].force;
-      total.torque += chunk_wall_loads[chunk * wall_count + w].torque;
+      total.force += chunk_wall_loads[chunk * wall_stride + w].force;
+      total.torque += chunk_wall_loads[chunk * wall_stride + w].torque;
     }
     wall_loads[w] = total;
   }
@@ -744,8 +774,10 @@ void Simulation::Impl::check_guard(const OverlapRecord& worst) const {
 void Simulation::Impl::kick_and_drift() {
   const std::size_t n = bodies.size();
   const std::size_t chunks = (n + kBodyChunk - 1) / kBodyChunk;
-  std::vector<double> chunk_max_move(chunks, 0.0);
-  std::vector<std::uint8_t> chunk_flag(chunks, 0);  // 1: non-finite, 2: outside the domain
+  std::vector<double>& chunk_max_move = scratch.max_move;
+  std::vector<std::uint8_t>& chunk_flag = scratch.flag;  // 1: non-finite, 2: outside the domain
+  chunk_max_move.assign(chunks, 0.0);
+  chunk_flag.assign(chunks, 0);
   ParticleArrays& B = bodies;
   pool->for_each_chunk(chunks, spheres.size(), [&](std::size_t chunk) {  // a clump moves all its spheres
     double max_move = 0.0;
@@ -781,7 +813,7 @@ void Simulation::Impl::kick_and_drift() {
     }
     chunk_max_move[chunk] = max_move;
     chunk_flag[chunk] = flag;
-  });
+  }, &drift_schedule);
   time = static_cast<double>(steps + 1) * dt;
   for (std::size_t w = 0; w < walls.size(); ++w) wall_offsets[w] += walls[w].velocity * dt;
 

@@ -1,5 +1,6 @@
 #include "engine/thread_pool.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 
 namespace ballast::engine {
@@ -33,13 +34,15 @@ void spin_then_wait(const std::atomic<T>& value, Predicate done) {
 }
 
 std::uint64_t job_of(std::uint64_t ticket) { return ticket >> (2 * kFieldBits); }
-std::uint64_t chunks_of(std::uint64_t ticket) { return (ticket >> kFieldBits) & kFieldMask; }
+std::uint64_t end_of(std::uint64_t ticket) { return (ticket >> kFieldBits) & kFieldMask; }
 std::uint64_t next_of(std::uint64_t ticket) { return ticket & kFieldMask; }
 
 }  // namespace
 
-ThreadPool::ThreadPool(int threads, std::size_t min_items_to_share) : min_items_to_share_(min_items_to_share) {
-  for (int k = 1; k < threads; ++k) workers_.emplace_back([this] { work_loop(); });
+ThreadPool::ThreadPool(int threads, std::size_t min_items_to_share)
+    : blocks_(std::make_unique<Block[]>(static_cast<std::size_t>(std::max(threads, 1)))),
+      min_items_to_share_(min_items_to_share) {
+  for (int k = 1; k < threads; ++k) workers_.emplace_back([this, k] { work_loop(k); });
 }
 
 ThreadPool::~ThreadPool() {
@@ -49,41 +52,80 @@ ThreadPool::~ThreadPool() {
   for (auto& w : workers_) w.join();
 }
 
-void ThreadPool::take_chunks(std::uint64_t job) {
-  std::uint64_t ticket = ticket_.load(std::memory_order_acquire);
-  for (;;) {
-    if (job_of(ticket) != job || next_of(ticket) >= chunks_of(ticket)) return;
-    if (!ticket_.compare_exchange_weak(ticket, ticket + 1, std::memory_order_acq_rel, std::memory_order_acquire))
-      continue;
-    // The job cannot end while this chunk is claimed and not done, so function_ and context_ are its own.
-    function_(context_, static_cast<std::size_t>(next_of(ticket)));
-    const std::uint32_t finished = done_.fetch_add(1, std::memory_order_acq_rel) + 1;
-    if (finished == chunks_of(ticket)) done_.notify_all();
-    ticket = ticket_.load(std::memory_order_acquire);
+void ThreadPool::take_chunks(std::uint64_t job, int rank) {
+  const int count = threads();
+  std::uint32_t finished = 0;
+  for (int k = 0; k < count; ++k) {
+    Block& block = blocks_[static_cast<std::size_t>((rank + k) % count)];
+    const bool own = k == 0;
+    std::uint32_t helped = 0;
+    std::uint64_t ticket = block.ticket.load(std::memory_order_acquire);
+    for (;;) {
+      if (job_of(ticket) != job || next_of(ticket) >= end_of(ticket)) break;
+      // The owner takes its block's chunks from the front, helpers from the back, so a helper takes the
+      // chunks the owner would have reached last and the two meet once.
+      const std::uint64_t claimed = own ? ticket + 1 : ticket - (std::uint64_t{1} << kFieldBits);
+      if (!block.ticket.compare_exchange_weak(ticket, claimed, std::memory_order_acq_rel, std::memory_order_acquire))
+        continue;
+      const std::uint64_t chunk = own ? next_of(ticket) : end_of(ticket) - 1;
+      // The job cannot end while this chunk is claimed and not counted, so function_ and context_ are its own.
+      function_(context_, static_cast<std::size_t>(chunk));
+      ++finished;
+      helped += own ? 0 : 1;
+      ticket = block.ticket.load(std::memory_order_acquire);
+    }
+    if (helped > 0) block.helped.fetch_add(helped, std::memory_order_relaxed);  // published by done_ below
+  }
+  if (finished > 0) {
+    done_.fetch_add(finished, std::memory_order_acq_rel);
+    done_.notify_all();
   }
 }
 
-void ThreadPool::run(std::size_t chunks, ChunkFunction function, void* context) {
+void ThreadPool::run(std::size_t chunks, ChunkFunction function, void* context, Schedule* schedule) {
   if (chunks > kFieldMask) throw std::length_error("ThreadPool: too many chunks in one loop");
+  const std::size_t count = static_cast<std::size_t>(threads());
+  Schedule even;
+  Schedule& split = schedule ? *schedule : even;
+  if (split.chunks != chunks || split.bounds.size() != count + 1) {
+    // Even blocks in chunk order: thread t owns [t C / T, (t + 1) C / T).
+    split.chunks = chunks;
+    split.bounds.resize(count + 1);
+    for (std::size_t t = 0; t <= count; ++t) split.bounds[t] = static_cast<std::uint32_t>(chunks * t / count);
+  }
   function_ = function;
   context_ = context;
   done_.store(0, std::memory_order_relaxed);
-  const std::uint64_t job = (job_of(ticket_.load(std::memory_order_relaxed)) + 1) & kJobMask;
-  ticket_.store((job << (2 * kFieldBits)) | (static_cast<std::uint64_t>(chunks) << kFieldBits),
-                std::memory_order_release);
+  job_ = (job_ + 1) & static_cast<std::uint32_t>(kJobMask);
+  const std::uint64_t job = job_;
+  for (std::size_t t = 0; t < count; ++t) {
+    blocks_[t].helped.store(0, std::memory_order_relaxed);
+    const std::uint64_t begin = split.bounds[t], end = split.bounds[t + 1];
+    blocks_[t].ticket.store((job << (2 * kFieldBits)) | (end << kFieldBits) | begin, std::memory_order_release);
+  }
   posted_.store(static_cast<std::uint32_t>(job), std::memory_order_release);
   posted_.notify_all();
-  take_chunks(job);
+  take_chunks(job, 0);
   spin_then_wait(done_, [chunks](std::uint32_t finished) { return finished == chunks; });
+
+  // Move each boundary by half the difference in help its two sides needed: a block that others helped
+  // with gives them chunks next time. Halving damps the swing from one run's timing.
+  for (std::size_t t = 1; t < count; ++t) {
+    const auto before = static_cast<std::int64_t>(blocks_[t - 1].helped.load(std::memory_order_relaxed));
+    const auto after = static_cast<std::int64_t>(blocks_[t].helped.load(std::memory_order_relaxed));
+    const std::int64_t moved = static_cast<std::int64_t>(split.bounds[t]) + (after - before) / 2;
+    split.bounds[t] = static_cast<std::uint32_t>(
+        std::clamp<std::int64_t>(moved, split.bounds[t - 1], split.bounds[t + 1]));
+  }
 }
 
-void ThreadPool::work_loop() {
+void ThreadPool::work_loop(int rank) {
   std::uint32_t seen = 0;  // jobs are numbered from 1
   for (;;) {
     spin_then_wait(posted_, [seen](std::uint32_t posted) { return posted != seen; });
     seen = posted_.load(std::memory_order_acquire);
     if (stop_.load(std::memory_order_acquire)) return;
-    take_chunks(seen);
+    take_chunks(seen, rank);
   }
 }
 

@@ -1,10 +1,15 @@
 #pragma once
-/// A fork-join pool for the engine's chunked loops. Chunks are claimed one at a time, so the calling thread
-/// finishes a loop alone when the workers are descheduled (a shared or oversubscribed machine), and waiting
-/// threads poll briefly before sleeping on a futex rather than spinning as OpenMP's default barrier does.
+/// A fork-join pool for the engine's chunked loops. Each thread owns a contiguous block of a loop's chunks,
+/// and loops that share a Schedule split the same way, so the bodies and pairs a thread moved in one pass
+/// are the ones it touches in the next and their cache lines stay on its core. A thread that finishes its
+/// block helps with the others' from their back end, one chunk at a time, so a descheduled worker (a
+/// shared or oversubscribed machine) delays a loop by at most a chunk; the split then moves toward where
+/// the threads finish together, so help (and the cache misses it brings) stays rare. Waiting threads poll
+/// briefly before sleeping on a futex rather than spinning as OpenMP's default barrier does.
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <thread>
 #include <type_traits>
 #include <vector>
@@ -14,11 +19,11 @@ namespace ballast::engine {
 class ThreadPool {
  public:
   /// Loops with fewer chunks run on the calling thread alone: waking workers costs more than they save.
-  static constexpr std::size_t kMinChunksToShare = 8;
-  /// Nor, by default, are loops over fewer items (spheres or pairs). Measured with ballast_bench_repose (886
-  /// spheres, about 5,000 candidate pairs): sharing its loops made two threads 1.5x slower than one (3.32
-  /// against 4.55-4.92 M sphere-steps/s), while loops over 20,000-50,000 items gain 1.2-1.7x.
-  static constexpr std::size_t kDefaultMinItemsToShare = 8192;
+  static constexpr std::size_t kMinChunksToShare = 4;
+  /// Nor, by default, are loops over fewer items (spheres or pairs). Measured with ballast_bench_lift (886
+  /// spheres, about 3,000 candidate pairs): see the README's benchmark section for the figures at this
+  /// setting and with every loop shared.
+  static constexpr std::size_t kDefaultMinItemsToShare = 512;
 
   /// A pool of `threads` threads in all: the caller of for_each_chunk plus threads - 1 workers.
   /// Loops over fewer than `min_items_to_share` items run on the caller alone.
@@ -29,37 +34,52 @@ class ThreadPool {
 
   int threads() const { return static_cast<int>(workers_.size()) + 1; }
 
+  /// Where the blocks of a loop split, kept by the caller between runs of loops over the same chunks.
+  struct Schedule {
+    std::size_t chunks = 0;             ///< the loop length the split is for; another length starts even
+    std::vector<std::uint32_t> bounds;  ///< thread t owns chunks [bounds[t], bounds[t + 1])
+  };
+
   /// Calls body(chunk) once for every chunk in [0, chunks), spread over the pool, and returns when all are
-  /// done. Which thread runs a chunk varies from call to call; callers make each chunk write only its own
+  /// done. Which thread runs a chunk may vary from call to call; callers make each chunk write only its own
   /// slots, so results do not depend on it.
   /// `items` is what the loop works through (spheres, pairs), which says whether sharing it pays.
+  /// With a `schedule`, the split is the one it holds (even if it holds none for this length) and is moved
+  /// after the run by the help each block needed.
   template <class Body>
-  void for_each_chunk(std::size_t chunks, std::size_t items, Body&& body) {
+  void for_each_chunk(std::size_t chunks, std::size_t items, Body&& body, Schedule* schedule = nullptr) {
     if (chunks == 0) return;
     if (workers_.empty() || chunks < kMinChunksToShare || items < min_items_to_share_) {
       for (std::size_t c = 0; c < chunks; ++c) body(c);
       return;
     }
     run(chunks, [](void* context, std::size_t c) { (*static_cast<std::remove_reference_t<Body>*>(context))(c); },
-        &body);
+        &body, schedule);
   }
 
  private:
   using ChunkFunction = void (*)(void*, std::size_t);
-  void run(std::size_t chunks, ChunkFunction function, void* context);
-  void work_loop();
-  /// Claims and runs chunks of job `job` until none is left or a newer job has been posted.
-  void take_chunks(std::uint64_t job);
+  /// One thread's block of the current loop: the job number (high 24 bits), the block's end and its next
+  /// unclaimed chunk (20 bits each), packed so that a thread that wakes late can never claim a chunk of a
+  /// loop that has ended. On its own cache line: its owner claims from it without disturbing the others.
+  struct alignas(64) Block {
+    std::atomic<std::uint64_t> ticket{0};
+    std::atomic<std::uint32_t> helped{0};  // chunks of this block that other threads ran in the current job
+  };
+  void run(std::size_t chunks, ChunkFunction function, void* context, Schedule* schedule);
+  void work_loop(int rank);
+  /// Runs chunks of job `job`, first from the thread's own block, then from the others', until none is
+  /// left; then counts them done.
+  void take_chunks(std::uint64_t job, int rank);
 
   std::vector<std::thread> workers_;
+  std::unique_ptr<Block[]> blocks_;  // one per thread; the caller is rank 0
   ChunkFunction function_ = nullptr;
   void* context_ = nullptr;
   std::size_t min_items_to_share_;  // see kDefaultMinItemsToShare
-  // The job ticket packs the job number (high 24 bits), its chunk count and the next unclaimed chunk
-  // (20 bits each), so a worker that wakes late can never claim a chunk of a job that has ended.
-  std::atomic<std::uint64_t> ticket_{0};
-  std::atomic<std::uint32_t> posted_{0};  // job number of the last posted job; workers wait on it
-  std::atomic<std::uint32_t> done_{0};    // chunks of the current job finished
+  std::uint32_t job_ = 0;           // number of the last job posted (the caller's copy)
+  alignas(64) std::atomic<std::uint32_t> posted_{0};  // job number of the last posted job; workers wait on it
+  alignas(64) std::atomic<std::uint32_t> done_{0};    // chunks of the current job finished
   std::atomic<bool> stop_{false};
 };
 
