@@ -780,35 +780,66 @@ void Simulation::Impl::kick_and_drift() {
   chunk_flag.assign(chunks, 0);
   ParticleArrays& B = bodies;
   pool->for_each_chunk(chunks, spheres.size(), [&](std::size_t chunk) {  // a clump moves all its spheres
+    // Local copies of the settings and base pointers: the stores below are doubles, which the compiler
+    // must otherwise assume may change dt or the domain's corners.
+    const double step = dt, half_step = 0.5 * dt;
+    const Vec3 low = domain.min, high = domain.max;
+    const std::uint8_t* const active = B.active.data();
+    const std::int32_t* const shape = B.clump_template.data();
+    const double* const inverse_masses = inverse_mass.data();
+    const Vec3* const inverse_moments_of = inverse_inertia.data();
+    const Vec3* const force = B.force.data();
+    const Vec3* const torque = B.torque.data();
+    Vec3* const position = B.position.data();
+    Vec3* const velocity = B.velocity.data();
+    Vec3* const momentum_of = B.angular_momentum.data();
+    Vec3* const omega_of = B.angular_velocity.data();
+    Vec3* const sphere_position = spheres.position.data();
+    Vec3* const sphere_velocity = spheres.velocity.data();
+    const Vec3* const built_at = position_at_build.data();
     double max_move = 0.0;
     std::uint8_t flag = 0;
     const std::size_t end = std::min(n, (chunk + 1) * kBodyChunk);
     for (std::size_t b = chunk * kBodyChunk; b < end; ++b) {
-      if (!B.active[b]) continue;
-      B.velocity[b] += B.force[b] * (0.5 * dt * inverse_mass[b]);
-      B.angular_momentum[b] += B.torque[b] * (0.5 * dt);
-      Vec3& x = B.position[b];
-      x += B.velocity[b] * dt;
-      const Vec3& inverse_moments = inverse_inertia[b];
-      if (B.clump_template[b] == kLoneSphere) {
-        B.angular_velocity[b] = B.angular_momentum[b] * inverse_moments.x();
+      if (!active[b]) continue;
+      const Vec3 v = velocity[b] + force[b] * (half_step * inverse_masses[b]);
+      const Vec3 momentum = momentum_of[b] + torque[b] * half_step;
+      const Vec3 x = position[b] + v * step;
+      velocity[b] = v;
+      momentum_of[b] = momentum;
+      position[b] = x;
+      const Vec3& inverse_moments = inverse_moments_of[b];
+      Vec3 omega;
+      if (shape[b] == kLoneSphere) {
+        omega = momentum * inverse_moments.x();
       } else {
-        const Vec3& momentum = B.angular_momentum[b];
         const Vec3 start = angular_velocity_of(B.orientation[b], inverse_moments, momentum);
-        const Vec3 middle =
-            angular_velocity_of(rotated(B.orientation[b], start, 0.5 * dt), inverse_moments, momentum);
-        B.orientation[b] = rotated(B.orientation[b], middle, dt);
-        B.angular_velocity[b] = angular_velocity_of(B.orientation[b], inverse_moments, momentum);
+        const Vec3 middle = angular_velocity_of(rotated(B.orientation[b], start, half_step), inverse_moments, momentum);
+        B.orientation[b] = rotated(B.orientation[b], middle, step);
+        omega = angular_velocity_of(B.orientation[b], inverse_moments, momentum);
       }
-      if (!x.allFinite() || !B.velocity[b].allFinite() || !B.angular_velocity[b].allFinite()) {
+      omega_of[b] = omega;
+      // One test for all nine values: a sum is finite only if every term is (a false alarm from finite
+      // values summing past 1e308 only sends the check below to look body by body).
+      if (!std::isfinite(x.sum() + v.sum() + omega.sum())) {
         flag |= 1;
         continue;
       }
-      if ((x.array() < domain.min.array()).any() || (x.array() > domain.max.array()).any()) flag |= 2;
+      if (x.x() < low.x() || x.y() < low.y() || x.z() < low.z() || x.x() > high.x() || x.y() > high.y() ||
+          x.z() > high.z()) {
+        flag |= 2;
+      }
+      if (shape[b] == kLoneSphere) {
+        const std::uint32_t s = B.first_sphere[b];
+        sphere_position[s] = x;
+        sphere_velocity[s] = v;
+        max_move = std::max(max_move, (x - built_at[s]).squaredNorm());
+        continue;
+      }
       place_spheres(b);
       const std::uint32_t first = B.first_sphere[b], last = first + B.sphere_count[b];
       for (std::uint32_t s = first; s < last; ++s) {
-        max_move = std::max(max_move, (spheres.position[s] - position_at_build[s]).squaredNorm());
+        max_move = std::max(max_move, (sphere_position[s] - built_at[s]).squaredNorm());
       }
     }
     chunk_max_move[chunk] = max_move;
