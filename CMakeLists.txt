@@ -8,7 +8,9 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 # -ffp-contract=off keeps results bit-identical between builds that differ only in where FMA is used.
-add_compile_options(-Wall -Wextra -ffp-contract=off)
+# -fno-math-errno lets std::sqrt be the bare instruction, without a test and a libm call to set errno for a
+# negative argument that the contact code never passes; results are unchanged (same bits, measured).
+add_compile_options(-Wall -Wextra -ffp-contract=off -fno-math-errno)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)

@@ -102,8 +102,9 @@ struct Scene {
   GuardSettings guards;
   int threads = 1;
   /// Loops over fewer spheres or pairs run on one thread whatever `threads` says, as sharing them costs more
-  /// than it saves (see ThreadPool); tests set 0 to exercise the shared loops on small scenes.
-  std::size_t min_items_to_share = 8192;
+  /// than it saves; unset, the pool's measured default (ThreadPool::kDefaultMinItemsToShare). Tests set 0 to
+  /// exercise the shared loops on small scenes.
+  std::optional<std::size_t> min_items_to_share;
 };
 
 }  // namespace ballast::engine

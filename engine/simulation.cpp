@@ -184,7 +184,8 @@ void Simulation::Impl::setup(const Scene& scene) {
   gravity = scene.gravity;
   domain = scene.domain;
   guards = scene.guards;
-  pool = std::make_unique<ThreadPool>(std::max(1, scene.threads), scene.min_items_to_share);
+  pool = std::make_unique<ThreadPool>(std::max(1, scene.threads),
+                                      scene.min_items_to_share.value_or(ThreadPool::kDefaultMinItemsToShare));
   walls = scene.walls;
   wall_offsets.assign(walls.size(), Vec3::Zero());
   material_count = scene.materials.size();
