@@ -8,7 +8,8 @@
 //   ballast_bench_lift [--shape sphere|ballast_blocky|...] [--threads N] [--steps N] [--warmup N]
 //                      [--seed N] [--cache FILE] [--share-from N]
 //
-// --share-from sets the smallest loop (spheres or pairs) that is shared among threads (Scene::min_items_to_share).
+// --share-from sets the smallest loop (spheres or pairs) that is shared among threads (Scene::min_items_to_share),
+// for the fill and the timed steps alike; a fill (no cache yet) prints its own wall time.
 //
 // Prints sphere-steps per second and a fingerprint of the final state (the centre of mass and the kinetic
 // energy), which changes when a change to the step changes the results.
@@ -52,8 +53,9 @@ bool load_filled(const std::string& path, const std::string& key, std::vector<Fi
 }
 
 // Fills the cylinder and strikes off the excess exactly as run_repose_test does, and keeps what is left.
-std::vector<FilledBody> fill_cylinder(const ReposeTest& test) {
-  const Scene scene = repose_scene(test);
+std::vector<FilledBody> fill_cylinder(const ReposeTest& test, std::size_t share_from) {
+  Scene scene = repose_scene(test);
+  scene.min_items_to_share = share_from;
   Simulation sim(scene);
   rain_fill(sim, scene, *scene.fill, [](const Simulation& s) {
     std::fprintf(stderr, "filling: t = %.2f s, %zu bodies\n", s.time(), s.particles().size());
@@ -86,12 +88,16 @@ int main(int argc, char** argv) {
   }
   const scene::ReposeConfig parsed = scene::parse_repose_config({{"shape", shape}, {"seed", seed}}, ".");
   ReposeTest test = parsed.test;
+  test.threads = static_cast<int>(threads);
   const std::string key = cache_key(shape, seed);
   std::vector<FilledBody> filled;
   if (load_filled(cache, key, filled)) {
     std::printf("filled state read from %s\n", cache.c_str());
   } else {
-    filled = fill_cylinder(test);
+    const auto start = std::chrono::steady_clock::now();
+    filled = fill_cylinder(test, static_cast<std::size_t>(share_from));
+    std::printf("filled the cylinder in %.1f s on %d thread(s)\n",
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), test.threads);
     std::ofstream out(cache, std::ios::binary);
     const std::size_t count = filled.size();
     out << key << "\n";

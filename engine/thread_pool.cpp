@@ -87,12 +87,18 @@ void ThreadPool::run(std::size_t chunks, ChunkFunction function, void* context, 
   const std::size_t count = static_cast<std::size_t>(threads());
   Schedule even;
   Schedule& split = schedule ? *schedule : even;
-  if (split.chunks != chunks || split.bounds.size() != count + 1) {
+  if (split.bounds.size() != count + 1) {
     // Even blocks in chunk order: thread t owns [t C / T, (t + 1) C / T).
-    split.chunks = chunks;
     split.bounds.resize(count + 1);
     for (std::size_t t = 0; t <= count; ++t) split.bounds[t] = static_cast<std::uint32_t>(chunks * t / count);
+  } else if (split.chunks != chunks) {
+    // The loop has grown or shrunk (bodies added or a rebuild): the boundaries stay where the work put them,
+    // within the new length, and the last block takes or gives the difference. Resetting to even would
+    // throw away the balance found so far (a rain fill adds bodies every few hundred steps).
+    for (std::size_t t = 1; t < count; ++t) split.bounds[t] = std::min<std::uint32_t>(split.bounds[t], static_cast<std::uint32_t>(chunks));
+    split.bounds[count] = static_cast<std::uint32_t>(chunks);
   }
+  split.chunks = chunks;
   function_ = function;
   context_ = context;
   done_.store(0, std::memory_order_relaxed);

@@ -20,10 +20,10 @@ class ThreadPool {
  public:
   /// Loops with fewer chunks run on the calling thread alone: waking workers costs more than they save.
   static constexpr std::size_t kMinChunksToShare = 4;
-  /// Nor, by default, are loops over fewer items (spheres or pairs). Measured with ballast_bench_lift (886
-  /// spheres, about 3,000 candidate pairs): see the README's benchmark section for the figures at this
-  /// setting and with every loop shared.
-  static constexpr std::size_t kDefaultMinItemsToShare = 512;
+  /// Nor, by default, are loops over fewer items (spheres or pairs). Measured with ballast_bench_lift's rain
+  /// fill of the full-size repose cylinder on two threads (7.2-7.3 s at 128, 7.3-7.5 s at 64 and 256,
+  /// 7.8-7.9 s at 512, 8.4 s when every loop is shared; 9.5-9.7 s on one thread).
+  static constexpr std::size_t kDefaultMinItemsToShare = 128;
 
   /// A pool of `threads` threads in all: the caller of for_each_chunk plus threads - 1 workers.
   /// Loops over fewer than `min_items_to_share` items run on the caller alone.

@@ -1,5 +1,5 @@
 // The fork-join pool: every chunk of a loop runs exactly once, whatever the split, the help between
-// threads, or a thread that is slow; a schedule's split moves toward the loaded side and stays a split.
+// threads, or a thread that is slow; a schedule's split moves away from the loaded side and stays a split.
 #include <catch2/catch.hpp>
 #include <atomic>
 #include <chrono>
@@ -59,7 +59,12 @@ TEST_CASE("a schedule's split moves away from the slow side and every chunk stil
   }
   // Even would be 8; the slow half is split between the two threads once the split has settled.
   CHECK(schedule.bounds[1] < 8);
-  // Another loop length starts from an even split.
-  run_counts(pool, 10, &schedule);
-  CHECK(schedule.chunks == 10);
+  // A loop that grows or shrinks keeps its boundary (clamped to the new length) and still runs every chunk once.
+  for (std::size_t chunks_now : {24u, 5u, 40u}) {
+    const std::vector<int> counts = run_counts(pool, chunks_now, &schedule);
+    for (std::size_t c = 0; c < chunks_now; ++c) REQUIRE(counts[c] == 1);
+    CHECK(schedule.chunks == chunks_now);
+    CHECK(schedule.bounds.back() == chunks_now);
+    CHECK(schedule.bounds[1] <= chunks_now);
+  }
 }
