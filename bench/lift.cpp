@@ -6,10 +6,12 @@
 // re-form them; warm-up steps are left out of the figures.
 //
 //   ballast_bench_lift [--shape sphere|ballast_blocky|...] [--threads N] [--steps N] [--warmup N]
-//                      [--seed N] [--cache FILE] [--share-from N]
+//                      [--seed N] [--cache FILE] [--share-from N] [--save-after FILE]
 //
 // --share-from sets the smallest loop (spheres or pairs) that is shared among threads (Scene::min_items_to_share),
-// for the fill and the timed steps alike; a fill (no cache yet) prints its own wall time.
+// for the fill and the timed steps alike; a fill (no cache yet) prints its own wall time. --save-after writes
+// the state after the warm-up to FILE, which --cache then reads like the fill: a way to time a later stretch of
+// the lift (a spreading heap) without its warm-up.
 //
 // Prints sphere-steps per second and a fingerprint of the final state (the centre of mass and the kinetic
 // energy), which changes when a change to the step changes the results.
@@ -41,10 +43,14 @@ std::string cache_key(const std::string& shape, long seed) {
   return "ballast filled cylinder v1 " + shape + " seed " + std::to_string(seed);
 }
 
-bool load_filled(const std::string& path, const std::string& key, std::vector<FilledBody>& out) {
+// A state whose key starts with `key`: the fill itself, or a later state of the same fill (--save-after).
+// A later state records how far the cylinder had been lifted (m) at the end of its key.
+bool load_filled(const std::string& path, const std::string& key, std::vector<FilledBody>& out, double& lifted) {
   std::ifstream in(path, std::ios::binary);
   std::string line;
-  if (!in || !std::getline(in, line) || line != key) return false;
+  if (!in || !std::getline(in, line) || line.rfind(key, 0) != 0) return false;
+  const std::size_t at = line.find("cylinder lifted ");
+  lifted = at == std::string::npos ? 0.0 : std::stod(line.substr(at + 16));
   std::size_t count = 0;
   in.read(reinterpret_cast<char*>(&count), sizeof count);
   out.resize(count);
@@ -53,6 +59,23 @@ bool load_filled(const std::string& path, const std::string& key, std::vector<Fi
 }
 
 // Fills the cylinder and strikes off the excess exactly as run_repose_test does, and keeps what is left.
+FilledBody body_state(const ParticleArrays& b, std::size_t i) {
+  const Vec3& x = b.position[i];
+  const Eigen::Quaterniond q = b.template_orientation(i);
+  return {b.scale[i], b.radius[i], {x.x(), x.y(), x.z()}, {q.w(), q.x(), q.y(), q.z()},
+          {b.velocity[i].x(), b.velocity[i].y(), b.velocity[i].z()},
+          {b.angular_velocity[i].x(), b.angular_velocity[i].y(), b.angular_velocity[i].z()}};
+}
+
+void save_state(const std::string& path, const std::string& key, const std::vector<FilledBody>& bodies) {
+  std::ofstream out(path, std::ios::binary);
+  const std::size_t count = bodies.size();
+  out << key << "\n";
+  out.write(reinterpret_cast<const char*>(&count), sizeof count);
+  out.write(reinterpret_cast<const char*>(bodies.data()), static_cast<std::streamsize>(count * sizeof(FilledBody)));
+  if (!out) std::fprintf(stderr, "warning: could not write the state file %s\n", path.c_str());
+}
+
 std::vector<FilledBody> fill_cylinder(const ReposeTest& test, std::size_t share_from) {
   Scene scene = repose_scene(test);
   scene.min_items_to_share = share_from;
@@ -66,10 +89,7 @@ std::vector<FilledBody> fill_cylinder(const ReposeTest& test, std::size_t share_
   for (std::size_t i = 0; i < b.size(); ++i) {
     const Vec3& x = b.position[i];
     if (!b.active[i] || x.z() > test.cylinder_height || std::hypot(x.x(), x.y()) > radius) continue;
-    const Eigen::Quaterniond q = b.template_orientation(i);
-    out.push_back({b.scale[i], b.radius[i], {x.x(), x.y(), x.z()}, {q.w(), q.x(), q.y(), q.z()},
-                   {b.velocity[i].x(), b.velocity[i].y(), b.velocity[i].z()},
-                   {b.angular_velocity[i].x(), b.angular_velocity[i].y(), b.angular_velocity[i].z()}});
+    out.push_back(body_state(b, i));
   }
   return out;
 }
@@ -77,13 +97,13 @@ std::vector<FilledBody> fill_cylinder(const ReposeTest& test, std::size_t share_
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string shape = "sphere", cache = "filled-cylinder.bin";
+  std::string shape = "sphere", cache = "filled-cylinder.bin", save_after;
   long threads = 1, seed = 1, steps = 40000, warmup = 2000;
   long share_from = static_cast<long>(ThreadPool::kDefaultMinItemsToShare);
   if (!bench::parse_flags(argc, argv,
                           {{"--shape", nullptr, &shape}, {"--threads", &threads}, {"--seed", &seed},
                            {"--steps", &steps}, {"--warmup", &warmup}, {"--cache", nullptr, &cache},
-                           {"--share-from", &share_from}})) {
+                           {"--share-from", &share_from}, {"--save-after", nullptr, &save_after}})) {
     return 2;
   }
   const scene::ReposeConfig parsed = scene::parse_repose_config({{"shape", shape}, {"seed", seed}}, ".");
@@ -91,19 +111,15 @@ int main(int argc, char** argv) {
   test.threads = static_cast<int>(threads);
   const std::string key = cache_key(shape, seed);
   std::vector<FilledBody> filled;
-  if (load_filled(cache, key, filled)) {
+  double lifted = 0.0;  // m, of a state saved with --save-after
+  if (load_filled(cache, key, filled, lifted)) {
     std::printf("filled state read from %s\n", cache.c_str());
   } else {
     const auto start = std::chrono::steady_clock::now();
     filled = fill_cylinder(test, static_cast<std::size_t>(share_from));
     std::printf("filled the cylinder in %.1f s on %d thread(s)\n",
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), test.threads);
-    std::ofstream out(cache, std::ios::binary);
-    const std::size_t count = filled.size();
-    out << key << "\n";
-    out.write(reinterpret_cast<const char*>(&count), sizeof count);
-    out.write(reinterpret_cast<const char*>(filled.data()), static_cast<std::streamsize>(count * sizeof(FilledBody)));
-    if (!out) std::fprintf(stderr, "warning: could not write the cache %s\n", cache.c_str());
+    save_state(cache, key, filled);
   }
 
   test.threads = static_cast<int>(threads);
@@ -125,8 +141,20 @@ int main(int argc, char** argv) {
     scene.particles.push_back(p);
   }
   scene.walls[kReposeCylinderWall].velocity = Vec3(0, 0, test.lift_speed);
+  std::get<CylinderShape>(scene.walls[kReposeCylinderWall].shape).base.z() += lifted;
   Simulation sim(scene);
   for (long k = 0; k < warmup; ++k) sim.step();
+  if (!save_after.empty()) {
+    // Keep the state after the warm-up and where the cylinder was, so a run from it goes on lifting from there.
+    std::vector<FilledBody> later;
+    for (std::size_t i = 0; i < sim.particles().size(); ++i) {
+      if (sim.particles().active[i]) later.push_back(body_state(sim.particles(), i));
+    }
+    char where[64];
+    std::snprintf(where, sizeof where, "%.17g", lifted + sim.wall_displacement(kReposeCylinderWall).z());
+    save_state(save_after, key + " after " + std::to_string(warmup) + " lift steps, cylinder lifted " + where, later);
+    std::printf("state after %ld lift steps written to %s\n", warmup, save_after.c_str());
+  }
   const auto start = std::chrono::steady_clock::now();
   const std::uint64_t rebuilds_before = sim.neighbor_rebuilds();
   for (long k = 0; k < steps; ++k) sim.step();
