@@ -16,7 +16,6 @@
 // Prints sphere-steps per second and a fingerprint of the final state (the centre of mass and the kinetic
 // energy), which changes when a change to the step changes the results.
 #include <chrono>
-#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <string>
@@ -83,13 +82,12 @@ std::vector<FilledBody> fill_cylinder(const ReposeTest& test, std::size_t share_
   rain_fill(sim, scene, *scene.fill, [](const Simulation& s) {
     std::fprintf(stderr, "filling: t = %.2f s, %zu bodies\n", s.time(), s.particles().size());
   });
-  std::vector<FilledBody> out;
   const ParticleArrays& b = sim.particles();
-  const double radius = 0.5 * test.cylinder_diameter;
+  std::vector<std::uint8_t> kept(b.active.begin(), b.active.end());
+  for (std::uint32_t i : struck_off_bodies(b, test)) kept[i] = 0;
+  std::vector<FilledBody> out;
   for (std::size_t i = 0; i < b.size(); ++i) {
-    const Vec3& x = b.position[i];
-    if (!b.active[i] || x.z() > test.cylinder_height || std::hypot(x.x(), x.y()) > radius) continue;
-    out.push_back(body_state(b, i));
+    if (kept[i]) out.push_back(body_state(b, i));
   }
   return out;
 }
@@ -122,7 +120,6 @@ int main(int argc, char** argv) {
     save_state(cache, key, filled);
   }
 
-  test.threads = static_cast<int>(threads);
   Scene scene = repose_scene(test);
   const FillSpec fill = *scene.fill;
   scene.fill.reset();

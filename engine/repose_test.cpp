@@ -117,6 +117,17 @@ Scene repose_scene(const ReposeTest& t) {
   return s;
 }
 
+std::vector<std::uint32_t> struck_off_bodies(const ParticleArrays& bodies, const ReposeTest& t) {
+  const double radius = 0.5 * t.cylinder_diameter;
+  std::vector<std::uint32_t> excess;
+  for (std::uint32_t b = 0; b < bodies.size(); ++b) {
+    if (!bodies.active[b]) continue;
+    const Vec3& x = bodies.position[b];
+    if (x.z() > t.cylinder_height || std::hypot(x.x(), x.y()) > radius) excess.push_back(b);
+  }
+  return excess;
+}
+
 ReposeResult run_repose_test(const ReposeTest& t, const ReposeProgress& progress) {
   const auto start = std::chrono::steady_clock::now();
   const Scene scene = repose_scene(t);
@@ -154,13 +165,7 @@ ReposeResult run_repose_test(const ReposeTest& t, const ReposeProgress& progress
 
   // 2. Strike off what lies above the rim or outside the cylinder, as the lab levels the fill.
   const double radius = 0.5 * t.cylinder_diameter;
-  std::vector<std::uint32_t> excess;
-  const ParticleArrays& filled = sim.particles();
-  for (std::uint32_t b = 0; b < filled.size(); ++b) {
-    if (!filled.active[b]) continue;
-    const Vec3& x = filled.position[b];
-    if (x.z() > t.cylinder_height || std::hypot(x.x(), x.y()) > radius) excess.push_back(b);
-  }
+  const std::vector<std::uint32_t> excess = struck_off_bodies(sim.particles(), t);
   sim.remove_bodies(excess);
   const std::size_t lost_in_fill = sim.lost_particles().size();  // spilled over the rim and rolled far
   r.struck_off = excess.size() + lost_in_fill;

@@ -90,4 +90,7 @@ ReposeResult run_repose_test(const ReposeTest& test, const ReposeProgress& progr
 /// Bodies moving faster than `speed` (m/s), for progress reports.
 std::size_t moving_bodies(const Simulation& sim, double speed = 0.01);
 
+/// The active bodies the strike-off after the fill removes: centres above the rim or outside the cylinder.
+std::vector<std::uint32_t> struck_off_bodies(const ParticleArrays& bodies, const ReposeTest& test);
+
 }  // namespace ballast::engine

@@ -536,8 +536,8 @@ void Simulation::Impl::compute_forces(bool finish_step) {
       const double contact_distance = radius_i + radius_j;
       const double distance_sq = d.squaredNorm();
       if (distance_sq >= contact_distance * contact_distance) {
-        // Most candidate pairs are apart; touch their memory only when a contact has just ended, since
-        // this loop is limited by memory traffic more than by arithmetic.
+        // Many candidate pairs are apart; touch their history only when a contact has just ended, so an
+        // apart pair costs its two positions and radii and nothing more.
         if (touching[p]) {
           touching[p] = 0;
           tangential[p] = TangentialHistory{};
