@@ -7,6 +7,7 @@ add_library(ballast_engine
   heap_measurement.cpp
   material.cpp
   neighbor_list.cpp
+  pair_batch.cpp
   rain_fill.cpp
   repose_test.cpp
   run_scene.cpp
@@ -19,3 +20,27 @@ add_library(ballast_engine
 target_include_directories(ballast_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(ballast_engine PUBLIC Eigen3::Eigen Threads::Threads)
 target_compile_definitions(ballast_engine PRIVATE BALLAST_ENGINE_VERSION="${PROJECT_VERSION}")
+
+# The batched pair law (pair_law.cpp), compiled once per instruction set; pair_batch.cpp picks the widest
+# the processor runs. Each build defines one function only (see the top of pair_law.cpp).
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  set(BALLAST_PAIR_LAWS "avx512:-mavx512f" "avx2:-mavx2" "sse2:")
+else()
+  set(BALLAST_PAIR_LAWS "generic:")
+endif()
+foreach(law ${BALLAST_PAIR_LAWS})
+  string(REPLACE ":" ";" parts "${law}")
+  list(GET parts 0 isa)
+  add_library(ballast_pair_law_${isa} OBJECT pair_law.cpp)
+  target_include_directories(ballast_pair_law_${isa} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(ballast_pair_law_${isa} PRIVATE Eigen3::Eigen)
+  target_compile_definitions(ballast_pair_law_${isa} PRIVATE BALLAST_PAIR_LAW_NAME=contact_law_${isa})
+  list(LENGTH parts part_count)
+  if(part_count GREATER 1)
+    list(GET parts 1 flag)
+    if(flag)
+      target_compile_options(ballast_pair_law_${isa} PRIVATE ${flag})
+    endif()
+  endif()
+  target_sources(ballast_engine PRIVATE $<TARGET_OBJECTS:ballast_pair_law_${isa}>)
+endforeach()

@@ -11,6 +11,7 @@
 #include "engine/contact_law.hpp"
 #include "engine/errors.hpp"
 #include "engine/neighbor_list.hpp"
+#include "engine/pair_batch.hpp"
 #include "engine/thread_pool.hpp"
 #include "engine/time_step.hpp"
 #include "engine/walls.hpp"
@@ -30,6 +31,8 @@ namespace {
 constexpr std::size_t kBodyChunk = 32;
 constexpr std::size_t kSphereChunk = 128;
 constexpr std::uint32_t kNoTriangle = 0xffffffffu;
+// A pair's force acts on its first sphere, and with the opposite sign on its second.
+constexpr double kSideSign[2] = {1.0, -1.0};
 
 /// History of one sphere-wall contact, kept per sphere sorted by (wall, triangle).
 struct WallHistory {
@@ -499,99 +502,77 @@ void Simulation::Impl::compute_forces(bool finish_step) {
 
   // Pass 1: every candidate pair's contact force, stored per pair. The list holds active spheres only (a
   // lost body forces a rebuild).
+  PairBatchArrays arrays;
+  arrays.first = pairs.first.data();
+  arrays.second = pairs.second.data();
+  arrays.effective_radius = pair_effective_radius.data();
+  arrays.effective_mass = pair_effective_mass.data();
+  arrays.tangential = pair_tangential.data();
+  arrays.rolling = pair_rolling.data();
+  arrays.force = pair_force.data();
+  arrays.torque_first = pair_torque_first.data();
+  arrays.torque_second = pair_torque_second.data();
+  arrays.position = S.position.data();
+  arrays.velocity = S.velocity.data();
+  arrays.arm = S.arm.data();
+  arrays.radius = S.radius.data();
+  arrays.body = S.body.data();
+  arrays.material = S.material.data();
+  arrays.angular_velocity = B.angular_velocity.data();
+  arrays.sphere_count = B.sphere_count.data();
+  arrays.inverse_smallest_inertia = inverse_smallest_inertia.data();
+  arrays.smallest_inertia = smallest_inertia.data();
+  arrays.mass = B.mass.data();
+  arrays.table = pair_table.data();
+  arrays.materials = material_count;
+  arrays.dt = dt;
   pool->for_each_chunk(pair_chunks, pair_count, [&](std::size_t chunk) {
     // Plain local pointers: the stores to the byte flags below may alias any object as far as the compiler
     // knows, so reading through the vectors would reload every base address after each of them.
-    const std::uint32_t* const first = pairs.first.data();
-    const std::uint32_t* const second = pairs.second.data();
-    const Vec3* const position = S.position.data();
-    const Vec3* const velocity = S.velocity.data();
-    const Vec3* const arm = S.arm.data();
-    const double* const radius = S.radius.data();
-    const std::uint32_t* const body = S.body.data();
-    const std::uint32_t* const material = S.material.data();
-    const Vec3* const angular_velocity = B.angular_velocity.data();
-    const std::uint32_t* const sphere_count = B.sphere_count.data();
-    const double* const mass = B.mass.data();
-    const double* const inverse_inertia = inverse_smallest_inertia.data();
-    const double* const least_inertia = smallest_inertia.data();
-    const double* const effective_radius = pair_effective_radius.data();
-    const double* const effective_mass = pair_effective_mass.data();
-    const PairParameters* const table = pair_table.data();
-    const std::size_t materials = material_count;
-    const double step = dt;
+    const PairBatchArrays a = arrays;
     std::uint8_t* const touching = pair_touching.data();
-    TangentialHistory* const tangential = pair_tangential.data();
-    RollingHistory* const rolling = pair_rolling.data();
-    Vec3* const force_out = pair_force.data();
-    Vec3* const torque_first_out = pair_torque_first.data();
-    Vec3* const torque_second_out = pair_torque_second.data();
-
+    const std::size_t materials = material_count;
+    // Touching pairs wait here until a batch is full; those of the elastic-plastic rolling model are
+    // computed one by one at once.
+    constexpr std::size_t kBatch = 64;
+    std::uint32_t batch[kBatch];
+    double overlap[kBatch];
+    std::size_t batched = 0;
     ChunkTally tally;
+    const auto note = [&](std::uint32_t p, double contact_overlap) {
+      const std::uint32_t i = a.first[p], j = a.second[p];
+      tally.note(contact_overlap, std::min(a.radius[i], a.radius[j]), i, static_cast<std::int64_t>(j));
+    };
+    const auto flush = [&] {
+      touching_pairs_batch(a, batch, batched, overlap);
+      for (std::size_t k = 0; k < batched; ++k) note(batch[k], overlap[k]);
+      batched = 0;
+    };
     const std::size_t end = pair_chunk_start[chunk + 1];
     for (std::size_t p = pair_chunk_start[chunk]; p < end; ++p) {
-      const std::uint32_t i = first[p], j = second[p];
-      const Vec3 d = position[i] - position[j];
-      const double radius_i = radius[i], radius_j = radius[j];
-      const double contact_distance = radius_i + radius_j;
-      const double distance_sq = d.squaredNorm();
-      if (distance_sq >= contact_distance * contact_distance) {
+      const std::uint32_t i = a.first[p], j = a.second[p];
+      const double contact_distance = a.radius[i] + a.radius[j];
+      if ((a.position[i] - a.position[j]).squaredNorm() >= contact_distance * contact_distance) {
         // Many candidate pairs are apart; touch their history only when a contact has just ended, so an
         // apart pair costs its two positions and radii and nothing more.
         if (touching[p]) {
           touching[p] = 0;
-          tangential[p] = TangentialHistory{};
-          rolling[p] = RollingHistory{};
+          a.tangential[p] = TangentialHistory{};
+          a.rolling[p] = RollingHistory{};
+          // An apart pair's loads are zero (as from the rebuild on), so pass 2 adds them without a test.
+          a.force[p] = a.torque_first[p] = a.torque_second[p] = Vec3::Zero();
         }
         continue;
       }
       touching[p] = 1;
-      const std::uint32_t bi = body[i], bj = body[j];
-      const double distance = std::sqrt(distance_sq);
-      ContactGeometry g;
-      g.normal = distance > 0.0 ? Vec3(d * (1.0 / distance)) : Vec3::UnitZ();
-      g.overlap = contact_distance - distance;
-      tally.note(g.overlap, std::min(radius_i, radius_j), i, static_cast<std::int64_t>(j));
-      // The contact point sits midway through the overlap, at arm_i = -a_i n from i's centre and
-      // arm_j = a_j n from j's. Both arms lie along n, so the surface velocities and the torques each take
-      // one cross product: w_i x arm_i - w_j x arm_j = (a_i w_i + a_j w_j) x (-n), arm_i x F = -a_i (n x F),
-      // and arm_j x (-F) = -a_j (n x F).
-      const double half_overlap = 0.5 * g.overlap;
-      const double reach_i = radius_i - half_overlap, reach_j = radius_j - half_overlap;  // a_i, a_j
-      g.effective_radius = effective_radius[p];
-      g.effective_mass = effective_mass[p];
-      const Vec3& omega_i = angular_velocity[bi];
-      const Vec3& omega_j = angular_velocity[bj];
-      g.relative_velocity = velocity[i] - velocity[j] + g.normal.cross(omega_i * reach_i + omega_j * reach_j);
-      const PairParameters& params = table[material[i] * materials + material[j]];
-      const ContactForce cf = hertz_mindlin(params, g, tangential[p], step);
-      const Vec3 normal_cross_force = g.normal.cross(cf.force);
-      Vec3 torque_first = normal_cross_force * -reach_i;
-      Vec3 torque_second = normal_cross_force * -reach_j;
-      if (params.rolling_model != RollingModel::None) {
-        // Eq. (18): R is the distance from the contact point to the body's centre of mass; a lone sphere's
-        // centre is its body's, so its lever is its radius less half the overlap.
-        RollingGeometry r;
-        r.normal = g.normal;
-        r.relative_angular_velocity = omega_i - omega_j;
-        r.lever_i = sphere_count[bi] == 1 ? reach_i : (arm[i] - g.normal * reach_i).norm();
-        r.lever_j = sphere_count[bj] == 1 ? reach_j : (arm[j] + g.normal * reach_j).norm();
-        r.inverse_inertia_i = inverse_inertia[bi];
-        r.inverse_inertia_j = inverse_inertia[bj];
-        r.rolling_radius = g.effective_radius;
-        r.normal_stiffness = cf.normal_stiffness;
-        if (params.rolling_model == RollingModel::ElasticPlastic) {
-          r.rolling_inertia = 1.0 / (1.0 / (least_inertia[bi] + mass[bi] * r.lever_i * r.lever_i) +
-                                     1.0 / (least_inertia[bj] + mass[bj] * r.lever_j * r.lever_j));
-        }
-        const RollingTorque rt = rolling_resistance(params, r, cf.normal_force, rolling[p], step);
-        torque_first += rt.on_i;
-        torque_second += rt.on_j;
+      if (a.table[a.material[i] * materials + a.material[j]].rolling_model == RollingModel::ElasticPlastic) {
+        note(static_cast<std::uint32_t>(p), touching_pair_contact(a, static_cast<std::uint32_t>(p)));
+        continue;
       }
-      force_out[p] = cf.force;
-      torque_first_out[p] = torque_first;
-      torque_second_out[p] = torque_second;
+      batch[batched++] = static_cast<std::uint32_t>(p);
+      if (batched == kBatch) flush();
     }
+    if (batched > 0) flush();
     pair_tally[chunk] = tally;
   }, &pair_schedule);
 
@@ -606,7 +587,6 @@ void Simulation::Impl::compute_forces(bool finish_step) {
     // Local pointers for the gather, as in pass 1.
     const std::uint32_t* const entry_start = pairs.particle_start.data();
     const std::uint32_t* const entries = pairs.particle_entries.data();
-    const std::uint8_t* const touching = pair_touching.data();
     const Vec3* const pair_force_in = pair_force.data();
     const Vec3* const torque_first_in = pair_torque_first.data();
     const Vec3* const torque_second_in = pair_torque_second.data();
@@ -625,18 +605,15 @@ void Simulation::Impl::compute_forces(bool finish_step) {
       for (std::uint32_t i = first_sphere; i < end_sphere; ++i) {
         Vec3 force = Vec3::Zero();
         Vec3 torque = Vec3::Zero();
+        // Without branches: which side of a pair a sphere is on, and whether the pair touches, follow no
+        // pattern a predictor could learn. An apart pair's loads are zero; adding zero, or -1 times the
+        // force, gives the same sum as skipping it or subtracting the force.
         const std::uint32_t entries_end = entry_start[i + 1];
         for (std::uint32_t k = entry_start[i]; k < entries_end; ++k) {
           const std::uint32_t entry = entries[k];
-          const std::uint32_t p = entry >> 1;
-          if (!touching[p]) continue;
-          if (entry & 1u) {
-            force -= pair_force_in[p];
-            torque += torque_second_in[p];
-          } else {
-            force += pair_force_in[p];
-            torque += torque_first_in[p];
-          }
+          const std::uint32_t p = entry >> 1, side = entry & 1u;
+          force += pair_force_in[p] * kSideSign[side];
+          torque += (side ? torque_second_in : torque_first_in)[p];
         }
 
         // Walls: one history record per (wall, triangle) in contact, looked up in last step's records.
