@@ -154,7 +154,7 @@ int main(int argc, char** argv) {
   }
   const auto start = std::chrono::steady_clock::now();
   const std::uint64_t rebuilds_before = sim.neighbor_rebuilds();
-  for (long k = 0; k < steps; ++k) sim.step();
+  sim.advance_steps(static_cast<std::uint64_t>(steps));
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const double sphere_steps = static_cast<double>(sim.spheres().size()) * static_cast<double>(steps);
 

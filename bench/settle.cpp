@@ -85,7 +85,7 @@ void measure(const Options& o, const ParticleArrays& pack, bool mesh_walls) {
     for (int k = 0; k < o.warmup; ++k) sim.step();
     const auto rebuilds_before = sim.neighbor_rebuilds();
     const auto start = std::chrono::steady_clock::now();
-    for (int k = 0; k < o.steps; ++k) sim.step();
+    sim.advance_steps(static_cast<std::uint64_t>(o.steps));
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const double rate = static_cast<double>(pack.size()) * o.steps / seconds;
     if (threads == 1) single_rate = rate;

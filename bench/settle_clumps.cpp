@@ -170,7 +170,7 @@ int main(int argc, char** argv) {
     }
     for (long k = 0; k < o.warmup; ++k) sim.step();
     const auto start = std::chrono::steady_clock::now();
-    for (long k = 0; k < o.steps; ++k) sim.step();
+    sim.advance_steps(static_cast<std::uint64_t>(o.steps));
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const double body_rate = bodies * static_cast<double>(o.steps) / seconds;
     const double sphere_rate = spheres * static_cast<double>(o.steps) / seconds;

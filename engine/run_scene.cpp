@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -40,8 +41,10 @@ RunResult run_scene(const Scene& scene_file, const ProgressCallback& progress) {
       std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(scene.time.output_interval / sim.time_step())));
   sample();
   while (sim.steps() < total_steps) {
-    sim.step();
-    if ((sim.steps() - first_step) % output_every == 0 || sim.steps() == total_steps) sample();
+    // Up to the next sample, or the end.
+    const std::uint64_t done = sim.steps() - first_step;
+    sim.advance_steps(std::min(output_every - done % output_every, total_steps - sim.steps()));
+    sample();
   }
   result.steps = sim.steps();
   result.simulated_time = sim.time();

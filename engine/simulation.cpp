@@ -178,9 +178,35 @@ struct Simulation::Impl {
   void append_bodies(const std::vector<ParticleSpec>& added);
   void place_spheres(std::size_t body);
   void rebuild_neighbors();
-  void compute_forces(bool finish_step);
+  /// Settings and base pointers for drifting bodies, taken once per chunk of work: the loops store doubles,
+  /// which the compiler must otherwise assume may change dt or the domain's corners.
+  struct DriftKit {
+    double step, half_step;
+    Vec3 low, high;
+    const std::uint8_t* active;
+    const std::int32_t* shape;
+    const double* inverse_masses;
+    const Vec3* inverse_moments_of;
+    const Vec3* force;
+    const Vec3* torque;
+    Vec3* position;
+    Vec3* velocity;
+    Vec3* momentum_of;
+    Vec3* omega_of;
+    Vec3* sphere_position;
+    Vec3* sphere_velocity;
+    const Vec3* built_at;
+  };
+  DriftKit drift_kit();
+  void drift_body(const DriftKit& kit, std::size_t b, double& max_move_sq, std::uint8_t& flag);
+  void compute_forces(bool finish_step, bool drift_next = false);
   void check_guard(const OverlapRecord& worst) const;
   void kick_and_drift();
+  void start_drift(std::size_t chunks);
+  void finish_drift();
+  void step_once();
+  template <class More>
+  void run_steps(More more);
 };
 
 void Simulation::Impl::setup(const Scene& scene) {
@@ -481,8 +507,11 @@ void Simulation::Impl::rebuild_neighbors() {
 }
 
 // Forces at the current positions. With `finish_step`, each body's second velocity-Verlet half kick is
-// applied as soon as its force is known, which saves a pass over the bodies (and a thread barrier).
-void Simulation::Impl::compute_forces(bool finish_step) {
+// applied as soon as its force is known, which saves a pass over the bodies (and a thread barrier). With
+// `drift_next` as well, the next step's first half kick and drift follow at once, body by body, which saves
+// another; the caller then runs finish_drift. The pass reads no other body's position (the pair loads are
+// already summed), so moving body b early changes nothing another body sees.
+void Simulation::Impl::compute_forces(bool finish_step, bool drift_next) {
   const std::size_t body_count = bodies.size();
   const std::size_t pair_count = pairs.size();
   const std::size_t body_chunks = (body_count + kBodyChunk - 1) / kBodyChunk;
@@ -578,8 +607,12 @@ void Simulation::Impl::compute_forces(bool finish_step) {
 
   // Pass 2: per body, per sphere: gather its pairs in fixed order, then its wall contacts; sum the spheres
   // into the body's force and torque about its centre of mass.
+  if (drift_next) start_drift(body_chunks);
   pool->for_each_chunk(body_chunks, S.size(), [&](std::size_t chunk) {  // a body's cost is its spheres
     ChunkTally tally;
+    const DriftKit kit = drift_kit();
+    double max_move_sq = 0.0;
+    std::uint8_t drift_flag = 0;
     std::vector<std::uint32_t> triangles;
     std::vector<MeshContact> mesh_contacts;
     std::vector<WallHistory> new_history;
@@ -703,9 +736,14 @@ void Simulation::Impl::compute_forces(bool finish_step) {
         B.angular_velocity[b] = B.clump_template[b] == kLoneSphere
                                     ? Vec3(B.angular_momentum[b] * inverse_inertia[b].x())
                                     : angular_velocity_of(B.orientation[b], inverse_inertia[b], B.angular_momentum[b]);
+        if (drift_next) drift_body(kit, b, max_move_sq, drift_flag);
       }
     }
     body_tally[chunk] = tally;
+    if (drift_next) {
+      scratch.max_move[chunk] = max_move_sq;
+      scratch.flag[chunk] = drift_flag;
+    }
   }, &body_schedule);
 
   // Reduce in chunk order.
@@ -730,6 +768,36 @@ void Simulation::Impl::compute_forces(bool finish_step) {
   check_guard(worst);
 }
 
+// Steps as step() takes them while `more()` holds, except that each force pass but the last also drifts the
+// bodies for the next step (compute_forces): one thread barrier fewer per step, and the same results bit
+// for bit. A cancelled run stops at a step's end, where step() throws.
+template <class More>
+void Simulation::Impl::run_steps(More more) {
+  const auto continues = [&] { return more() && !(stop && stop->load(std::memory_order_relaxed)); };
+  if (continues()) {
+    kick_and_drift();
+    ++steps;
+    for (;;) {
+      const bool next = continues();
+      compute_forces(true, next);
+      if (!next) break;
+      finish_drift();
+      ++steps;
+    }
+  }
+  while (more()) step_once();
+}
+
+void Simulation::Impl::step_once() {
+  // A relaxed load per step costs nothing against the force pass and stops a run within one step.
+  if (stop && stop->load(std::memory_order_relaxed)) {
+    throw RunCancelled("the run was cancelled at t = " + std::to_string(time) + " s");
+  }
+  kick_and_drift();
+  ++steps;
+  compute_forces(true);
+}
+
 void Simulation::Impl::check_guard(const OverlapRecord& worst) const {
   if (worst.ratio <= guards.max_overlap_fraction) return;
   std::ostringstream s;
@@ -745,84 +813,106 @@ void Simulation::Impl::check_guard(const OverlapRecord& worst) const {
   throw SimulationError(s.str());
 }
 
-// The first velocity-Verlet half kick and the drift of every body, fused in one pass with moving its
-// spheres; then the guards that need the new positions (non-finite values, bodies outside the domain) and
-// the neighbour-list rebuild test. A clump's orientation advances by the midpoint rule: omega is taken at
-// the half rotation, with the angular momentum held, which keeps a free body's L exactly.
+Simulation::Impl::DriftKit Simulation::Impl::drift_kit() {
+  ParticleArrays& B = bodies;
+  return {dt,
+          0.5 * dt,
+          domain.min,
+          domain.max,
+          B.active.data(),
+          B.clump_template.data(),
+          inverse_mass.data(),
+          inverse_inertia.data(),
+          B.force.data(),
+          B.torque.data(),
+          B.position.data(),
+          B.velocity.data(),
+          B.angular_momentum.data(),
+          B.angular_velocity.data(),
+          spheres.position.data(),
+          spheres.velocity.data(),
+          position_at_build.data()};
+}
+
+// The first velocity-Verlet half kick and the drift of body b, with moving its spheres; records the largest
+// squared move of its spheres since the last rebuild, and in `flag` a non-finite value (1) or a body outside
+// the domain (2). A clump's orientation advances by the midpoint rule: omega is taken at the half rotation,
+// with the angular momentum held, which keeps a free body's L exactly.
+[[gnu::always_inline]] inline void Simulation::Impl::drift_body(const DriftKit& k, std::size_t b, double& max_move_sq,
+                                                                std::uint8_t& flag) {
+  if (!k.active[b]) return;
+  const Vec3 v = k.velocity[b] + k.force[b] * (k.half_step * k.inverse_masses[b]);
+  const Vec3 momentum = k.momentum_of[b] + k.torque[b] * k.half_step;
+  const Vec3 x = k.position[b] + v * k.step;
+  k.velocity[b] = v;
+  k.momentum_of[b] = momentum;
+  k.position[b] = x;
+  const Vec3& inverse_moments = k.inverse_moments_of[b];
+  Vec3 omega;
+  if (k.shape[b] == kLoneSphere) {
+    omega = momentum * inverse_moments.x();
+  } else {
+    ParticleArrays& B = bodies;
+    const Vec3 start = angular_velocity_of(B.orientation[b], inverse_moments, momentum);
+    const Vec3 middle = angular_velocity_of(rotated(B.orientation[b], start, k.half_step), inverse_moments, momentum);
+    B.orientation[b] = rotated(B.orientation[b], middle, k.step);
+    omega = angular_velocity_of(B.orientation[b], inverse_moments, momentum);
+  }
+  k.omega_of[b] = omega;
+  // One test for all nine values: a sum is finite only if every term is (a false alarm from finite values
+  // summing past 1e308 only sends the check in finish_drift to look body by body).
+  if (!std::isfinite(x.sum() + v.sum() + omega.sum())) {
+    flag |= 1;
+    return;
+  }
+  if (x.x() < k.low.x() || x.y() < k.low.y() || x.z() < k.low.z() || x.x() > k.high.x() || x.y() > k.high.y() ||
+      x.z() > k.high.z()) {
+    flag |= 2;
+  }
+  if (k.shape[b] == kLoneSphere) {
+    const std::uint32_t s = bodies.first_sphere[b];
+    k.sphere_position[s] = x;
+    k.sphere_velocity[s] = v;
+    max_move_sq = std::max(max_move_sq, (x - k.built_at[s]).squaredNorm());
+    return;
+  }
+  place_spheres(b);
+  const std::uint32_t first = bodies.first_sphere[b], last = first + bodies.sphere_count[b];
+  for (std::uint32_t s = first; s < last; ++s) {
+    max_move_sq = std::max(max_move_sq, (k.sphere_position[s] - k.built_at[s]).squaredNorm());
+  }
+}
+
+// Per-chunk results of a drift, reduced by finish_drift.
+void Simulation::Impl::start_drift(std::size_t chunks) {
+  scratch.max_move.assign(chunks, 0.0);
+  scratch.flag.assign(chunks, 0);  // 1: non-finite, 2: outside the domain
+}
+
 void Simulation::Impl::kick_and_drift() {
   const std::size_t n = bodies.size();
   const std::size_t chunks = (n + kBodyChunk - 1) / kBodyChunk;
-  std::vector<double>& chunk_max_move = scratch.max_move;
-  std::vector<std::uint8_t>& chunk_flag = scratch.flag;  // 1: non-finite, 2: outside the domain
-  chunk_max_move.assign(chunks, 0.0);
-  chunk_flag.assign(chunks, 0);
-  ParticleArrays& B = bodies;
+  start_drift(chunks);
   pool->for_each_chunk(chunks, spheres.size(), [&](std::size_t chunk) {  // a clump moves all its spheres
-    // Local copies of the settings and base pointers: the stores below are doubles, which the compiler
-    // must otherwise assume may change dt or the domain's corners.
-    const double step = dt, half_step = 0.5 * dt;
-    const Vec3 low = domain.min, high = domain.max;
-    const std::uint8_t* const active = B.active.data();
-    const std::int32_t* const shape = B.clump_template.data();
-    const double* const inverse_masses = inverse_mass.data();
-    const Vec3* const inverse_moments_of = inverse_inertia.data();
-    const Vec3* const force = B.force.data();
-    const Vec3* const torque = B.torque.data();
-    Vec3* const position = B.position.data();
-    Vec3* const velocity = B.velocity.data();
-    Vec3* const momentum_of = B.angular_momentum.data();
-    Vec3* const omega_of = B.angular_velocity.data();
-    Vec3* const sphere_position = spheres.position.data();
-    Vec3* const sphere_velocity = spheres.velocity.data();
-    const Vec3* const built_at = position_at_build.data();
-    double max_move = 0.0;
+    const DriftKit kit = drift_kit();
+    double max_move_sq = 0.0;
     std::uint8_t flag = 0;
     const std::size_t end = std::min(n, (chunk + 1) * kBodyChunk);
-    for (std::size_t b = chunk * kBodyChunk; b < end; ++b) {
-      if (!active[b]) continue;
-      const Vec3 v = velocity[b] + force[b] * (half_step * inverse_masses[b]);
-      const Vec3 momentum = momentum_of[b] + torque[b] * half_step;
-      const Vec3 x = position[b] + v * step;
-      velocity[b] = v;
-      momentum_of[b] = momentum;
-      position[b] = x;
-      const Vec3& inverse_moments = inverse_moments_of[b];
-      Vec3 omega;
-      if (shape[b] == kLoneSphere) {
-        omega = momentum * inverse_moments.x();
-      } else {
-        const Vec3 start = angular_velocity_of(B.orientation[b], inverse_moments, momentum);
-        const Vec3 middle = angular_velocity_of(rotated(B.orientation[b], start, half_step), inverse_moments, momentum);
-        B.orientation[b] = rotated(B.orientation[b], middle, step);
-        omega = angular_velocity_of(B.orientation[b], inverse_moments, momentum);
-      }
-      omega_of[b] = omega;
-      // One test for all nine values: a sum is finite only if every term is (a false alarm from finite
-      // values summing past 1e308 only sends the check below to look body by body).
-      if (!std::isfinite(x.sum() + v.sum() + omega.sum())) {
-        flag |= 1;
-        continue;
-      }
-      if (x.x() < low.x() || x.y() < low.y() || x.z() < low.z() || x.x() > high.x() || x.y() > high.y() ||
-          x.z() > high.z()) {
-        flag |= 2;
-      }
-      if (shape[b] == kLoneSphere) {
-        const std::uint32_t s = B.first_sphere[b];
-        sphere_position[s] = x;
-        sphere_velocity[s] = v;
-        max_move = std::max(max_move, (x - built_at[s]).squaredNorm());
-        continue;
-      }
-      place_spheres(b);
-      const std::uint32_t first = B.first_sphere[b], last = first + B.sphere_count[b];
-      for (std::uint32_t s = first; s < last; ++s) {
-        max_move = std::max(max_move, (sphere_position[s] - built_at[s]).squaredNorm());
-      }
-    }
-    chunk_max_move[chunk] = max_move;
-    chunk_flag[chunk] = flag;
+    for (std::size_t b = chunk * kBodyChunk; b < end; ++b) drift_body(kit, b, max_move_sq, flag);
+    scratch.max_move[chunk] = max_move_sq;
+    scratch.flag[chunk] = flag;
   }, &drift_schedule);
+  finish_drift();
+}
+
+// After the drift: the clock, the walls' moves, the guards that need the new positions (non-finite values,
+// bodies outside the domain) and the neighbour-list rebuild test.
+void Simulation::Impl::finish_drift() {
+  const std::size_t n = bodies.size();
+  const std::size_t chunks = scratch.max_move.size();
+  ParticleArrays& B = bodies;
+  const std::vector<double>& chunk_max_move = scratch.max_move;
+  const std::vector<std::uint8_t>& chunk_flag = scratch.flag;
   time = static_cast<double>(steps + 1) * dt;
   for (std::size_t w = 0; w < walls.size(); ++w) wall_offsets[w] += walls[w].velocity * dt;
 
@@ -880,16 +970,7 @@ void Simulation::Impl::kick_and_drift() {
 Simulation::Simulation(const Scene& scene) : impl_(std::make_unique<Impl>()) { impl_->setup(scene); }
 Simulation::~Simulation() = default;
 
-void Simulation::step() {
-  Impl& s = *impl_;
-  // A relaxed load per step costs nothing against the force pass and stops a run within one step.
-  if (s.stop && s.stop->load(std::memory_order_relaxed)) {
-    throw RunCancelled("the run was cancelled at t = " + std::to_string(s.time) + " s");
-  }
-  s.kick_and_drift();
-  ++s.steps;
-  s.compute_forces(true);
-}
+void Simulation::step() { impl_->step_once(); }
 
 void Simulation::add_particles(const std::vector<ParticleSpec>& added) {
   Impl& s = *impl_;
@@ -923,7 +1004,14 @@ void Simulation::remove_bodies(const std::vector<std::uint32_t>& removed) {
 }
 
 void Simulation::advance_to(double end_time) {
-  while (impl_->time + 0.5 * impl_->dt < end_time) step();
+  Impl& s = *impl_;
+  s.run_steps([&] { return s.time + 0.5 * s.dt < end_time; });
+}
+
+void Simulation::advance_steps(std::uint64_t count) {
+  Impl& s = *impl_;
+  const std::uint64_t end = s.steps + count;
+  s.run_steps([&] { return s.steps < end; });
 }
 
 double Simulation::time() const { return impl_->time; }

@@ -50,8 +50,11 @@ class Simulation {
   /// excess over a filled cylinder's rim; they stay in the arrays with active == 0 and are not counted as
   /// lost. Throws SceneError for an index out of range.
   void remove_bodies(const std::vector<std::uint32_t>& bodies);
-  /// Steps until the simulated time reaches `end_time` (s).
+  /// Steps until the simulated time reaches `end_time` (s). The same results as calling step(), faster
+  /// on several threads: each step but the last starts the next one's drift in its force pass.
   void advance_to(double end_time);
+  /// Takes `count` steps, as advance_to does.
+  void advance_steps(std::uint64_t count);
 
   double time() const;
   double time_step() const;

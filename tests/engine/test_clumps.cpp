@@ -1,5 +1,6 @@
 // Clumps: rigid bodies of overlapping spheres, against analytic rigid-body mechanics.
 #include <catch2/catch.hpp>
+#include <cstring>
 #include <cmath>
 
 #include "engine/simulation.hpp"
@@ -117,4 +118,11 @@ TEST_CASE("a slab-shaped clump dropped tilted comes to rest lying flat", "[clump
   const Vec3 thin_axis = sim.particles().orientation[0].toRotationMatrix().col(2);
   CHECK(std::abs(thin_axis.z()) > std::cos(1.0 * M_PI / 180));
   CHECK(sim.particles().position[0].z() == Approx(r).epsilon(0.02));  // resting on its spheres
+  // advance_to starts each next step's drift in the force pass; step by step gives the same bits.
+  engine::Simulation stepped(s);
+  while (stepped.time() + 0.5 * stepped.time_step() < 1.5) stepped.step();
+  CHECK(stepped.steps() == sim.steps());
+  CHECK(std::memcmp(stepped.particles().position[0].data(), sim.particles().position[0].data(), sizeof(Vec3)) == 0);
+  CHECK(std::memcmp(stepped.particles().orientation[0].coeffs().data(), sim.particles().orientation[0].coeffs().data(),
+                    4 * sizeof(double)) == 0);
 }

@@ -101,9 +101,14 @@ engine::Scene settling_scene(int threads) {
   return s;
 }
 
-std::vector<Vec3> settle(int threads) {
+// One step at a time, or in runs of advance_steps, whose force passes also start the next step's drift.
+std::vector<Vec3> settle(int threads, bool in_runs = false) {
   engine::Simulation sim(settling_scene(threads));
-  for (int k = 0; k < 3000; ++k) sim.step();
+  if (in_runs) {
+    for (int k = 0; k < 3; ++k) sim.advance_steps(1000);
+  } else {
+    for (int k = 0; k < 3000; ++k) sim.step();
+  }
   return sim.particles().position;
 }
 
@@ -113,7 +118,7 @@ bool bit_identical(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
 
 }  // namespace
 
-TEST_CASE("a 1000-sphere settling run is bit-identical with 1 and 2 threads and when repeated",
+TEST_CASE("a 1000-sphere settling run is bit-identical with 1 and 2 threads, when repeated and in runs of steps",
           "[conservation][determinism]") {
   // Forces are summed per particle in pair-list order and wall loads per fixed chunk, so neither the thread
   // count nor thread timing changes a single bit.
@@ -122,6 +127,8 @@ TEST_CASE("a 1000-sphere settling run is bit-identical with 1 and 2 threads and 
   const auto again = settle(2);
   CHECK(bit_identical(one, two));
   CHECK(bit_identical(two, again));
+  CHECK(bit_identical(one, settle(1, true)));
+  CHECK(bit_identical(one, settle(2, true)));
   // And something did happen: the pack fell.
   const auto start = settling_scene(1).particles;
   double mean_drop = 0.0;
