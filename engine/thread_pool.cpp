@@ -1,6 +1,7 @@
 #include "engine/thread_pool.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <stdexcept>
 
 namespace ballast::engine {
@@ -13,6 +14,15 @@ constexpr int kSpins = 20000;
 constexpr std::uint64_t kFieldBits = 20;
 constexpr std::uint64_t kFieldMask = (std::uint64_t{1} << kFieldBits) - 1;
 constexpr std::uint64_t kJobMask = (std::uint64_t{1} << 24) - 1;
+// A block whose owner has not claimed a chunk for this many of the helper's own chunk times (and at least
+// kMinStall) is taken to be stalled: its owner was descheduled, or its chunks are far slower than the split
+// expects. Chunks of the engine's loops take a few microseconds; a descheduled thread loses a millisecond.
+constexpr int kStallChunks = 4;
+constexpr std::chrono::microseconds kMinStall{10};
+// The weight of the newest time in the smoothed time per chunk, and how far (in chunks) the even point may
+// lie from a boundary before the boundary moves.
+constexpr double kSmoothing = 0.2;
+constexpr double kBalanceSlack = 0.75;
 
 inline void cpu_relax() {
 #if defined(__x86_64__) || defined(__i386__)
@@ -53,28 +63,56 @@ ThreadPool::~ThreadPool() {
 }
 
 void ThreadPool::take_chunks(std::uint64_t job, int rank) {
+  using Clock = std::chrono::steady_clock;
   const int count = threads();
   std::uint32_t finished = 0;
-  for (int k = 0; k < count; ++k) {
+  // Own block first, from the front, timed for the balance.
+  Block& own = blocks_[static_cast<std::size_t>(rank)];
+  const Clock::time_point start = Clock::now();
+  std::uint32_t own_chunks = 0;
+  std::uint64_t ticket = own.ticket.load(std::memory_order_acquire);
+  while (job_of(ticket) == job && next_of(ticket) < end_of(ticket)) {
+    if (!own.ticket.compare_exchange_weak(ticket, ticket + 1, std::memory_order_acq_rel, std::memory_order_acquire))
+      continue;
+    // The job cannot end while this chunk is claimed and not counted, so function_ and context_ are its own.
+    function_(context_, static_cast<std::size_t>(next_of(ticket)));
+    ++own_chunks;
+    ticket = own.ticket.load(std::memory_order_acquire);
+  }
+  const Clock::time_point own_end = Clock::now();
+  own.own_chunks.store(own_chunks, std::memory_order_relaxed);  // published by done_ below
+  own.own_seconds.store(std::chrono::duration<double>(own_end - start).count(), std::memory_order_relaxed);
+  finished += own_chunks;
+
+  // Then watch the others' blocks, and take a chunk from the back of one that has not moved for a stall
+  // time: several of this thread's own chunk times, and never under kMinStall.
+  const Clock::duration per_chunk = own_chunks > 0 ? (own_end - start) / own_chunks : Clock::duration::zero();
+  const Clock::duration stall = std::max<Clock::duration>(kStallChunks * per_chunk, kMinStall);
+  for (int k = 1; k < count; ++k) {
     Block& block = blocks_[static_cast<std::size_t>((rank + k) % count)];
-    const bool own = k == 0;
-    std::uint32_t helped = 0;
-    std::uint64_t ticket = block.ticket.load(std::memory_order_acquire);
+    std::uint64_t seen = block.ticket.load(std::memory_order_acquire);
+    Clock::time_point seen_at = Clock::now();
     for (;;) {
+      ticket = block.ticket.load(std::memory_order_acquire);
       if (job_of(ticket) != job || next_of(ticket) >= end_of(ticket)) break;
-      // The owner takes its block's chunks from the front, helpers from the back, so a helper takes the
-      // chunks the owner would have reached last and the two meet once.
-      const std::uint64_t claimed = own ? ticket + 1 : ticket - (std::uint64_t{1} << kFieldBits);
+      const Clock::time_point now = Clock::now();
+      if (ticket != seen) {
+        seen = ticket;
+        seen_at = now;
+      }
+      if (now - seen_at < stall) {
+        cpu_relax();
+        continue;
+      }
+      // The owner takes its block's chunks from the front, a helper from the back, so the two meet once.
+      const std::uint64_t claimed = ticket - (std::uint64_t{1} << kFieldBits);
       if (!block.ticket.compare_exchange_weak(ticket, claimed, std::memory_order_acq_rel, std::memory_order_acquire))
         continue;
-      const std::uint64_t chunk = own ? next_of(ticket) : end_of(ticket) - 1;
-      // The job cannot end while this chunk is claimed and not counted, so function_ and context_ are its own.
-      function_(context_, static_cast<std::size_t>(chunk));
+      function_(context_, static_cast<std::size_t>(end_of(ticket) - 1));
       ++finished;
-      helped += own ? 0 : 1;
-      ticket = block.ticket.load(std::memory_order_acquire);
+      seen = block.ticket.load(std::memory_order_acquire);
+      seen_at = Clock::now();
     }
-    if (helped > 0) block.helped.fetch_add(helped, std::memory_order_relaxed);  // published by done_ below
   }
   if (finished > 0) {
     done_.fetch_add(finished, std::memory_order_acq_rel);
@@ -105,7 +143,8 @@ void ThreadPool::run(std::size_t chunks, ChunkFunction function, void* context, 
   job_ = (job_ + 1) & static_cast<std::uint32_t>(kJobMask);
   const std::uint64_t job = job_;
   for (std::size_t t = 0; t < count; ++t) {
-    blocks_[t].helped.store(0, std::memory_order_relaxed);
+    blocks_[t].own_chunks.store(0, std::memory_order_relaxed);
+    blocks_[t].own_seconds.store(0.0, std::memory_order_relaxed);
     const std::uint64_t begin = split.bounds[t], end = split.bounds[t + 1];
     blocks_[t].ticket.store((job << (2 * kFieldBits)) | (end << kFieldBits) | begin, std::memory_order_release);
   }
@@ -114,15 +153,49 @@ void ThreadPool::run(std::size_t chunks, ChunkFunction function, void* context, 
   take_chunks(job, 0);
   spin_then_wait(done_, [chunks](std::uint32_t finished) { return finished == chunks; });
 
-  // Move each boundary by half the difference in help its two sides needed: a block that others helped
-  // with gives them chunks next time. Halving damps the swing from one run's timing.
-  for (std::size_t t = 1; t < count; ++t) {
-    const auto before = static_cast<std::int64_t>(blocks_[t - 1].helped.load(std::memory_order_relaxed));
-    const auto after = static_cast<std::int64_t>(blocks_[t].helped.load(std::memory_order_relaxed));
-    const std::int64_t moved = static_cast<std::int64_t>(split.bounds[t]) + (after - before) / 2;
-    split.bounds[t] = static_cast<std::uint32_t>(
-        std::clamp<std::int64_t>(moved, split.bounds[t - 1], split.bounds[t + 1]));
+  if (schedule) rebalance(split);
+}
+
+// Each thread's block is taken to cost its smoothed time per chunk throughout; a boundary moves one chunk
+// at a time toward the point that splits the total evenly, and only when that point is more than
+// kBalanceSlack chunks away, so timing noise does not hand chunks (and their cache lines) back and forth.
+void ThreadPool::rebalance(Schedule& split) const {
+  const std::size_t count = split.bounds.size() - 1;
+  split.chunk_seconds.resize(count, 0.0);
+  for (std::size_t t = 0; t < count; ++t) {
+    const std::uint32_t ran = blocks_[t].own_chunks.load(std::memory_order_relaxed);
+    if (ran == 0) continue;
+    const double per_chunk = blocks_[t].own_seconds.load(std::memory_order_relaxed) / ran;
+    double& smoothed = split.chunk_seconds[t];
+    smoothed = smoothed > 0.0 ? smoothed + kSmoothing * (per_chunk - smoothed) : per_chunk;
   }
+  double total = 0.0;
+  for (std::size_t t = 0; t < count; ++t) {
+    if (split.chunk_seconds[t] <= 0.0 && split.bounds[t + 1] > split.bounds[t]) return;  // not yet known
+    total += split.chunk_seconds[t] * (split.bounds[t + 1] - split.bounds[t]);
+  }
+  if (total <= 0.0) return;
+  // Where the cost reaches k / count of the total, in chunks (fractional), block by block.
+  std::vector<double> target(count, 0.0);
+  double reached = 0.0;
+  std::size_t k = 1;
+  for (std::size_t t = 0; t < count && k < count; ++t) {
+    const double length = split.bounds[t + 1] - split.bounds[t];
+    const double cost = split.chunk_seconds[t] * length;
+    while (k < count && reached + cost >= total * k / count) {
+      const double into = cost > 0.0 ? (total * k / count - reached) / split.chunk_seconds[t] : 0.0;
+      target[k++] = split.bounds[t] + into;
+    }
+    reached += cost;
+  }
+  for (; k < count; ++k) target[k] = split.bounds[count];
+  std::vector<std::uint32_t> moved = split.bounds;
+  for (std::size_t b = 1; b < count; ++b) {
+    if (target[b] > split.bounds[b] + kBalanceSlack) moved[b] = split.bounds[b] + 1;
+    if (target[b] < split.bounds[b] - kBalanceSlack) moved[b] = split.bounds[b] - 1;
+    moved[b] = std::clamp(moved[b], moved[b - 1], split.bounds[b + 1]);
+  }
+  split.bounds = moved;
 }
 
 void ThreadPool::work_loop(int rank) {

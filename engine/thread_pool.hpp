@@ -1,11 +1,15 @@
 #pragma once
 /// A fork-join pool for the engine's chunked loops. Each thread owns a contiguous block of a loop's chunks,
-/// and loops that share a Schedule split the same way, so the bodies and pairs a thread moved in one pass
-/// are the ones it touches in the next and their cache lines stay on its core. A thread that finishes its
-/// block helps with the others' from their back end, one chunk at a time, so a descheduled worker (a
-/// shared or oversubscribed machine) delays a loop by at most a chunk; the split then moves toward where
-/// the threads finish together, so help (and the cache misses it brings) stays rare. Waiting threads poll
-/// briefly before sleeping on a futex rather than spinning as OpenMP's default barrier does.
+/// and a loop run again with the same Schedule splits the same way, so the bodies and pairs a thread moved
+/// in one pass are the ones it touches in the next and their cache lines stay on its core. (Between the two
+/// cores of the machine this was built on, a cache line takes 60-100 ns to move: a chunk of 32 bodies and
+/// their pairs is some 300 lines, so data that changes hands every step costs more than it saves.)
+/// The split is balanced by time: each thread times its own block, and a boundary moves one chunk toward
+/// where the threads would finish together, once the smoothed times say it should. A thread that has
+/// finished helps with another's block only when that block has made no progress for a while (its owner
+/// descheduled on a shared machine), from the block's back end, so a stalled thread delays a loop by at
+/// most that while. Waiting threads poll briefly before sleeping on a futex rather than spinning as
+/// OpenMP's default barrier does.
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
@@ -38,6 +42,7 @@ class ThreadPool {
   struct Schedule {
     std::size_t chunks = 0;             ///< the loop length the split is for; another length starts even
     std::vector<std::uint32_t> bounds;  ///< thread t owns chunks [bounds[t], bounds[t + 1])
+    std::vector<double> chunk_seconds;  ///< smoothed time per chunk of thread t's block; 0 before it is known
   };
 
   /// Calls body(chunk) once for every chunk in [0, chunks), spread over the pool, and returns when all are
@@ -64,9 +69,12 @@ class ThreadPool {
   /// loop that has ended. On its own cache line: its owner claims from it without disturbing the others.
   struct alignas(64) Block {
     std::atomic<std::uint64_t> ticket{0};
-    std::atomic<std::uint32_t> helped{0};  // chunks of this block that other threads ran in the current job
+    // Written by the owner once it has run out of its own chunks, read by the caller after the job.
+    std::atomic<std::uint32_t> own_chunks{0};  // chunks of this block its owner ran in the current job
+    std::atomic<double> own_seconds{0.0};      // and the time they took
   };
   void run(std::size_t chunks, ChunkFunction function, void* context, Schedule* schedule);
+  void rebalance(Schedule& split) const;
   void work_loop(int rank);
   /// Runs chunks of job `job`, first from the thread's own block, then from the others', until none is
   /// left; then counts them done.
