@@ -32,12 +32,28 @@ ContactLaw law_for(int lane_width) {
 #endif
 }
 
+// Lanes [begin, end) take the parameters of one material pair.
+void set_parameters(Lanes& in, const PairParameters& params, std::size_t begin, std::size_t end) {
+  const double damping_prefactor = -contact_detail::kDampingFactor * params.damping_ratio;
+  const double rolling = params.rolling_model == RollingModel::ConstantTorque ? 1.0 : 0.0;
+  for (std::size_t l = begin; l < end; ++l) {
+    in.youngs[l] = params.effective_youngs_modulus;
+    in.shear[l] = params.effective_shear_modulus;
+    in.damping_prefactor[l] = damping_prefactor;
+    in.damping_scale[l] = params.tangential_damping_scale;
+    in.static_friction[l] = params.static_friction;
+    in.rolling_friction[l] = params.rolling_friction;
+    in.rolling[l] = rolling;
+  }
+}
+
 }  // namespace
 
 void touching_pairs_batch(const PairBatchArrays& a, const std::uint32_t* pairs, std::size_t count, double* overlap,
                           int lane_width) {
   const ContactLaw contact_law = law_for(lane_width);
   Lanes in;
+  std::size_t interaction[kLanes];  // index of each lane's pair in the parameter table
   for (std::size_t start = 0; start < count; start += kLanes) {
     const std::size_t filled = std::min(kLanes, count - start);
     // A short last batch repeats its last pair in the spare lanes, and only the filled lanes are stored.
@@ -79,18 +95,19 @@ void touching_pairs_batch(const PairBatchArrays& a, const std::uint32_t* pairs, 
       in.lone_j[l] = a.sphere_count[bj] == 1 ? 1.0 : 0.0;
       in.inverse_inertia_i[l] = a.inverse_smallest_inertia[bi];
       in.inverse_inertia_j[l] = a.inverse_smallest_inertia[bj];
-      const PairParameters& params = a.table[a.material[i] * a.materials + a.material[j]];
-      in.youngs[l] = params.effective_youngs_modulus;
-      in.shear[l] = params.effective_shear_modulus;
-      in.damping_prefactor[l] = -contact_detail::kDampingFactor * params.damping_ratio;
-      in.damping_scale[l] = params.tangential_damping_scale;
-      in.static_friction[l] = params.static_friction;
-      in.rolling_friction[l] = params.rolling_friction;
-      in.rolling[l] = params.rolling_model == RollingModel::ConstantTorque ? 1.0 : 0.0;
+      interaction[l] = a.material[i] * a.materials + a.material[j];
       const Vec3& h = a.tangential[p].displacement;
       in.hx[l] = h.x();
       in.hy[l] = h.y();
       in.hz[l] = h.z();
+    }
+    // Most batches are of one material pair (ballast on ballast): fill its lanes with one constant each.
+    bool uniform = true;
+    for (std::size_t l = 1; l < kLanes; ++l) uniform = uniform && interaction[l] == interaction[0];
+    if (uniform) {
+      set_parameters(in, a.table[interaction[0]], 0, kLanes);
+    } else {
+      for (std::size_t l = 0; l < kLanes; ++l) set_parameters(in, a.table[interaction[l]], l, l + 1);
     }
     contact_law(in, a.dt);
     for (std::size_t l = 0; l < filled; ++l) {

@@ -518,14 +518,15 @@ void Simulation::Impl::compute_forces(bool finish_step, bool drift_next) {
   const std::size_t pair_chunks = body_chunks;
   std::vector<ChunkTally>& pair_tally = scratch.pair_tally;
   std::vector<ChunkTally>& body_tally = scratch.body_tally;
-  pair_tally.assign(pair_chunks, ChunkTally{});
-  body_tally.assign(body_chunks, ChunkTally{});
+  // Sized here, filled by the chunks: every chunk writes its own slots, so nothing is cleared on one thread.
+  pair_tally.resize(pair_chunks);
+  body_tally.resize(body_chunks);
   const std::size_t wall_count = walls.size();
   // Each chunk's wall loads start a cache line (or more) away from its neighbours': they are summed per wall
   // contact, and two threads adding into one line would take it from each other every time.
   const std::size_t wall_stride = (wall_count + 3) / 4 * 4;  // 4 loads of 48 bytes = 3 cache lines
   std::vector<WallLoad>& chunk_wall_loads = scratch.wall_loads;
-  chunk_wall_loads.assign(body_chunks * wall_stride, WallLoad{});
+  chunk_wall_loads.resize(body_chunks * wall_stride);
   const SphereArrays& S = spheres;
   ParticleArrays& B = bodies;
 
@@ -613,10 +614,12 @@ void Simulation::Impl::compute_forces(bool finish_step, bool drift_next) {
     const DriftKit kit = drift_kit();
     double max_move_sq = 0.0;
     std::uint8_t drift_flag = 0;
-    std::vector<std::uint32_t> triangles;
-    std::vector<MeshContact> mesh_contacts;
-    std::vector<WallHistory> new_history;
+    // Per thread and kept, so a chunk with wall contacts allocates nothing.
+    static thread_local std::vector<std::uint32_t> triangles;
+    static thread_local std::vector<MeshContact> mesh_contacts;
+    static thread_local std::vector<WallHistory> new_history;
     WallLoad* loads = chunk_wall_loads.data() + chunk * wall_stride;
+    std::fill(loads, loads + wall_count, WallLoad{});
     // Local pointers for the gather, as in pass 1.
     const std::uint32_t* const entry_start = pairs.particle_start.data();
     const std::uint32_t* const entries = pairs.particle_entries.data();
@@ -885,8 +888,9 @@ Simulation::Impl::DriftKit Simulation::Impl::drift_kit() {
 
 // Per-chunk results of a drift, reduced by finish_drift.
 void Simulation::Impl::start_drift(std::size_t chunks) {
-  scratch.max_move.assign(chunks, 0.0);
-  scratch.flag.assign(chunks, 0);  // 1: non-finite, 2: outside the domain
+  // Every chunk writes its slot.
+  scratch.max_move.resize(chunks);
+  scratch.flag.resize(chunks);  // 1: non-finite, 2: outside the domain
 }
 
 void Simulation::Impl::kick_and_drift() {
