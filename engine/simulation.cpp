@@ -136,17 +136,28 @@ struct Simulation::Impl {
   std::vector<WallCandidate> wall_candidates;
   std::vector<std::vector<WallHistory>> wall_history;  // per sphere
 
-  // Per-chunk results of a step's loops, kept between steps so a step allocates nothing.
+  // Per-chunk results of a step's loops, kept between steps so a step allocates nothing. The caller does not
+  // read them every step: a cache line moves between this machine's cores in 60-300 ns, and a step's chunks
+  // fill some fifty lines. It reads them only when asked (wall loads, the contact count) or when a chunk
+  // has raised an event.
   struct StepScratch {
     std::vector<ChunkTally> pair_tally, body_tally;
-    std::vector<WallLoad> wall_loads;
-    std::vector<double> max_move;
-    std::vector<std::uint8_t> flag;
+    std::vector<WallLoad> wall_loads;  // wall_stride per chunk
+    std::size_t wall_stride = 0;
   } scratch;
+  // What a chunk found that the caller must act on after the loop. Written only when it happens, so the
+  // line stays shared in both cores' caches from step to step.
+  struct alignas(64) StepEvents {
+    std::atomic<std::uint8_t> drift{0};    // 1: a non-finite value, 2: a body outside the domain
+    std::atomic<bool> rebuild{false};      // a sphere moved far enough for the neighbour lists to be rebuilt
+    std::atomic<bool> overlap{false};      // an overlap above guards.max_overlap_fraction
+  } events;
+  double rebuild_move = 0.0;  // the largest wall move since the rebuild, after the drift under way (m)
 
-  // Outputs of the last force pass.
-  std::vector<WallLoad> wall_loads;
-  std::size_t contacts = 0;
+  // Outputs of the last force pass, summed from the chunks when asked for.
+  mutable std::vector<WallLoad> wall_loads;
+  mutable bool wall_loads_summed = false;
+  void sum_wall_loads() const;
 
   const PairParameters& pair(std::uint32_t a, std::uint32_t b) const {
     return pair_table[a * material_count + b];
@@ -202,7 +213,8 @@ struct Simulation::Impl {
   void compute_forces(bool finish_step, bool drift_next = false);
   void check_guard(const OverlapRecord& worst) const;
   void kick_and_drift();
-  void start_drift(std::size_t chunks);
+  void start_drift();
+  void note_drift(double max_move_sq, std::uint8_t flag);
   void finish_drift();
   void step_once();
   template <class More>
@@ -527,6 +539,9 @@ void Simulation::Impl::compute_forces(bool finish_step, bool drift_next) {
   const std::size_t wall_stride = (wall_count + 3) / 4 * 4;  // 4 loads of 48 bytes = 3 cache lines
   std::vector<WallLoad>& chunk_wall_loads = scratch.wall_loads;
   chunk_wall_loads.resize(body_chunks * wall_stride);
+  scratch.wall_stride = wall_stride;
+  wall_loads_summed = false;
+  const double overlap_limit = guards.max_overlap_fraction;
   const SphereArrays& S = spheres;
   ParticleArrays& B = bodies;
 
@@ -604,11 +619,12 @@ void Simulation::Impl::compute_forces(bool finish_step, bool drift_next) {
     }
     if (batched > 0) flush();
     pair_tally[chunk] = tally;
+    if (tally.worst.ratio > overlap_limit) events.overlap.store(true, std::memory_order_relaxed);
   }, &pair_schedule);
 
   // Pass 2: per body, per sphere: gather its pairs in fixed order, then its wall contacts; sum the spheres
   // into the body's force and torque about its centre of mass.
-  if (drift_next) start_drift(body_chunks);
+  if (drift_next) start_drift();
   pool->for_each_chunk(body_chunks, S.size(), [&](std::size_t chunk) {  // a body's cost is its spheres
     ChunkTally tally;
     const DriftKit kit = drift_kit();
@@ -743,32 +759,37 @@ void Simulation::Impl::compute_forces(bool finish_step, bool drift_next) {
       }
     }
     body_tally[chunk] = tally;
-    if (drift_next) {
-      scratch.max_move[chunk] = max_move_sq;
-      scratch.flag[chunk] = drift_flag;
-    }
+    if (tally.worst.ratio > overlap_limit) events.overlap.store(true, std::memory_order_relaxed);
+    if (drift_next) note_drift(max_move_sq, drift_flag);
   }, &body_schedule);
 
-  // Reduce in chunk order.
-  OverlapRecord worst;
-  contacts = 0;
-  for (const ChunkTally& t : pair_tally) {
-    if (t.worst.ratio > worst.ratio) worst = t.worst;
-    contacts += t.contacts;
+  if (events.overlap.load(std::memory_order_relaxed)) {
+    // The worst overlap of all, in chunk order (the first of equal ones), for the message.
+    events.overlap.store(false, std::memory_order_relaxed);
+    OverlapRecord worst;
+    for (const std::vector<ChunkTally>* tallies : {&pair_tally, &body_tally}) {
+      for (const ChunkTally& t : *tallies) {
+        if (t.worst.ratio > worst.ratio) worst = t.worst;
+      }
+    }
+    check_guard(worst);
   }
-  for (const ChunkTally& t : body_tally) {
-    if (t.worst.ratio > worst.ratio) worst = t.worst;
-    contacts += t.contacts;
-  }
-  for (std::size_t w = 0; w < wall_count; ++w) {
+}
+
+// The wall loads of the last force pass, summed over the chunks in chunk order.
+void Simulation::Impl::sum_wall_loads() const {
+  if (wall_loads_summed) return;
+  const std::size_t stride = scratch.wall_stride;
+  const std::size_t chunks = stride == 0 ? 0 : scratch.wall_loads.size() / stride;
+  for (std::size_t w = 0; w < wall_loads.size(); ++w) {
     WallLoad total;
-    for (std::size_t chunk = 0; chunk < body_chunks; ++chunk) {
-      total.force += chunk_wall_loads[chunk * wall_stride + w].force;
-      total.torque += chunk_wall_loads[chunk * wall_stride + w].torque;
+    for (std::size_t chunk = 0; chunk < chunks; ++chunk) {
+      total.force += scratch.wall_loads[chunk * stride + w].force;
+      total.torque += scratch.wall_loads[chunk * stride + w].torque;
     }
     wall_loads[w] = total;
   }
-  check_guard(worst);
+  wall_loads_summed = true;
 }
 
 // Steps as step() takes them while `more()` holds, except that each force pass but the last also drifts the
@@ -886,25 +907,35 @@ Simulation::Impl::DriftKit Simulation::Impl::drift_kit() {
   }
 }
 
-// Per-chunk results of a drift, reduced by finish_drift.
-void Simulation::Impl::start_drift(std::size_t chunks) {
-  // Every chunk writes its slot.
-  scratch.max_move.resize(chunks);
-  scratch.flag.resize(chunks);  // 1: non-finite, 2: outside the domain
+// Before a drift: how far a sphere may move before the neighbour lists must be rebuilt depends on the walls'
+// moves since the rebuild, as they will be after this step (finish_drift moves them by the same sums).
+void Simulation::Impl::start_drift() {
+  rebuild_move = 0.0;
+  for (std::size_t w = 0; w < walls.size(); ++w) {
+    const Vec3 offset = wall_offsets[w] + walls[w].velocity * dt;
+    rebuild_move = std::max(rebuild_move, (offset - wall_offset_at_build[w]).norm());
+  }
+}
+
+// At the end of a chunk of the drift: raises the events its bodies call for. A pair can close by twice the
+// largest sphere move; a sphere and a wall by that move plus the wall's.
+void Simulation::Impl::note_drift(double max_move_sq, std::uint8_t flag) {
+  const double max_move = std::sqrt(max_move_sq);
+  if (2.0 * max_move >= skin || max_move + rebuild_move >= skin) events.rebuild.store(true, std::memory_order_relaxed);
+  if (flag != 0) events.drift.fetch_or(flag, std::memory_order_relaxed);
 }
 
 void Simulation::Impl::kick_and_drift() {
   const std::size_t n = bodies.size();
   const std::size_t chunks = (n + kBodyChunk - 1) / kBodyChunk;
-  start_drift(chunks);
+  start_drift();
   pool->for_each_chunk(chunks, spheres.size(), [&](std::size_t chunk) {  // a clump moves all its spheres
     const DriftKit kit = drift_kit();
     double max_move_sq = 0.0;
     std::uint8_t flag = 0;
     const std::size_t end = std::min(n, (chunk + 1) * kBodyChunk);
     for (std::size_t b = chunk * kBodyChunk; b < end; ++b) drift_body(kit, b, max_move_sq, flag);
-    scratch.max_move[chunk] = max_move_sq;
-    scratch.flag[chunk] = flag;
+    note_drift(max_move_sq, flag);
   }, &drift_schedule);
   finish_drift();
 }
@@ -913,20 +944,12 @@ void Simulation::Impl::kick_and_drift() {
 // bodies outside the domain) and the neighbour-list rebuild test.
 void Simulation::Impl::finish_drift() {
   const std::size_t n = bodies.size();
-  const std::size_t chunks = scratch.max_move.size();
   ParticleArrays& B = bodies;
-  const std::vector<double>& chunk_max_move = scratch.max_move;
-  const std::vector<std::uint8_t>& chunk_flag = scratch.flag;
   time = static_cast<double>(steps + 1) * dt;
   for (std::size_t w = 0; w < walls.size(); ++w) wall_offsets[w] += walls[w].velocity * dt;
 
-  std::uint8_t flags = 0;
-  double max_move = 0.0;
-  for (std::size_t c = 0; c < chunks; ++c) {
-    flags |= chunk_flag[c];
-    max_move = std::max(max_move, chunk_max_move[c]);
-  }
-  max_move = std::sqrt(max_move);
+  const std::uint8_t flags = events.drift.exchange(0, std::memory_order_relaxed);
+  const bool moved_far = events.rebuild.exchange(false, std::memory_order_relaxed);
   if (flags & 1) {
     for (std::size_t b = 0; b < n; ++b) {
       if (B.active[b] &&
@@ -962,13 +985,8 @@ void Simulation::Impl::finish_drift() {
     }
   }
 
-  double max_wall_move = 0.0;
-  for (std::size_t w = 0; w < walls.size(); ++w) {
-    max_wall_move = std::max(max_wall_move, (wall_offset(w) - wall_offset_at_build[w]).norm());
-  }
-  // A pair can close by twice the largest sphere move; a sphere and a wall by that move plus the wall's.
   // A lost body's pairs leave the lists at once, so the pair loop never meets an inactive sphere.
-  if (2.0 * max_move >= skin || max_move + max_wall_move >= skin || (flags & 2)) rebuild_neighbors();
+  if (moved_far || (flags & 2)) rebuild_neighbors();
 }
 
 Simulation::Simulation(const Scene& scene) : impl_(std::make_unique<Impl>()) { impl_->setup(scene); }
@@ -1023,7 +1041,10 @@ double Simulation::time_step() const { return impl_->dt; }
 std::uint64_t Simulation::steps() const { return impl_->steps; }
 const ParticleArrays& Simulation::particles() const { return impl_->bodies; }
 const SphereArrays& Simulation::spheres() const { return impl_->spheres; }
-const std::vector<WallLoad>& Simulation::wall_loads() const { return impl_->wall_loads; }
+const std::vector<WallLoad>& Simulation::wall_loads() const {
+  impl_->sum_wall_loads();
+  return impl_->wall_loads;
+}
 Vec3 Simulation::wall_displacement(std::size_t wall) const { return impl_->wall_offset(wall); }
 void Simulation::set_stop_flag(const std::atomic<bool>* stop) { impl_->stop = stop; }
 Vec3 Simulation::wall_velocity(std::size_t wall) const { return impl_->walls.at(wall).velocity; }
@@ -1033,7 +1054,12 @@ void Simulation::set_wall_velocity(std::size_t wall, const Vec3& velocity) {
   impl_->walls[wall].velocity = velocity;
 }
 const std::vector<LostParticle>& Simulation::lost_particles() const { return impl_->lost; }
-std::size_t Simulation::contact_count() const { return impl_->contacts; }
+std::size_t Simulation::contact_count() const {
+  std::size_t contacts = 0;
+  for (const ChunkTally& t : impl_->scratch.pair_tally) contacts += t.contacts;
+  for (const ChunkTally& t : impl_->scratch.body_tally) contacts += t.contacts;
+  return contacts;
+}
 std::uint64_t Simulation::neighbor_rebuilds() const { return impl_->rebuilds; }
 std::size_t Simulation::candidate_pairs() const { return impl_->pairs.size(); }
 const std::vector<std::string>& Simulation::warnings() const { return impl_->warnings; }

@@ -19,6 +19,8 @@ constexpr std::uint64_t kJobMask = (std::uint64_t{1} << 24) - 1;
 // expects. Chunks of the engine's loops take a few microseconds; a descheduled thread loses a millisecond.
 constexpr int kStallChunks = 4;
 constexpr std::chrono::microseconds kMinStall{10};
+// Pauses between two looks at a block being watched (some 0.5-2 us, well under kMinStall).
+constexpr int kWatchPauses = 64;
 // The weight of the newest time in the smoothed time per chunk, and how far (in chunks) the even point may
 // lie from a boundary before the boundary moves.
 constexpr double kSmoothing = 0.2;
@@ -101,7 +103,8 @@ void ThreadPool::take_chunks(std::uint64_t job, int rank) {
         seen_at = now;
       }
       if (now - seen_at < stall) {
-        cpu_relax();
+        // Look again in a while: each look takes the line from the owner, whose next claim must fetch it.
+        for (int k = 0; k < kWatchPauses; ++k) cpu_relax();
         continue;
       }
       // The owner takes its block's chunks from the front, a helper from the back, so the two meet once.
