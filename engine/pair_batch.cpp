@@ -1,9 +1,9 @@
 #include "engine/pair_batch.hpp"
 
-#include "engine/pair_lanes.hpp"
-
 #include <algorithm>
 #include <cmath>
+
+#include "engine/pair_lanes.hpp"
 
 namespace ballast::engine {
 namespace {
@@ -22,9 +22,12 @@ ContactLaw law_for(int lane_width) {
     return 2;
   }();
   switch (lane_width == 0 ? widest : lane_width) {
-    case 8: return pair_lanes::contact_law_avx512;
-    case 4: return pair_lanes::contact_law_avx2;
-    default: return pair_lanes::contact_law_sse2;
+    case 8:
+      return pair_lanes::contact_law_avx512;
+    case 4:
+      return pair_lanes::contact_law_avx2;
+    default:
+      return pair_lanes::contact_law_sse2;
   }
 #else
   (void)lane_width;
@@ -49,8 +52,8 @@ void set_parameters(Lanes& in, const PairParameters& params, std::size_t begin, 
 
 }  // namespace
 
-void touching_pairs_batch(const PairBatchArrays& a, const std::uint32_t* pairs, std::size_t count, double* overlap,
-                          int lane_width) {
+void touching_pairs_batch(const PairBatchArrays& a, const std::uint32_t* pairs, std::size_t count,
+                          double* overlap, int lane_width) {
   const ContactLaw contact_law = law_for(lane_width);
   Lanes in;
   std::size_t interaction[kLanes];  // index of each lane's pair in the parameter table

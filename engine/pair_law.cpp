@@ -1,8 +1,8 @@
 // The batched sphere-sphere law (see pair_batch.hpp), written with the compiler's vector types so that each
-// line below is one instruction for W lanes at once. On x86-64 this file is compiled three times, with -mavx512f,
-// -mavx2 and the baseline (SSE2), each defining BALLAST_PAIR_LAW_NAME; so it defines nothing else with
-// external linkage (an inline function compiled here for AVX-512 could otherwise be the copy the linker
-// keeps for every caller).
+// line below is one instruction for W lanes at once. On x86-64 this file is compiled three times, with
+// -mavx512f, -mavx2 and the baseline (SSE2), each defining BALLAST_PAIR_LAW_NAME (elsewhere once, with
+// generic two-lane vectors); so it defines nothing else with external linkage (an inline function compiled
+// here for AVX-512 could otherwise be the copy the linker keeps for every caller).
 //
 // touching_pair_contact (hertz_mindlin, then rolling_resistance's constant-torque branch) is written out
 // per component in the same order of operations: Eigen's sums of three terms are ((x + y) + z), its cross
@@ -77,7 +77,8 @@ void BALLAST_PAIR_LAW_NAME(Lanes& in, double dt) {
     const V elastic_normal = 4.0 / 3.0 * youngs * sqrt_r_delta * overlap;
     const V normal_stiffness = 2.0 * youngs * sqrt_r_delta;
     const V tangential_stiffness = 8.0 * load(in.shear + l) * sqrt_r_delta;
-    const V normal_damping = load(in.damping_prefactor + l) * root(normal_stiffness * load(in.effective_mass + l));
+    const V normal_damping =
+        load(in.damping_prefactor + l) * root(normal_stiffness * load(in.effective_mass + l));
     const V tangential_damping = normal_damping * load(in.damping_scale + l);
     const V normal_speed = nx * rx + ny * ry + nz * rz;
     const V tvx = rx - nx * normal_speed, tvy = ry - ny * normal_speed, tvz = rz - nz * normal_speed;

@@ -15,7 +15,9 @@ using namespace ballast::engine;
 
 namespace {
 
-bool same_bits(const Vec3& a, const Vec3& b) { return std::memcmp(a.data(), b.data(), 3 * sizeof(double)) == 0; }
+bool same_bits(const Vec3& a, const Vec3& b) {
+  return std::memcmp(a.data(), b.data(), 3 * sizeof(double)) == 0;
+}
 
 // Spheres in overlapping pairs, with every case the law branches on: lone spheres and clump members
 // (levers from the arms), sticking and sliding springs, a spring out of the contact plane, none at all,
@@ -23,7 +25,8 @@ bool same_bits(const Vec3& a, const Vec3& b) { return std::memcmp(a.data(), b.da
 // constant-torque model and none, and centres that coincide.
 struct Contacts {
   std::vector<std::uint32_t> first, second, body, material, sphere_count;
-  std::vector<double> radius, effective_radius, effective_mass, inverse_smallest_inertia, smallest_inertia, mass;
+  std::vector<double> radius, effective_radius, effective_mass, inverse_smallest_inertia, smallest_inertia,
+      mass;
   std::vector<Vec3> position, velocity, arm, angular_velocity;
   std::vector<TangentialHistory> tangential;
   std::vector<RollingHistory> rolling;
@@ -55,8 +58,8 @@ struct Contacts {
       position.insert(position.end(), {xi, xj});
       radius.insert(radius.end(), {ri, rj});
       const double speed = p % 11 == 4 ? 5.0 : 0.2;  // opening fast: a negative normal force
-      velocity.insert(velocity.end(), {Vec3(normal * speed * share(random) + 0.1 * vec()),
-                                       Vec3(0.1 * vec())});
+      velocity.insert(velocity.end(),
+                      {Vec3(normal * speed * share(random) + 0.1 * vec()), Vec3(0.1 * vec())});
       for (std::uint32_t s : {i, j}) {
         body.push_back(s);
         const bool lone = (p + s) % 3 != 0;
