@@ -137,7 +137,7 @@ struct Simulation::Impl {
   std::vector<std::vector<WallHistory>> wall_history;  // per sphere
 
   // Per-chunk results of a step's loops, kept between steps so a step allocates nothing. The caller does not
-  // read them every step: a cache line moves between this machine's cores in 60-300 ns, and a step's chunks
+  // read them every step: a cache line moves between this machine's cores in 60-440 ns, and a step's chunks
   // fill some fifty lines. It reads them only when asked (wall loads, the contact count) or when a chunk
   // has raised an event.
   struct StepScratch {

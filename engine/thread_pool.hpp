@@ -2,7 +2,7 @@
 /// A fork-join pool for the engine's chunked loops. Each thread owns a contiguous block of a loop's chunks,
 /// and a loop run again with the same Schedule splits the same way, so the bodies and pairs a thread moved
 /// in one pass are the ones it touches in the next and their cache lines stay on its core. (Between the two
-/// cores of the machine this was built on, a cache line takes 60-100 ns to move: a chunk of 32 bodies and
+/// cores of the machine this was built on, a cache line takes 60-440 ns to move: a chunk of 32 bodies and
 /// their pairs is some 300 lines, so data that changes hands every step costs more than it saves.)
 /// The split is balanced by time: each thread times its own block, and a boundary moves one chunk toward
 /// where the threads would finish together, once the smoothed times say it should. A thread that has
