@@ -91,9 +91,10 @@ struct Simulation::Impl {
   Domain domain;
   GuardSettings guards;
   std::unique_ptr<ThreadPool> pool;
-  // How the body chunks split among the threads in each of a step's three loops. Each loop keeps its own
-  // split, balanced for its own work (wall contacts crowd the body pass's first chunks), and the three stay
-  // close, so each thread keeps working on nearly the same bodies and their pairs.
+  // How the body chunks split among the threads in each of a step's loops: pairs and bodies (which also
+  // drift the bodies for the next step in a run of steps), and the drift alone when step() is called. Each
+  // keeps its own split, balanced by time for its own work (wall contacts crowd the body pass's first
+  // chunks), and they stay close, so each thread keeps working on nearly the same bodies and their pairs.
   ThreadPool::Schedule drift_schedule, pair_schedule, body_schedule;
   double dt = 0.0;
   double skin = 0.0;
@@ -125,7 +126,7 @@ struct Simulation::Impl {
   std::vector<TangentialHistory> pair_tangential;
   std::vector<RollingHistory> pair_rolling;
   std::vector<Vec3> pair_force, pair_torque_first, pair_torque_second;  // force on `first`
-  std::vector<std::uint8_t> pair_touching;  // 1 while the pair overlaps; the three loads above are valid
+  std::vector<std::uint8_t> pair_touching;  // 1 while the pair overlaps; while it does not, its loads are zero
   // Constants of each candidate pair, set at the rebuild: R* (Eq. 10) and m* (Eq. 15).
   std::vector<double> pair_effective_radius, pair_effective_mass;
   // Pairs of body chunk c (those whose first sphere belongs to one of its bodies): [start[c], start[c + 1]).
