@@ -1,6 +1,7 @@
 # The DEM engine: contact laws, walls, neighbour search, integration. Knows no JSON, HTTP or SQLite.
 add_library(ballast_engine
   ballast_shapes.cpp
+  body_order.cpp
   clump_template.cpp
   contact_law.cpp
   grading.cpp

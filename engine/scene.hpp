@@ -79,6 +79,9 @@ struct TimeSettings {
 struct NeighborSettings {
   double skin_fraction = 0.5;  ///< Verlet skin as a fraction of the smallest radius
   std::optional<double> skin;  ///< m; overrides skin_fraction (for runs that add particles later)
+  /// Renumber bodies in spatial order at each rebuild (body_order.hpp). Off keeps the scene's order, which
+  /// changes only the order of sums: the tests compare the two.
+  bool spatial_order = true;
 };
 
 /// Run guards.

@@ -5,8 +5,10 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <numeric>
 #include <sstream>
 
+#include "engine/body_order.hpp"
 #include "engine/clump_template.hpp"
 #include "engine/contact_law.hpp"
 #include "engine/errors.hpp"
@@ -98,6 +100,7 @@ struct Simulation::Impl {
   ThreadPool::Schedule drift_schedule, pair_schedule, body_schedule;
   double dt = 0.0;
   double skin = 0.0;
+  bool spatial_order = true;  // NeighborSettings::spatial_order
   double rayleigh = 0.0;
   std::size_t material_count = 0;
   std::vector<PairParameters> pair_table;  // [material_a * material_count + material_b]
@@ -106,9 +109,21 @@ struct Simulation::Impl {
   std::vector<MeshIndex> mesh_index;  // one per wall; empty for analytic walls
   std::vector<std::string> warnings;
 
-  // State.
+  // State. Bodies and spheres are kept in spatial order (body_order.hpp), renumbered at each neighbour-list
+  // rebuild; `body_slot` finds a body by its scene index (its id), and the public accessors serve copies
+  // in scene order.
   ParticleArrays bodies;
   SphereArrays spheres;
+  std::vector<std::uint32_t> body_slot;  // scene index -> place in `bodies`
+  std::uint64_t changes = 0;             // bumped by every public call that may change the bodies
+  mutable std::uint64_t view_changes = std::numeric_limits<std::uint64_t>::max();
+  mutable ParticleArrays scene_bodies;   // the bodies in scene order, as of `view_changes`
+  mutable SphereArrays scene_spheres;
+  void refresh_scene_view() const {
+    if (view_changes == changes) return;
+    gather_bodies(bodies, spheres, body_slot, scene_bodies, scene_spheres);
+    view_changes = changes;
+  }
   std::vector<double> smallest_inertia;  // per body, kg m^2: the conservative moment for rolling caps
   // Reciprocals of constant body properties, so a step multiplies where it would divide: 1/m, 1/I per
   // principal axis, 1/smallest moment.
@@ -190,6 +205,7 @@ struct Simulation::Impl {
   void append_bodies(const std::vector<ParticleSpec>& added);
   void place_spheres(std::size_t body);
   void rebuild_neighbors();
+  std::vector<std::uint32_t> reorder_bodies();
   /// Settings and base pointers for drifting bodies, taken once per chunk of work: the loops store doubles,
   /// which the compiler must otherwise assume may change dt or the domain's corners.
   struct DriftKit {
@@ -281,6 +297,7 @@ void Simulation::Impl::setup(const Scene& scene) {
   skin = scene.neighbor.skin ? *scene.neighbor.skin
                              : scene.neighbor.skin_fraction * (sphere_total > 0 ? min_radius : 0.0);
   if (!(skin >= 0.0)) throw SceneError("neighbor/skin: must be >= 0");
+  spatial_order = scene.neighbor.spatial_order;
 
   mesh_index.resize(walls.size());
   for (std::size_t w = 0; w < walls.size(); ++w) {
@@ -349,6 +366,7 @@ void Simulation::Impl::append_bodies(const std::vector<ParticleSpec>& added) {
   inverse_mass.resize(n);
   inverse_smallest_inertia.resize(n);
   inverse_inertia.resize(n);
+  body_slot.resize(n);
   auto add_sphere = [&](std::uint32_t body, std::uint32_t material, double radius, const Vec3& offset) {
     spheres.body.push_back(body);
     spheres.material.push_back(material);
@@ -361,7 +379,8 @@ void Simulation::Impl::append_bodies(const std::vector<ParticleSpec>& added) {
     const std::string where = "particles/" + std::to_string(i);
     const Material& m = materials[s.material];
     const auto body = static_cast<std::uint32_t>(i);
-    b.id[i] = body;
+    b.id[i] = body;  // bodies are never taken out of the arrays, so the next place is the next scene index
+    body_slot[i] = body;
     b.material[i] = s.material;
     b.clump_template[i] = s.clump_template;
     b.first_sphere[i] = static_cast<std::uint32_t>(spheres.body.size());
@@ -433,11 +452,41 @@ void Simulation::Impl::place_spheres(std::size_t body) {
   }
 }
 
+// Renumbers bodies and spheres in spatial order, with every per-body and per-sphere array; returns each old
+// sphere index's new one.
+std::vector<std::uint32_t> Simulation::Impl::reorder_bodies() {
+  if (!spatial_order) {
+    std::vector<std::uint32_t> same(spheres.size());
+    std::iota(same.begin(), same.end(), 0u);
+    return same;
+  }
+  double largest = 0.0;
+  for (std::size_t b = 0; b < bodies.size(); ++b) {
+    if (bodies.active[b]) largest = std::max(largest, bodies.radius[b]);
+  }
+  // Cells of one body's bounding diameter: consecutive bodies are then neighbours in space.
+  const std::vector<std::uint32_t> order = engine::spatial_order(bodies, largest > 0.0 ? 2.0 * largest : 1.0);
+  ParticleArrays moved;
+  SphereArrays moved_spheres;
+  const std::vector<std::uint32_t> sphere_order = gather_bodies(bodies, spheres, order, moved, moved_spheres);
+  bodies = std::move(moved);
+  spheres = std::move(moved_spheres);
+  smallest_inertia = gathered(std::move(smallest_inertia), order);
+  inverse_mass = gathered(std::move(inverse_mass), order);
+  inverse_smallest_inertia = gathered(std::move(inverse_smallest_inertia), order);
+  inverse_inertia = gathered(std::move(inverse_inertia), order);
+  wall_history = gathered(std::move(wall_history), sphere_order);
+  for (std::size_t k = 0; k < bodies.size(); ++k) body_slot[bodies.id[k]] = static_cast<std::uint32_t>(k);
+  std::vector<std::uint32_t> new_index(sphere_order.size());
+  for (std::size_t k = 0; k < sphere_order.size(); ++k) new_index[sphere_order[k]] = static_cast<std::uint32_t>(k);
+  return new_index;
+}
+
 void Simulation::Impl::rebuild_neighbors() {
-  std::vector<std::uint32_t> old_first = std::move(pairs.first), old_second = std::move(pairs.second);
-  std::vector<TangentialHistory> old_tangential = std::move(pair_tangential);
-  std::vector<RollingHistory> old_rolling = std::move(pair_rolling);
-  std::vector<std::uint8_t> old_touching = std::move(pair_touching);
+  const PairHistories old =
+      renumbered({std::move(pairs.first), std::move(pairs.second), std::move(pair_tangential), std::move(pair_rolling),
+                  std::move(pair_touching)},
+                 reorder_bodies());
   build_pair_list(spheres, skin, *pool, pairs);
   ++rebuilds;
 
@@ -449,11 +498,11 @@ void Simulation::Impl::rebuild_neighbors() {
   std::size_t k = 0;
   for (std::size_t p = 0; p < count; ++p) {
     const auto key = std::make_pair(pairs.first[p], pairs.second[p]);
-    while (k < old_first.size() && std::make_pair(old_first[k], old_second[k]) < key) ++k;
-    if (k < old_first.size() && old_first[k] == key.first && old_second[k] == key.second) {
-      pair_tangential[p] = old_tangential[k];
-      pair_rolling[p] = old_rolling[k];
-      pair_touching[p] = old_touching[k];
+    while (k < old.first.size() && std::make_pair(old.first[k], old.second[k]) < key) ++k;
+    if (k < old.first.size() && old.first[k] == key.first && old.second[k] == key.second) {
+      pair_tangential[p] = old.tangential[k];
+      pair_rolling[p] = old.rolling[k];
+      pair_touching[p] = old.touching[k];
     }
   }
   pair_force.assign(count, Vec3::Zero());
@@ -964,6 +1013,7 @@ void Simulation::Impl::finish_drift() {
     }
   }
   if (flags & 2) {
+    const std::size_t lost_before = lost.size();
     for (std::size_t b = 0; b < n; ++b) {
       const Vec3& x = B.position[b];
       if (B.active[b] && ((x.array() < domain.min.array()).any() || (x.array() > domain.max.array()).any())) {
@@ -975,6 +1025,9 @@ void Simulation::Impl::finish_drift() {
         }
       }
     }
+    // Bodies lost in one step are listed in scene order, as they would be without the spatial order.
+    std::sort(lost.begin() + static_cast<std::ptrdiff_t>(lost_before), lost.end(),
+              [](const LostParticle& a, const LostParticle& b) { return a.id < b.id; });
     if (static_cast<double>(lost.size()) > domain.max_lost_fraction * static_cast<double>(initial_count)) {
       const LostParticle& last = lost.back();
       std::ostringstream s;
@@ -993,11 +1046,15 @@ void Simulation::Impl::finish_drift() {
 Simulation::Simulation(const Scene& scene) : impl_(std::make_unique<Impl>()) { impl_->setup(scene); }
 Simulation::~Simulation() = default;
 
-void Simulation::step() { impl_->step_once(); }
+void Simulation::step() {
+  ++impl_->changes;
+  impl_->step_once();
+}
 
 void Simulation::add_particles(const std::vector<ParticleSpec>& added) {
   Impl& s = *impl_;
   s.check_interactions(added);
+  ++s.changes;
   const double rayleigh_before = s.rayleigh;
   s.append_bodies(added);
   if (s.rayleigh < rayleigh_before && s.dt > 0.3 * s.rayleigh) {
@@ -1014,7 +1071,9 @@ void Simulation::remove_bodies(const std::vector<std::uint32_t>& removed) {
   for (std::uint32_t b : removed) {
     if (b >= s.bodies.size()) throw SceneError("remove_bodies: no body " + std::to_string(b));
   }
-  for (std::uint32_t b : removed) {
+  ++s.changes;
+  for (std::uint32_t scene_index : removed) {
+    const std::uint32_t b = s.body_slot[scene_index];
     s.bodies.active[b] = 0;
     for (std::uint32_t k = s.bodies.first_sphere[b]; k < s.bodies.first_sphere[b] + s.bodies.sphere_count[b]; ++k) {
       s.spheres.active[k] = 0;
@@ -1028,11 +1087,13 @@ void Simulation::remove_bodies(const std::vector<std::uint32_t>& removed) {
 
 void Simulation::advance_to(double end_time) {
   Impl& s = *impl_;
+  ++s.changes;
   s.run_steps([&] { return s.time + 0.5 * s.dt < end_time; });
 }
 
 void Simulation::advance_steps(std::uint64_t count) {
   Impl& s = *impl_;
+  ++s.changes;
   const std::uint64_t end = s.steps + count;
   s.run_steps([&] { return s.steps < end; });
 }
@@ -1040,8 +1101,14 @@ void Simulation::advance_steps(std::uint64_t count) {
 double Simulation::time() const { return impl_->time; }
 double Simulation::time_step() const { return impl_->dt; }
 std::uint64_t Simulation::steps() const { return impl_->steps; }
-const ParticleArrays& Simulation::particles() const { return impl_->bodies; }
-const SphereArrays& Simulation::spheres() const { return impl_->spheres; }
+const ParticleArrays& Simulation::particles() const {
+  impl_->refresh_scene_view();
+  return impl_->scene_bodies;
+}
+const SphereArrays& Simulation::spheres() const {
+  impl_->refresh_scene_view();
+  return impl_->scene_spheres;
+}
 const std::vector<WallLoad>& Simulation::wall_loads() const {
   impl_->sum_wall_loads();
   return impl_->wall_loads;

@@ -59,9 +59,12 @@ class Simulation {
   double time() const;
   double time_step() const;
   std::uint64_t steps() const;
-  /// The bodies (lone spheres and clumps), in scene order.
+  /// The bodies (lone spheres and clumps), in scene order: body b is the scene's particle b (bodies added
+  /// later follow in the order added). A copy of the engine's own arrays, which keep the bodies in
+  /// spatial order; it is made at the first call after a step and stays valid until the next step, so a
+  /// caller re-reads it after stepping.
   const ParticleArrays& particles() const;
-  /// The spheres of all bodies, contiguous per body.
+  /// The spheres of all bodies, contiguous per body, in the order of particles() (and its body indices).
   const SphereArrays& spheres() const;
   /// Loads on each wall after the last step, in scene order.
   const std::vector<WallLoad>& wall_loads() const;
