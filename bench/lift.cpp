@@ -6,12 +6,13 @@
 // re-form them; warm-up steps are left out of the figures.
 //
 //   ballast_bench_lift [--shape sphere|ballast_blocky|...] [--threads N] [--steps N] [--warmup N]
-//                      [--seed N] [--cache FILE] [--share-from N] [--save-after FILE]
+//                      [--seed N] [--cache FILE] [--share-from N] [--save-after FILE] [--order spatial|listed]
 //
 // --share-from sets the smallest loop (spheres or pairs) that is shared among threads (Scene::min_items_to_share),
 // for the fill and the timed steps alike; a fill (no cache yet) prints its own wall time. --save-after writes
 // the state after the warm-up to FILE, which --cache then reads like the fill: a way to time a later stretch of
-// the lift (a spreading heap) without its warm-up.
+// the lift (a spreading heap) without its warm-up. --order listed keeps the bodies in the order they were
+// filled instead of the engine's spatial order (Scene::neighbor.spatial_order), for comparison.
 //
 // Prints sphere-steps per second and a fingerprint of the final state (the centre of mass and the kinetic
 // energy), which changes when a change to the step changes the results.
@@ -98,10 +99,16 @@ int main(int argc, char** argv) {
   std::string shape = "sphere", cache = "filled-cylinder.bin", save_after;
   long threads = 1, seed = 1, steps = 40000, warmup = 2000;
   long share_from = static_cast<long>(ThreadPool::kDefaultMinItemsToShare);
+  std::string order = "spatial";
   if (!bench::parse_flags(argc, argv,
                           {{"--shape", nullptr, &shape}, {"--threads", &threads}, {"--seed", &seed},
                            {"--steps", &steps}, {"--warmup", &warmup}, {"--cache", nullptr, &cache},
-                           {"--share-from", &share_from}, {"--save-after", nullptr, &save_after}})) {
+                           {"--share-from", &share_from}, {"--save-after", nullptr, &save_after},
+                           {"--order", nullptr, &order}})) {
+    return 2;
+  }
+  if (order != "spatial" && order != "listed") {
+    std::fprintf(stderr, "--order must be 'spatial' or 'listed', not '%s'\n", order.c_str());
     return 2;
   }
   const scene::ReposeConfig parsed = scene::parse_repose_config({{"shape", shape}, {"seed", seed}}, ".");
@@ -125,6 +132,7 @@ int main(int argc, char** argv) {
   scene.fill.reset();
   scene.threads = test.threads;
   scene.min_items_to_share = static_cast<std::size_t>(share_from);
+  scene.neighbor.spatial_order = order == "spatial";
   for (const FilledBody& f : filled) {
     ParticleSpec p;
     p.material = fill.material;
