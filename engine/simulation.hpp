@@ -61,8 +61,9 @@ class Simulation {
   std::uint64_t steps() const;
   /// The bodies (lone spheres and clumps), in scene order: body b is the scene's particle b (bodies added
   /// later follow in the order added). A copy of the engine's own arrays, which keep the bodies in
-  /// spatial order; it is made at the first call after a step and stays valid until the next step, so a
-  /// caller re-reads it after stepping.
+  /// spatial order, remade at the first call after a step (or any call that changes the bodies): a reference
+  /// kept across a step shows the old state, and pointers into its vectors dangle, so a caller re-reads it
+  /// after stepping. Filling the copy writes, so two threads must not call it on one simulation at once.
   const ParticleArrays& particles() const;
   /// The spheres of all bodies, contiguous per body, in the order of particles() (and its body indices).
   const SphereArrays& spheres() const;

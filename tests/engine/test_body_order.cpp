@@ -168,10 +168,13 @@ TEST_CASE("a loaded pile keeps its springs while the spatial order renumbers its
   // order's grid starts at the bodies' lowest corner, so as the flyer goes the grid slides under the pile
   // and its pairs change their first sphere at rebuilds while their springs are loaded. A sphere that
   // touches nothing changes nothing else: the pile must do what it does alone, to rounding. A history
-  // carried over with the wrong sign would reverse a spring and kick the pile.
+  // carried over with the wrong sign would reverse a spring and kick the pile. Both rolling models: the
+  // elastic-plastic one keeps a rolling spring torque in each contact's history as well.
   const double r = 0.01;
+  const auto model = GENERATE(engine::RollingModel::ConstantTorque, engine::RollingModel::ElasticPlastic);
+  INFO("rolling model " << (model == engine::RollingModel::ConstantTorque ? "cdt" : "epsd"));
   auto pile = [&](bool with_flyer) {
-    engine::Scene s = test::one_material_scene(0.5, 0.56, 0.1);
+    engine::Scene s = test::one_material_scene(0.5, 0.56, 0.1, model);
     s.materials[0].youngs_modulus = 5.45e8;
     s.gravity = Vec3(0, 0, -9.81);
     s.walls = {test::floor_plane()};
