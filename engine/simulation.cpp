@@ -5,7 +5,6 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
-#include <numeric>
 #include <sstream>
 
 #include "engine/body_order.hpp"
@@ -455,11 +454,6 @@ void Simulation::Impl::place_spheres(std::size_t body) {
 // Renumbers bodies and spheres in spatial order, with every per-body and per-sphere array; returns each old
 // sphere index's new one.
 std::vector<std::uint32_t> Simulation::Impl::reorder_bodies() {
-  if (!spatial_order) {
-    std::vector<std::uint32_t> same(spheres.size());
-    std::iota(same.begin(), same.end(), 0u);
-    return same;
-  }
   double largest = 0.0;
   for (std::size_t b = 0; b < bodies.size(); ++b) {
     if (bodies.active[b]) largest = std::max(largest, bodies.radius[b]);
@@ -483,10 +477,9 @@ std::vector<std::uint32_t> Simulation::Impl::reorder_bodies() {
 }
 
 void Simulation::Impl::rebuild_neighbors() {
-  const PairHistories old =
-      renumbered({std::move(pairs.first), std::move(pairs.second), std::move(pair_tangential), std::move(pair_rolling),
-                  std::move(pair_touching)},
-                 reorder_bodies());
+  PairHistories old{std::move(pairs.first), std::move(pairs.second), std::move(pair_tangential),
+                    std::move(pair_rolling), std::move(pair_touching)};
+  if (spatial_order) old = renumbered(std::move(old), reorder_bodies());
   build_pair_list(spheres, skin, *pool, pairs);
   ++rebuilds;
 

@@ -86,7 +86,7 @@ TEST_CASE("gathering bodies moves their spheres with them and renumbers both way
       s.radius.push_back(10.0 * body + k);  // a label: body and place in the body
     }
   }
-  for (auto* v : {&b.material}) v->assign(3, 0);
+  b.material.assign(3, 0);
   b.clump_template.assign(3, 0);
   for (auto* v : {&b.scale, &b.radius, &b.mass}) v->assign(3, 1.0);
   for (auto* v : {&b.inertia, &b.velocity, &b.angular_velocity, &b.angular_momentum, &b.force, &b.torque})
