@@ -68,7 +68,7 @@ constexpr Command kCommands[] = {
     {"desirability", "--goal FIT=GOAL", "several responses at once (Derringer-Suich)", desirability_command},
     {"ttest", "--sample X,.. --mu M", "t tests and equivalence (TOST) for verification runs", ttest_command},
     {"lab", "repose DATA.json", "laboratory angle of repose, seed paper Eqs. (2)-(7)", lab_command},
-    {"serve", "[--db FILE] [--port N] [--workers N] [--data DIR] [--web DIR]",
+    {"serve", "[--db FILE] [--port N] [--workers N] [--threads-per-run N] [--data DIR] [--web DIR]",
      "the job service (HTTP API under /api/v1, web page at /)", serve_command},
     {"submit", "REQUEST.json [--wait] [--server URL]", "submit a job to the service; --wait follows it", submit_command},
     {"status", "ID [--server URL]", "print a job of the service", status_command},

@@ -56,6 +56,8 @@ int serve_command(const std::vector<std::string>& args) {
       port = whole("--port", v, 0, 65535);
     } else if (a == "--workers") {
       options.workers = whole("--workers", v, 0, 256);
+    } else if (a == "--threads-per-run") {
+      options.threads_per_run = whole("--threads-per-run", v, 0, 256);
     } else {
       throw UsageError("serve: unknown option '" + a + "'");
     }
@@ -85,7 +87,9 @@ int serve_command(const std::vector<std::string>& args) {
   // Tests and scripts read this line for the port (with --port 0 the system picks a free one).
   std::cerr << "ballast serve: listening on http://" << host << ":" << bound << " (database " << options.database
             << ", data " << options.data_dir
-            << ", web " << (api_options.web_dir.empty() ? "none" : api_options.web_dir) << ", " << options.workers << " workers)" << std::endl;
+            << ", web " << (api_options.web_dir.empty() ? "none" : api_options.web_dir) << ", " << options.workers
+            << " workers of " << service.threads_per_run() << " engine thread(s))"
+            << std::endl;
   int received = 0;
   sigwait(&signals, &received);
   std::cerr << "ballast serve: signal " << received << ", stopping (running runs go back to the queue)" << std::endl;

@@ -19,7 +19,7 @@ using nlohmann::json;
 
 RunOutcome run_repose(const json& config, const std::filesystem::path& data_dir, std::int64_t run_id,
                       const std::atomic<bool>* stop,
-                      const std::function<void(const RunProgress&)>& progress) {
+                      const std::function<void(const RunProgress&)>& progress, int max_threads) {
   RunOutcome outcome;
   const std::string bytes = config.dump(2);
   const std::filesystem::path stl_dir = stl_folder(data_dir);
@@ -39,6 +39,7 @@ RunOutcome run_repose(const json& config, const std::filesystem::path& data_dir,
   // Filling an STL stone can take a while: a cancel in the meantime need not wait for the first step.
   if (stop && *stop) throw engine::RunCancelled("the run was cancelled before it started");
   parsed.test.stop = stop;
+  if (max_threads > 0) parsed.test.threads = std::min(parsed.test.threads, max_threads);
   const double lift_duration = parsed.test.cylinder_height / parsed.test.lift_speed;
   const double settle = parsed.test.max_settle_time;
   double lift_start = -1.0;

@@ -26,9 +26,11 @@ struct RunProgress {
 /// checked again here: the folder may have changed since submission) and writes DATA/runs/RUN_ID/
 /// (config.json, result.json); the result's "result_folder" is "runs/RUN_ID", relative to the data folder.
 /// A config that cannot be built or a simulation that stops on a guard is a failed outcome, not an
-/// exception; a set `stop` throws engine::RunCancelled.
+/// exception; a set `stop` throws engine::RunCancelled. With `max_threads` > 0 the run uses at most that
+/// many engine threads whatever its config asks (the result records the number used; the angle does not
+/// depend on it).
 RunOutcome run_repose(const nlohmann::json& config, const std::filesystem::path& data_dir,
                       std::int64_t run_id, const std::atomic<bool>* stop,
-                      const std::function<void(const RunProgress&)>& progress);
+                      const std::function<void(const RunProgress&)>& progress, int max_threads = 0);
 
 }  // namespace ballast::jobs

@@ -1,5 +1,6 @@
 #include "jobs/service.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <iostream>
@@ -20,8 +21,16 @@ namespace {
 constexpr int kRecordAttempts = 3;
 }  // namespace
 
-Service::Service(ServiceOptions options) : options_(std::move(options)), store_(options_.database) {
+int engine_threads_per_run(const ServiceOptions& options, unsigned cores) {
+  if (options.threads_per_run > 0) return options.threads_per_run;
+  const int machine = std::max(1, static_cast<int>(cores));  // hardware_concurrency may not know: 0
+  return std::max(1, machine / std::max(1, options.workers));
+}
+
+Service::Service(ServiceOptions options)
+    : options_(std::move(options)), threads_per_run_(engine_threads_per_run(options_)), store_(options_.database) {
   if (options_.workers < 0) throw std::invalid_argument("workers must be >= 0");
+  if (options_.threads_per_run < 0) throw std::invalid_argument("threads_per_run must be >= 0 (0: share the cores)");
 }
 
 Service::~Service() { stop(); }
@@ -134,7 +143,7 @@ void Service::execute(const RunRow& run) {
         run_repose(json::parse(run.input), options_.data_dir, run.id, flag.get(), [&](const RunProgress& p) {
           std::lock_guard lock(runs_mutex_);
           running_[run.id].progress = p;
-        });
+        }, threads_per_run_);
   } catch (const engine::RunCancelled&) {
     interrupted = stopping_;
     outcome = RunOutcome{};

@@ -24,7 +24,17 @@ struct ServiceOptions {
   std::string database = "ballast.db";  ///< the SQLite file
   std::string data_dir = "ballast-data";  ///< result folders DATA/runs/RUN_ID/, STL stones DATA/stl/
   int workers = 2;                        ///< runs at once
+  /// Engine threads per run; 0 shares the machine's cores out among the workers (engine_threads_per_run).
+  int threads_per_run = 0;
 };
+
+/// The engine threads each run of the service gets: `threads_per_run` when set, else the cores divided among
+/// the workers, at least one. A run's own `threads` is lowered to it, never raised. Runs at once must not ask
+/// for more threads than there are cores: the engine's threads meet at two barriers a step, and a thread
+/// that waits for a core at each one makes the run several times slower. (Two lift benchmarks of two
+/// threads each on this 2-core machine took 420-500 us a step against 85-120 us for two of one thread
+/// each.) Results do not depend on the thread count, so the share changes only the wall time.
+int engine_threads_per_run(const ServiceOptions& options, unsigned cores = std::thread::hardware_concurrency());
 
 /// A running run's progress, for GET /jobs/{id}.
 struct RunningRun {
@@ -61,6 +71,8 @@ class Service {
   Store& store() { return store_; }
   /// Worker threads.
   int workers() const { return options_.workers; }
+  /// Engine threads a run may use (engine_threads_per_run).
+  int threads_per_run() const { return threads_per_run_; }
 
  private:
   void work();
@@ -69,6 +81,7 @@ class Service {
   void start_next_stage(const JobRow& job, const JobRequest& request, const std::vector<RunRow>& runs);
 
   ServiceOptions options_;
+  int threads_per_run_;
   Store store_;
   std::vector<std::thread> threads_;
   std::atomic<bool> stopping_{false};

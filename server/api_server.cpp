@@ -99,6 +99,7 @@ Reply health(Context& c, const httplib::Request&) {
            {"engine_version", engine::engine_version()},
            {"schema_version", s.store().schema_version()},
            {"workers", s.workers()},
+           {"threads_per_run", s.threads_per_run()},
            {"queued_runs", queued},
            {"running_runs", running}},
           ""};

@@ -53,6 +53,37 @@ TEST_CASE("a repose job runs on a worker and stores its angle, measurements and 
   }
 }
 
+TEST_CASE("the cores are shared out among the workers, never oversubscribed", "[jobs][service]") {
+  // 2 cores: two workers of one thread each (two runs of two threads each are 4-5x slower, service.hpp).
+  CHECK(engine_threads_per_run({"", "", 2, 0}, 2) == 1);
+  CHECK(engine_threads_per_run({"", "", 1, 0}, 2) == 2);
+  CHECK(engine_threads_per_run({"", "", 2, 0}, 8) == 4);
+  CHECK(engine_threads_per_run({"", "", 3, 0}, 8) == 2);  // rounds down: 3 x 2 <= 8
+  CHECK(engine_threads_per_run({"", "", 4, 0}, 2) == 1);  // more workers than cores: one each, at least
+  CHECK(engine_threads_per_run({"", "", 0, 0}, 2) == 2);  // no workers (an API-only server)
+  CHECK(engine_threads_per_run({"", "", 2, 0}, 0) == 1);  // the core count unknown
+  CHECK(engine_threads_per_run({"", "", 2, 3}, 2) == 3);  // set by hand: as given
+}
+
+TEST_CASE("a run asking for more threads than its share runs on its share and says so", "[jobs][service]") {
+  ServiceDir dir("service-threads");
+  Service service({dir.db(), dir.data(), 1, 1});
+  CHECK(service.threads_per_run() == 1);
+  json request = job_data("tiny_repose_job.json");
+  request["repose"]["threads"] = 2;
+  service.start();
+  const std::int64_t id = service.submit(normalise_request(request));
+  REQUIRE(wait_for([&] { return is_final(service.store().job(id)->state); }, 120));
+  const JobRow job = *service.store().job(id);
+  INFO(job.error);
+  REQUIRE(job.state == JobState::Succeeded);
+  const auto runs = service.store().runs_of(id);
+  REQUIRE(runs.size() == 1);
+  // The run's input keeps what was asked; its result records what was used.
+  CHECK(json::parse(runs[0].input)["threads"] == 2);
+  CHECK(json::parse(service.store().run_result(runs[0].id))["threads"] == 1);
+}
+
 TEST_CASE("cancel stops a running job within a second and drops its queued runs", "[jobs][service]") {
   ServiceDir dir("service-cancel");
   Service service({dir.db(), dir.data(), 1});
