@@ -337,9 +337,22 @@ void Simulation::Impl::check_interactions(const std::vector<ParticleSpec>& added
   }
 }
 
-// Appends bodies and their spheres; ids continue the scene's numbering.
+// Appends bodies and their spheres; ids continue the scene's numbering. Every spec is checked before any
+// array grows, so a refused batch leaves the simulation as it was, and able to go on.
 void Simulation::Impl::append_bodies(const std::vector<ParticleSpec>& added) {
   const std::size_t start = bodies.size();
+  for (std::size_t k = 0; k < added.size(); ++k) {
+    const ParticleSpec& s = added[k];
+    const std::string where = "particles/" + std::to_string(start + k);
+    if (s.material >= material_count) throw SceneError(where + "/material: unknown material index");
+    if (s.clump_template == kLoneSphere) {
+      if (!(s.radius > 0.0 && std::isfinite(s.radius))) throw SceneError(where + "/radius: must be > 0 and finite");
+    } else {
+      if (s.clump_template < 0 || static_cast<std::size_t>(s.clump_template) >= template_mass.size())
+        throw SceneError(where + "/template: unknown template index");
+      if (!(s.scale > 0.0 && std::isfinite(s.scale))) throw SceneError(where + "/scale: must be > 0 and finite");
+    }
+  }
   const std::size_t n = start + added.size();
   initial_count = n;
   ParticleArrays& b = bodies;
@@ -375,7 +388,6 @@ void Simulation::Impl::append_bodies(const std::vector<ParticleSpec>& added) {
   };
   for (std::size_t i = start; i < n; ++i) {
     const ParticleSpec& s = added[i - start];
-    const std::string where = "particles/" + std::to_string(i);
     const Material& m = materials[s.material];
     const auto body = static_cast<std::uint32_t>(i);
     b.id[i] = body;  // bodies are never taken out of the arrays, so the next place is the next scene index
@@ -384,15 +396,11 @@ void Simulation::Impl::append_bodies(const std::vector<ParticleSpec>& added) {
     b.clump_template[i] = s.clump_template;
     b.first_sphere[i] = static_cast<std::uint32_t>(spheres.body.size());
     if (s.clump_template == kLoneSphere) {
-      if (!(s.radius > 0.0)) throw SceneError(where + "/radius: must be > 0");
       b.radius[i] = s.radius;
       b.mass[i] = m.density * 4.0 / 3.0 * std::numbers::pi * s.radius * s.radius * s.radius;
       b.inertia[i] = Vec3::Constant(0.4 * b.mass[i] * s.radius * s.radius);  // solid sphere
       add_sphere(body, s.material, s.radius, Vec3::Zero());
     } else {
-      if (s.clump_template < 0 || static_cast<std::size_t>(s.clump_template) >= template_mass.size())
-        throw SceneError(where + "/template: unknown template index");
-      if (!(s.scale > 0.0)) throw SceneError(where + "/scale: must be > 0");
       const MassProperties& mp = template_mass[static_cast<std::size_t>(s.clump_template)];
       const double k = s.scale;
       b.scale[i] = k;

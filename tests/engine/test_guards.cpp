@@ -58,3 +58,30 @@ TEST_CASE("a pair of materials that can touch but has no interaction is refused 
   REQUIRE_THROWS_AS(engine::Simulation(s), engine::SceneError);
   REQUIRE_THROWS_WITH(engine::Simulation(s), Contains("'ballast'") && Contains("'steel'"));
 }
+
+TEST_CASE("a refused batch of added particles leaves the simulation as it was, and able to go on", "[guards]") {
+  engine::Scene s = test::one_material_scene(0.5, 0.5, 0.0);
+  s.walls = {test::floor_plane()};
+  s.particles = {test::sphere(Vec3(0, 0, 0.05), 0.01), test::sphere(Vec3(0.05, 0, 0.05), 0.01)};
+  engine::Simulation sim(s);
+  sim.advance_steps(10);
+  // The second of the batch is bad: nothing of the batch may stay behind, not even the good first one.
+  const std::vector<engine::ParticleSpec> batch = {test::sphere(Vec3(0.1, 0, 0.05), 0.01),
+                                                   test::sphere(Vec3(0.15, 0, 0.05), -0.01)};
+  REQUIRE_THROWS_WITH(sim.add_particles(batch), Contains("particles/3/radius") && Contains("must be > 0"));
+  std::vector<engine::ParticleSpec> bad_template = {test::sphere(Vec3(0.1, 0, 0.05), 0.01)};
+  bad_template[0].clump_template = 7;  // no template 7 in this scene
+  REQUIRE_THROWS_WITH(sim.add_particles(bad_template), Contains("particles/2/template"));
+  CHECK(sim.particles().size() == 2);
+  CHECK(sim.spheres().position.size() == 2);
+  // It goes on as the same scene without the refused calls does, to the bit.
+  engine::Simulation twin(s);
+  twin.advance_steps(10);
+  sim.advance_steps(500);
+  twin.advance_steps(500);
+  for (std::size_t i = 0; i < 2; ++i) CHECK(sim.particles().position[i] == twin.particles().position[i]);
+  // And a good batch is still taken.
+  sim.add_particles({test::sphere(Vec3(0.1, 0, 0.05), 0.01)});
+  CHECK(sim.particles().size() == 3);
+  sim.advance_steps(10);
+}
