@@ -51,9 +51,14 @@ std::uint64_t next_of(std::uint64_t ticket) { return ticket & kFieldMask; }
 
 }  // namespace
 
-ThreadPool::ThreadPool(int threads, std::size_t min_items_to_share)
+ThreadPool::ThreadPool(int threads, std::size_t min_items_to_share, SharingPolicy sharing)
     : blocks_(std::make_unique<Block[]>(static_cast<std::size_t>(std::max(threads, 1)))),
-      min_items_to_share_(min_items_to_share) {
+      min_items_to_share_(min_items_to_share),
+      sharing_(sharing) {
+  if (sharing_.look_runs <= sharing_.warm_up_runs || sharing_.first_period < sharing_.look_runs ||
+      sharing_.max_period < sharing_.first_period) {
+    throw std::invalid_argument("ThreadPool: a sharing look must time some runs and fit in a period");
+  }
   for (int k = 1; k < threads; ++k) workers_.emplace_back([this, k] { work_loop(k); });
 }
 
@@ -157,6 +162,42 @@ void ThreadPool::run(std::size_t chunks, ChunkFunction function, void* context, 
   spin_then_wait(done_, [chunks](std::uint32_t finished) { return finished == chunks; });
 
   if (schedule) rebalance(split);
+}
+
+// A period of `period` runs in its way, the last look_runs of them timed, then a look of look_runs the other
+// way, the first warm_up_runs of them not timed; then the faster way (by time per chunk) starts the next.
+bool ThreadPool::share_next_run(Schedule& s, const SharingPolicy& policy) {
+  if (s.period == 0) s.period = policy.first_period;
+  if (s.runs == s.period && !s.shared) {
+    // A look at sharing after a period alone starts from an even split: the times the split was balanced
+    // by are those of another state of the machine (a loaded worker may have been left a single chunk).
+    s.bounds.clear();
+    s.chunk_seconds.clear();
+  }
+  return s.runs < s.period ? s.shared : !s.shared;
+}
+
+void ThreadPool::note_run(Schedule& s, const SharingPolicy& policy, bool shared, std::size_t chunks, double seconds) {
+  (shared ? s.shared_runs : s.alone_runs) += 1;
+  const std::uint32_t run = s.runs++;
+  const bool timed = run < s.period ? run >= s.period - (policy.look_runs - policy.warm_up_runs)
+                                    : run >= s.period + policy.warm_up_runs;
+  if (timed) {
+    s.seconds[shared] += seconds;
+    s.timed_chunks[shared] += static_cast<double>(chunks);
+  }
+  if (s.runs < s.period + policy.look_runs) return;
+  const double present = s.seconds[s.shared] / s.timed_chunks[s.shared];
+  const double other = s.seconds[!s.shared] / s.timed_chunks[!s.shared];
+  if (other < policy.switch_below * present) {
+    s.shared = !s.shared;
+    s.period = policy.first_period;
+  } else {
+    s.period = std::min(2 * s.period, policy.max_period);
+  }
+  s.runs = 0;
+  s.seconds[0] = s.seconds[1] = 0.0;
+  s.timed_chunks[0] = s.timed_chunks[1] = 0.0;
 }
 
 // Each thread's block is taken to cost its smoothed time per chunk throughout; a boundary moves one chunk

@@ -9,8 +9,10 @@
 /// finished helps with another's block only when that block has made no progress for a while (its owner
 /// descheduled on a shared machine), from the block's back end, so a stalled thread delays a loop by at
 /// most that while. Waiting threads poll briefly before sleeping on a futex rather than spinning as
-/// OpenMP's default barrier does.
+/// OpenMP's default barrier does. A loop that sharing makes slower (more threads than cores) runs on the
+/// caller alone until a later look finds that sharing pays again (SharingPolicy).
 #include <atomic>
+#include <chrono>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -19,6 +21,21 @@
 #include <vector>
 
 namespace ballast::engine {
+
+/// Whether a scheduled loop is shared, found by timing it both ways from time to time. Sharing pays only
+/// while the pool's threads each have a core: when more threads than cores want to run (two runs of two
+/// threads on two cores), a thread waits for a core at every loop's end and sharing makes the loop several
+/// times slower than running it on the caller alone. So a loop runs in one way for a period, then briefly
+/// the other way, and keeps whichever took less time per chunk; a period that confirms the way it ran
+/// doubles the next one. Results never depend on it: a chunk computes the same on any thread.
+struct SharingPolicy {
+  std::uint32_t first_period = 1000;  ///< runs in one way before the first look at the other
+  std::uint32_t max_period = 16000;   ///< the longest period, reached by confirmations
+  std::uint32_t look_runs = 24;       ///< runs the other way in a look, and runs of the period timed beside them
+  std::uint32_t warm_up_runs = 4;     ///< of a look's runs, the first few are not timed (the data changes core)
+  /// The other way is taken only when it is faster than this fraction of the present one's time.
+  double switch_below = 0.9;
+};
 
 class ThreadPool {
  public:
@@ -29,9 +46,12 @@ class ThreadPool {
   /// 7.8-7.9 s at 512, 8.4 s when every loop is shared; 9.5-9.7 s on one thread).
   static constexpr std::size_t kDefaultMinItemsToShare = 128;
 
+  using SharingPolicy = engine::SharingPolicy;
+
   /// A pool of `threads` threads in all: the caller of for_each_chunk plus threads - 1 workers.
   /// Loops over fewer than `min_items_to_share` items run on the caller alone.
-  explicit ThreadPool(int threads, std::size_t min_items_to_share = kDefaultMinItemsToShare);
+  explicit ThreadPool(int threads, std::size_t min_items_to_share = kDefaultMinItemsToShare,
+                      SharingPolicy sharing = {});
   ~ThreadPool();
   ThreadPool(const ThreadPool&) = delete;
   ThreadPool& operator=(const ThreadPool&) = delete;
@@ -43,14 +63,28 @@ class ThreadPool {
     std::size_t chunks = 0;             ///< the loop length the split is for; another length starts even
     std::vector<std::uint32_t> bounds;  ///< thread t owns chunks [bounds[t], bounds[t + 1])
     std::vector<double> chunk_seconds;  ///< smoothed time per chunk of thread t's block; 0 before it is known
+    // SharingPolicy's state.
+    bool shared = true;           ///< the way of the present period
+    std::uint32_t runs = 0;       ///< runs into the present period and its look
+    std::uint32_t period = 0;     ///< the present period's length; 0 before the first run
+    double seconds[2] = {0, 0};   ///< time of the timed runs, alone [0] and shared [1]
+    double timed_chunks[2] = {0, 0};
+    std::uint64_t alone_runs = 0;   ///< runs made on the caller alone by the policy, for reports and tests
+    std::uint64_t shared_runs = 0;  ///< and runs shared
   };
+
+  /// SharingPolicy's steps, public for tests: whether the next run of `schedule`'s loop is to be shared,
+  /// and, once it has run, how it went (`seconds` for `chunks` chunks) and so what comes next.
+  static bool share_next_run(Schedule& schedule, const SharingPolicy& policy);
+  static void note_run(Schedule& schedule, const SharingPolicy& policy, bool shared, std::size_t chunks,
+                       double seconds);
 
   /// Calls body(chunk) once for every chunk in [0, chunks), spread over the pool, and returns when all are
   /// done. Which thread runs a chunk may vary from call to call; callers make each chunk write only its own
   /// slots, so results do not depend on it.
   /// `items` is what the loop works through (spheres, pairs), which says whether sharing it pays.
   /// With a `schedule`, the split is the one it holds (even if it holds none for this length) and is moved
-  /// after the run by the help each block needed.
+  /// after the run by the help each block needed, and the loop is shared or not as SharingPolicy finds.
   template <class Body>
   void for_each_chunk(std::size_t chunks, std::size_t items, Body&& body, Schedule* schedule = nullptr) {
     if (chunks == 0) return;
@@ -58,8 +92,22 @@ class ThreadPool {
       for (std::size_t c = 0; c < chunks; ++c) body(c);
       return;
     }
-    run(chunks, [](void* context, std::size_t c) { (*static_cast<std::remove_reference_t<Body>*>(context))(c); },
-        &body, schedule);
+    const ChunkFunction function = [](void* context, std::size_t c) {
+      (*static_cast<std::remove_reference_t<Body>*>(context))(c);
+    };
+    if (!schedule) {
+      run(chunks, function, &body, nullptr);
+      return;
+    }
+    const bool shared = share_next_run(*schedule, sharing_);
+    const std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
+    if (shared) {
+      run(chunks, function, &body, schedule);
+    } else {
+      for (std::size_t c = 0; c < chunks; ++c) body(c);
+    }
+    note_run(*schedule, sharing_, shared, chunks,
+             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   }
 
  private:
@@ -85,6 +133,7 @@ class ThreadPool {
   ChunkFunction function_ = nullptr;
   void* context_ = nullptr;
   std::size_t min_items_to_share_;  // see kDefaultMinItemsToShare
+  SharingPolicy sharing_;
   std::uint32_t job_ = 0;           // number of the last job posted (the caller's copy)
   alignas(64) std::atomic<std::uint32_t> posted_{0};  // job number of the last posted job; workers wait on it
   alignas(64) std::atomic<std::uint32_t> done_{0};    // chunks of the current job finished

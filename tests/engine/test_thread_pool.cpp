@@ -68,3 +68,100 @@ TEST_CASE("a schedule's split moves away from the slow side and every chunk stil
     CHECK(schedule.bounds[1] <= chunks_now);
   }
 }
+
+namespace {
+
+// A short policy, so that a test sees several periods in a fraction of a second.
+ballast::engine::SharingPolicy quick_policy() {
+  ballast::engine::SharingPolicy p;
+  p.first_period = 20;
+  p.max_period = 80;
+  p.look_runs = 6;
+  p.warm_up_runs = 1;
+  return p;
+}
+
+// One run of an 8-chunk loop: chunks sleep `any_us` on any thread, and `worker_us` more on a worker.
+void sleepy_run(ThreadPool& pool, ThreadPool::Schedule& schedule, int any_us, int worker_us) {
+  const std::thread::id caller = std::this_thread::get_id();
+  std::vector<std::atomic<int>> counts(8);
+  pool.for_each_chunk(8, 1 << 20, [&](std::size_t c) {
+    counts[c].fetch_add(1);
+    const int us = any_us + (std::this_thread::get_id() == caller ? 0 : worker_us);
+    if (us > 0) std::this_thread::sleep_for(std::chrono::microseconds(us));
+  }, &schedule);
+  for (auto& c : counts) REQUIRE(c.load() == 1);
+}
+
+}  // namespace
+
+namespace {
+
+// Drives the policy with made-up times: `shared_us` and `alone_us` per chunk of an 8-chunk loop. Returns
+// the way each run was taken.
+std::string drive(ThreadPool::Schedule& s, const ballast::engine::SharingPolicy& p, int runs, double shared_us,
+                  double alone_us) {
+  std::string ways;
+  for (int r = 0; r < runs; ++r) {
+    const bool shared = ThreadPool::share_next_run(s, p);
+    ways += shared ? 'S' : 'A';
+    ThreadPool::note_run(s, p, shared, 8, 8e-6 * (shared ? shared_us : alone_us));
+  }
+  return ways;
+}
+
+}  // namespace
+
+TEST_CASE("the sharing policy keeps the faster way, looks at the other less often each time it loses", "[thread_pool]") {
+  const ballast::engine::SharingPolicy p = quick_policy();  // periods 20, 40, 80; looks of 6
+  ThreadPool::Schedule s;
+  // Sharing twice as fast: 20 shared, a look of 6 alone, then 40 and 80 shared with looks between.
+  CHECK(drive(s, p, 152, 1.0, 2.0) ==
+        std::string(20, 'S') + std::string(6, 'A') + std::string(40, 'S') + std::string(6, 'A') +
+            std::string(80, 'S'));
+  CHECK(s.shared);
+  // Now sharing is four times slower (more threads than cores). The look that comes at once is judged
+  // against the period's last shared runs, still fast, so the loop stays shared for another 80 runs; their
+  // end is slow, and the look after them takes the loop alone.
+  CHECK(drive(s, p, 6 + 80 + 6, 4.0, 1.0) == std::string(6, 'A') + std::string(80, 'S') + std::string(6, 'A'));
+  CHECK_FALSE(s.shared);
+  // Alone, it looks at sharing after 20 runs again, and 40, and then every 80 (the longest period).
+  CHECK(drive(s, p, 20 + 6 + 40 + 6, 4.0, 1.0) ==
+        std::string(20, 'A') + std::string(6, 'S') + std::string(40, 'A') + std::string(6, 'S'));
+  CHECK_FALSE(s.shared);
+  // A look that finds sharing faster, but not by 10% (switch_below 0.9), changes nothing.
+  drive(s, p, 80 + 6, 0.95, 1.0);
+  CHECK_FALSE(s.shared);
+  // A clear gain brings sharing back at the end of the next look, and the look starts from an even split.
+  s.bounds = {0, 7, 8};
+  s.chunk_seconds = {1e-6, 9e-6};
+  CHECK(drive(s, p, 80, 0.5, 1.0) == std::string(80, 'A'));
+  CHECK(ThreadPool::share_next_run(s, p));
+  CHECK(s.bounds.empty());
+  CHECK(s.chunk_seconds.empty());
+  ThreadPool::note_run(s, p, true, 8, 8e-6 * 0.5);
+  CHECK(drive(s, p, 5, 0.5, 1.0) == "SSSSS");
+  CHECK(s.shared);
+  CHECK(drive(s, p, 20, 0.5, 1.0) == std::string(20, 'S'));
+}
+
+TEST_CASE("a loop that sharing slows runs on the caller alone", "[thread_pool]") {
+  ThreadPool pool(2, 0, quick_policy());
+  ThreadPool::Schedule schedule;
+  // A worker's chunk takes 2 ms and the caller's nothing (a stand-in for a worker that waits for a core):
+  // alone, a run takes microseconds, on any machine and under any load.
+  for (int run = 0; run < 200; ++run) sleepy_run(pool, schedule, 0, 2000);
+  CHECK_FALSE(schedule.shared);
+  // The first period (20 runs) and the looks (6 runs each) are all it shared.
+  CHECK(schedule.shared_runs < 60);
+  CHECK(schedule.alone_runs > 140);
+}
+
+TEST_CASE("a sharing policy whose looks time nothing is refused", "[thread_pool]") {
+  ballast::engine::SharingPolicy p = quick_policy();
+  p.warm_up_runs = p.look_runs;
+  CHECK_THROWS_AS(ThreadPool(2, 0, p), std::invalid_argument);
+  p = quick_policy();
+  p.first_period = 2;  // shorter than a look
+  CHECK_THROWS_AS(ThreadPool(2, 0, p), std::invalid_argument);
+}
