@@ -12,6 +12,7 @@ add_library(ballast_engine
   rain_fill.cpp
   repose_test.cpp
   run_scene.cpp
+  sharing_policy.cpp
   simulation.cpp
   stl.cpp
   thread_pool.cpp

@@ -9,6 +9,7 @@
 #include "engine/clump_template.hpp"
 #include "engine/fill_spec.hpp"
 #include "engine/material.hpp"
+#include "engine/sharing_policy.hpp"
 #include "engine/triangle_mesh.hpp"
 #include "engine/vec.hpp"
 
@@ -108,6 +109,9 @@ struct Scene {
   /// than it saves; unset, the pool's measured default (ThreadPool::kDefaultMinItemsToShare). Tests set 0 to
   /// exercise the shared loops on small scenes.
   std::optional<std::size_t> min_items_to_share;
+  /// When the pool shares its loops and when it runs them on one thread (engine/sharing_policy.hpp). Tests
+  /// set short periods to run both ways within a few thousand steps.
+  SharingPolicy thread_sharing;
 };
 
 }  // namespace ballast::engine

@@ -242,7 +242,8 @@ void Simulation::Impl::setup(const Scene& scene) {
   domain = scene.domain;
   guards = scene.guards;
   pool = std::make_unique<ThreadPool>(std::max(1, scene.threads),
-                                      scene.min_items_to_share.value_or(ThreadPool::kDefaultMinItemsToShare));
+                                      scene.min_items_to_share.value_or(ThreadPool::kDefaultMinItemsToShare),
+                                      scene.thread_sharing);
   walls = scene.walls;
   wall_offsets.assign(walls.size(), Vec3::Zero());
   material_count = scene.materials.size();
@@ -315,9 +316,12 @@ void Simulation::Impl::setup(const Scene& scene) {
 void Simulation::Impl::check_interactions(const std::vector<ParticleSpec>& added) const {
   std::vector<std::uint8_t> present(material_count, 0);
   for (std::uint32_t m : bodies.material) present[m] = 1;
-  for (const ParticleSpec& s : added) {
-    if (s.material >= material_count) throw SceneError("particles: unknown material index");
-    present[s.material] = 1;
+  for (std::size_t k = 0; k < added.size(); ++k) {
+    if (added[k].material >= material_count) {
+      throw SceneError("particles/" + std::to_string(bodies.size() + k) + "/material: unknown material index " +
+                       std::to_string(added[k].material));
+    }
+    present[added[k].material] = 1;
   }
   for (std::size_t a = 0; a < material_count; ++a) {
     if (!present[a]) continue;
@@ -344,13 +348,18 @@ void Simulation::Impl::append_bodies(const std::vector<ParticleSpec>& added) {
   for (std::size_t k = 0; k < added.size(); ++k) {
     const ParticleSpec& s = added[k];
     const std::string where = "particles/" + std::to_string(start + k);
-    if (s.material >= material_count) throw SceneError(where + "/material: unknown material index");
+    // A non-finite position would also never let the neighbour grid be sized.
+    if (!s.position.allFinite()) throw SceneError(where + "/position: must be finite");
+    if (!s.velocity.allFinite()) throw SceneError(where + "/velocity: must be finite");
+    if (!s.angular_velocity.allFinite()) throw SceneError(where + "/angular_velocity: must be finite");
     if (s.clump_template == kLoneSphere) {
       if (!(s.radius > 0.0 && std::isfinite(s.radius))) throw SceneError(where + "/radius: must be > 0 and finite");
     } else {
       if (s.clump_template < 0 || static_cast<std::size_t>(s.clump_template) >= template_mass.size())
         throw SceneError(where + "/template: unknown template index");
       if (!(s.scale > 0.0 && std::isfinite(s.scale))) throw SceneError(where + "/scale: must be > 0 and finite");
+      if (!s.orientation.coeffs().allFinite() || !(s.orientation.norm() > 0.0))
+        throw SceneError(where + "/orientation: must be a finite, non-zero quaternion");
     }
   }
   const std::size_t n = start + added.size();

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <stdexcept>
 
 namespace ballast::engine {
@@ -56,8 +57,11 @@ ThreadPool::ThreadPool(int threads, std::size_t min_items_to_share, SharingPolic
       min_items_to_share_(min_items_to_share),
       sharing_(sharing) {
   if (sharing_.look_runs <= sharing_.warm_up_runs || sharing_.first_period < sharing_.look_runs ||
-      sharing_.max_period < sharing_.first_period) {
-    throw std::invalid_argument("ThreadPool: a sharing look must time some runs and fit in a period");
+      sharing_.max_period < sharing_.first_period || sharing_.max_period > (1u << 30)) {
+    throw std::invalid_argument("ThreadPool: a sharing look must time some runs and fit in a period of at most 2^30");
+  }
+  if (!(sharing_.switch_below > 0.0 && sharing_.switch_below <= 1.0)) {
+    throw std::invalid_argument("ThreadPool: sharing switch_below must be in (0, 1]");
   }
   for (int k = 1; k < threads; ++k) workers_.emplace_back([this, k] { work_loop(k); });
 }
@@ -145,6 +149,15 @@ void ThreadPool::run(std::size_t chunks, ChunkFunction function, void* context, 
     split.bounds[count] = static_cast<std::uint32_t>(chunks);
   }
   split.chunks = chunks;
+  if (schedule && schedule->look != sharing_state_.shared_looks) {
+    // A look at sharing after a period alone: the times the split was balanced by are those of another
+    // state of the machine (a worker that waited for a core may have been left a single chunk). Start even,
+    // and let the first runs move the split to its balance at once.
+    schedule->look = sharing_state_.shared_looks;
+    schedule->settling_runs = sharing_.warm_up_runs;
+    schedule->chunk_seconds.clear();
+    for (std::size_t t = 0; t <= count; ++t) split.bounds[t] = static_cast<std::uint32_t>(chunks * t / count);
+  }
   function_ = function;
   context_ = context;
   done_.store(0, std::memory_order_relaxed);
@@ -162,42 +175,6 @@ void ThreadPool::run(std::size_t chunks, ChunkFunction function, void* context, 
   spin_then_wait(done_, [chunks](std::uint32_t finished) { return finished == chunks; });
 
   if (schedule) rebalance(split);
-}
-
-// A period of `period` runs in its way, the last look_runs of them timed, then a look of look_runs the other
-// way, the first warm_up_runs of them not timed; then the faster way (by time per chunk) starts the next.
-bool ThreadPool::share_next_run(Schedule& s, const SharingPolicy& policy) {
-  if (s.period == 0) s.period = policy.first_period;
-  if (s.runs == s.period && !s.shared) {
-    // A look at sharing after a period alone starts from an even split: the times the split was balanced
-    // by are those of another state of the machine (a loaded worker may have been left a single chunk).
-    s.bounds.clear();
-    s.chunk_seconds.clear();
-  }
-  return s.runs < s.period ? s.shared : !s.shared;
-}
-
-void ThreadPool::note_run(Schedule& s, const SharingPolicy& policy, bool shared, std::size_t chunks, double seconds) {
-  (shared ? s.shared_runs : s.alone_runs) += 1;
-  const std::uint32_t run = s.runs++;
-  const bool timed = run < s.period ? run >= s.period - (policy.look_runs - policy.warm_up_runs)
-                                    : run >= s.period + policy.warm_up_runs;
-  if (timed) {
-    s.seconds[shared] += seconds;
-    s.timed_chunks[shared] += static_cast<double>(chunks);
-  }
-  if (s.runs < s.period + policy.look_runs) return;
-  const double present = s.seconds[s.shared] / s.timed_chunks[s.shared];
-  const double other = s.seconds[!s.shared] / s.timed_chunks[!s.shared];
-  if (other < policy.switch_below * present) {
-    s.shared = !s.shared;
-    s.period = policy.first_period;
-  } else {
-    s.period = std::min(2 * s.period, policy.max_period);
-  }
-  s.runs = 0;
-  s.seconds[0] = s.seconds[1] = 0.0;
-  s.timed_chunks[0] = s.timed_chunks[1] = 0.0;
 }
 
 // Each thread's block is taken to cost its smoothed time per chunk throughout; a boundary moves one chunk
@@ -234,6 +211,15 @@ void ThreadPool::rebalance(Schedule& split) const {
   }
   for (; k < count; ++k) target[k] = split.bounds[count];
   std::vector<std::uint32_t> moved = split.bounds;
+  if (split.settling_runs > 0) {
+    // Settling after a fresh start: straight to the balance these times give.
+    --split.settling_runs;
+    for (std::size_t b = 1; b < count; ++b) {
+      moved[b] = std::clamp(static_cast<std::uint32_t>(std::lround(target[b])), moved[b - 1], split.bounds[count]);
+    }
+    split.bounds = moved;
+    return;
+  }
   for (std::size_t b = 1; b < count; ++b) {
     if (target[b] > split.bounds[b] + kBalanceSlack) moved[b] = split.bounds[b] + 1;
     if (target[b] < split.bounds[b] - kBalanceSlack) moved[b] = split.bounds[b] - 1;

@@ -20,22 +20,9 @@
 #include <type_traits>
 #include <vector>
 
-namespace ballast::engine {
+#include "engine/sharing_policy.hpp"
 
-/// Whether a scheduled loop is shared, found by timing it both ways from time to time. Sharing pays only
-/// while the pool's threads each have a core: when more threads than cores want to run (two runs of two
-/// threads on two cores), a thread waits for a core at every loop's end and sharing makes the loop several
-/// times slower than running it on the caller alone. So a loop runs in one way for a period, then briefly
-/// the other way, and keeps whichever took less time per chunk; a period that confirms the way it ran
-/// doubles the next one. Results never depend on it: a chunk computes the same on any thread.
-struct SharingPolicy {
-  std::uint32_t first_period = 1000;  ///< runs in one way before the first look at the other
-  std::uint32_t max_period = 16000;   ///< the longest period, reached by confirmations
-  std::uint32_t look_runs = 24;       ///< runs the other way in a look, and runs of the period timed beside them
-  std::uint32_t warm_up_runs = 4;     ///< of a look's runs, the first few are not timed (the data changes core)
-  /// The other way is taken only when it is faster than this fraction of the present one's time.
-  double switch_below = 0.9;
-};
+namespace ballast::engine {
 
 class ThreadPool {
  public:
@@ -63,21 +50,12 @@ class ThreadPool {
     std::size_t chunks = 0;             ///< the loop length the split is for; another length starts even
     std::vector<std::uint32_t> bounds;  ///< thread t owns chunks [bounds[t], bounds[t + 1])
     std::vector<double> chunk_seconds;  ///< smoothed time per chunk of thread t's block; 0 before it is known
-    // SharingPolicy's state.
-    bool shared = true;           ///< the way of the present period
-    std::uint32_t runs = 0;       ///< runs into the present period and its look
-    std::uint32_t period = 0;     ///< the present period's length; 0 before the first run
-    double seconds[2] = {0, 0};   ///< time of the timed runs, alone [0] and shared [1]
-    double timed_chunks[2] = {0, 0};
-    std::uint64_t alone_runs = 0;   ///< runs made on the caller alone by the policy, for reports and tests
-    std::uint64_t shared_runs = 0;  ///< and runs shared
+    std::uint32_t look = 0;  ///< SharingState::shared_looks when the split was last balanced from scratch
+    std::uint32_t settling_runs = 0;  ///< runs left in which the split jumps to its balance at once
   };
 
-  /// SharingPolicy's steps, public for tests: whether the next run of `schedule`'s loop is to be shared,
-  /// and, once it has run, how it went (`seconds` for `chunks` chunks) and so what comes next.
-  static bool share_next_run(Schedule& schedule, const SharingPolicy& policy);
-  static void note_run(Schedule& schedule, const SharingPolicy& policy, bool shared, std::size_t chunks,
-                       double seconds);
+  /// The state of the pool's SharingPolicy (for reports and tests).
+  const SharingState& sharing_state() const { return sharing_state_; }
 
   /// Calls body(chunk) once for every chunk in [0, chunks), spread over the pool, and returns when all are
   /// done. Which thread runs a chunk may vary from call to call; callers make each chunk write only its own
@@ -88,7 +66,8 @@ class ThreadPool {
   template <class Body>
   void for_each_chunk(std::size_t chunks, std::size_t items, Body&& body, Schedule* schedule = nullptr) {
     if (chunks == 0) return;
-    if (workers_.empty() || chunks < kMinChunksToShare || items < min_items_to_share_) {
+    if (workers_.empty() || chunks < kMinChunksToShare || items < min_items_to_share_ ||
+        (!schedule && !sharing_state_.share_now())) {
       for (std::size_t c = 0; c < chunks; ++c) body(c);
       return;
     }
@@ -99,15 +78,15 @@ class ThreadPool {
       run(chunks, function, &body, nullptr);
       return;
     }
-    const bool shared = share_next_run(*schedule, sharing_);
+    const bool shared = sharing_state_.start_run(sharing_);
     const std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
     if (shared) {
       run(chunks, function, &body, schedule);
     } else {
       for (std::size_t c = 0; c < chunks; ++c) body(c);
     }
-    note_run(*schedule, sharing_, shared, chunks,
-             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    sharing_state_.end_run(sharing_, shared, chunks,
+                           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   }
 
  private:
@@ -134,6 +113,7 @@ class ThreadPool {
   void* context_ = nullptr;
   std::size_t min_items_to_share_;  // see kDefaultMinItemsToShare
   SharingPolicy sharing_;
+  SharingState sharing_state_;  // touched by the caller of for_each_chunk only
   std::uint32_t job_ = 0;           // number of the last job posted (the caller's copy)
   alignas(64) std::atomic<std::uint32_t> posted_{0};  // job number of the last posted job; workers wait on it
   alignas(64) std::atomic<std::uint32_t> done_{0};    // chunks of the current job finished

@@ -1,7 +1,12 @@
 #include "jobs/service.hpp"
 
+#include <sched.h>
+
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
 #include <filesystem>
 #include <iostream>
 
@@ -20,6 +25,22 @@ namespace {
 // Times a finished run's transaction is tried before the run is left for the next start to queue again.
 constexpr int kRecordAttempts = 3;
 }  // namespace
+
+unsigned available_cores() {
+  unsigned cores = std::max(1u, std::thread::hardware_concurrency());  // counts the host's, whatever the limits
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (sched_getaffinity(0, sizeof set, &set) == 0) cores = std::max(1, CPU_COUNT(&set));
+  // cgroup v2: "QUOTA PERIOD" in microseconds, or "max PERIOD" without a quota.
+  std::ifstream limit("/sys/fs/cgroup/cpu.max");
+  std::string quota;
+  double period = 0.0;
+  if (limit >> quota >> period && quota != "max" && period > 0.0) {
+    const double allowed = std::ceil(std::strtod(quota.c_str(), nullptr) / period);
+    if (allowed >= 1.0 && allowed < cores) cores = static_cast<unsigned>(allowed);
+  }
+  return cores;
+}
 
 int engine_threads_per_run(const ServiceOptions& options, unsigned cores) {
   if (options.threads_per_run > 0) return options.threads_per_run;

@@ -28,13 +28,19 @@ struct ServiceOptions {
   int threads_per_run = 0;
 };
 
+/// The cores this process may run on: those of its CPU affinity (taskset, docker --cpuset-cpus), and no
+/// more than a cgroup CPU quota allows (docker --cpus), where either is set; at least one.
+unsigned available_cores();
+
 /// The engine threads each run of the service gets: `threads_per_run` when set, else the cores divided among
 /// the workers, at least one. A run's own `threads` is lowered to it, never raised. Runs at once must not ask
 /// for more threads than there are cores: the engine's threads meet at two barriers a step, and a thread
 /// that waits for a core at each one makes the run several times slower. (Two lift benchmarks of two
 /// threads each on this 2-core machine took 420-500 us a step against 85-120 us for two of one thread
-/// each.) Results do not depend on the thread count, so the share changes only the wall time.
-int engine_threads_per_run(const ServiceOptions& options, unsigned cores = std::thread::hardware_concurrency());
+/// each.) The engine's SharingPolicy now finds that out and runs such loops alone, but only after timing
+/// both ways; the share keeps runs predictable, at the price of one idle core for a run left alone at the
+/// end of a stage. Results do not depend on the thread count, so the share changes only the wall time.
+int engine_threads_per_run(const ServiceOptions& options, unsigned cores = available_cores());
 
 /// A running run's progress, for GET /jobs/{id}.
 struct RunningRun {

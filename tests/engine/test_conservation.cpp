@@ -90,7 +90,7 @@ TEST_CASE("1000 elastic frictionless spheres in a closed box keep their energy",
 
 namespace {
 
-engine::Scene settling_scene(int threads) {
+engine::Scene settling_scene(int threads, const engine::SharingPolicy& sharing = {}) {
   engine::Scene s = test::one_material_scene(0.72, 0.56, 0.27, engine::RollingModel::ConstantTorque);
   s.materials[0].youngs_modulus = 5.45e8;
   s.gravity = Vec3(0, 0, -9.81);
@@ -98,12 +98,13 @@ engine::Scene settling_scene(int threads) {
   fill_box(s, 1000, 0.12, 0.008, 0.3, 11);
   s.threads = threads;
   s.min_items_to_share = 0;  // 1000 spheres would otherwise run on one thread whatever `threads` says
+  s.thread_sharing = sharing;
   return s;
 }
 
 // One step at a time, or in runs of advance_steps, whose force passes also start the next step's drift.
-std::vector<Vec3> settle(int threads, bool in_runs = false) {
-  engine::Simulation sim(settling_scene(threads));
+std::vector<Vec3> settle(int threads, bool in_runs = false, const engine::SharingPolicy& sharing = {}) {
+  engine::Simulation sim(settling_scene(threads, sharing));
   if (in_runs) {
     for (int k = 0; k < 3; ++k) sim.advance_steps(1000);
   } else {
@@ -129,6 +130,18 @@ TEST_CASE("a 1000-sphere settling run is bit-identical with 1 and 2 threads, whe
   CHECK(bit_identical(two, again));
   CHECK(bit_identical(one, settle(1, true)));
   CHECK(bit_identical(one, settle(2, true)));
+  // Whether the pool shares its loops or runs them alone (SharingPolicy) changes no bit either: shared all
+  // the way (no look for 2^30 runs), and changing way every few steps (periods of 8-16 runs, looks of 4).
+  engine::SharingPolicy always;
+  always.first_period = always.max_period = 1u << 30;
+  engine::SharingPolicy flipping;
+  flipping.first_period = 8;
+  flipping.max_period = 16;
+  flipping.look_runs = 4;
+  flipping.warm_up_runs = 1;
+  CHECK(bit_identical(one, settle(2, true, always)));
+  CHECK(bit_identical(one, settle(2, true, flipping)));
+  CHECK(bit_identical(one, settle(2, false, flipping)));
   // And something did happen: the pack fell.
   const auto start = settling_scene(1).particles;
   double mean_drop = 0.0;

@@ -1,5 +1,6 @@
 // Guards and set-up errors: each must name what is wrong and where.
 #include <catch2/catch.hpp>
+#include <limits>
 
 #include "engine/errors.hpp"
 #include "engine/simulation.hpp"
@@ -72,6 +73,13 @@ TEST_CASE("a refused batch of added particles leaves the simulation as it was, a
   std::vector<engine::ParticleSpec> bad_template = {test::sphere(Vec3(0.1, 0, 0.05), 0.01)};
   bad_template[0].clump_template = 7;  // no template 7 in this scene
   REQUIRE_THROWS_WITH(sim.add_particles(bad_template), Contains("particles/2/template"));
+  // A position at infinity is refused too (before, it hung sizing the neighbour grid).
+  const std::vector<engine::ParticleSpec> far = {
+      test::sphere(Vec3(std::numeric_limits<double>::infinity(), 0, 0.05), 0.01)};
+  REQUIRE_THROWS_WITH(sim.add_particles(far), Contains("particles/2/position") && Contains("finite"));
+  std::vector<engine::ParticleSpec> unknown = {test::sphere(Vec3(0.1, 0, 0.05), 0.01)};
+  unknown[0].material = 5;
+  REQUIRE_THROWS_WITH(sim.add_particles(unknown), Contains("particles/2/material: unknown material index 5"));
   CHECK(sim.particles().size() == 2);
   CHECK(sim.spheres().position.size() == 2);
   // It goes on as the same scene without the refused calls does, to the bit.

@@ -3,6 +3,8 @@
 #include <catch2/catch.hpp>
 #include <atomic>
 #include <chrono>
+#include <cmath>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -93,19 +95,15 @@ void sleepy_run(ThreadPool& pool, ThreadPool::Schedule& schedule, int any_us, in
   for (auto& c : counts) REQUIRE(c.load() == 1);
 }
 
-}  // namespace
-
-namespace {
-
 // Drives the policy with made-up times: `shared_us` and `alone_us` per chunk of an 8-chunk loop. Returns
 // the way each run was taken.
-std::string drive(ThreadPool::Schedule& s, const ballast::engine::SharingPolicy& p, int runs, double shared_us,
-                  double alone_us) {
+std::string drive(ballast::engine::SharingState& s, const ballast::engine::SharingPolicy& p, int runs,
+                  double shared_us, double alone_us) {
   std::string ways;
   for (int r = 0; r < runs; ++r) {
-    const bool shared = ThreadPool::share_next_run(s, p);
+    const bool shared = s.start_run(p);
     ways += shared ? 'S' : 'A';
-    ThreadPool::note_run(s, p, shared, 8, 8e-6 * (shared ? shared_us : alone_us));
+    s.end_run(p, shared, 8, 8e-6 * (shared ? shared_us : alone_us));
   }
   return ways;
 }
@@ -114,7 +112,7 @@ std::string drive(ThreadPool::Schedule& s, const ballast::engine::SharingPolicy&
 
 TEST_CASE("the sharing policy keeps the faster way, looks at the other less often each time it loses", "[thread_pool]") {
   const ballast::engine::SharingPolicy p = quick_policy();  // periods 20, 40, 80; looks of 6
-  ThreadPool::Schedule s;
+  ballast::engine::SharingState s;
   // Sharing twice as fast: 20 shared, a look of 6 alone, then 40 and 80 shared with looks between.
   CHECK(drive(s, p, 152, 1.0, 2.0) ==
         std::string(20, 'S') + std::string(6, 'A') + std::string(40, 'S') + std::string(6, 'A') +
@@ -125,24 +123,22 @@ TEST_CASE("the sharing policy keeps the faster way, looks at the other less ofte
   // end is slow, and the look after them takes the loop alone.
   CHECK(drive(s, p, 6 + 80 + 6, 4.0, 1.0) == std::string(6, 'A') + std::string(80, 'S') + std::string(6, 'A'));
   CHECK_FALSE(s.shared);
-  // Alone, it looks at sharing after 20 runs again, and 40, and then every 80 (the longest period).
+  CHECK(s.shared_looks == 0);
+  // Alone, it looks at sharing after 20 runs again, and 40, and then every 80 (the longest period). Each
+  // look at sharing is counted: the pool's splits start again from even at it.
   CHECK(drive(s, p, 20 + 6 + 40 + 6, 4.0, 1.0) ==
         std::string(20, 'A') + std::string(6, 'S') + std::string(40, 'A') + std::string(6, 'S'));
   CHECK_FALSE(s.shared);
+  CHECK(s.shared_looks == 2);
   // A look that finds sharing faster, but not by 10% (switch_below 0.9), changes nothing.
   drive(s, p, 80 + 6, 0.95, 1.0);
   CHECK_FALSE(s.shared);
-  // A clear gain brings sharing back at the end of the next look, and the look starts from an even split.
-  s.bounds = {0, 7, 8};
-  s.chunk_seconds = {1e-6, 9e-6};
-  CHECK(drive(s, p, 80, 0.5, 1.0) == std::string(80, 'A'));
-  CHECK(ThreadPool::share_next_run(s, p));
-  CHECK(s.bounds.empty());
-  CHECK(s.chunk_seconds.empty());
-  ThreadPool::note_run(s, p, true, 8, 8e-6 * 0.5);
-  CHECK(drive(s, p, 5, 0.5, 1.0) == "SSSSS");
+  // A clear gain brings sharing back at the end of the next look.
+  CHECK(drive(s, p, 80 + 6, 0.5, 1.0) == std::string(80, 'A') + std::string(6, 'S'));
   CHECK(s.shared);
+  CHECK(s.shared_looks == 4);
   CHECK(drive(s, p, 20, 0.5, 1.0) == std::string(20, 'S'));
+  CHECK(s.alone_runs + s.shared_runs == 152 + 92 + 72 + 86 + 86 + 20);
 }
 
 TEST_CASE("a loop that sharing slows runs on the caller alone", "[thread_pool]") {
@@ -151,10 +147,10 @@ TEST_CASE("a loop that sharing slows runs on the caller alone", "[thread_pool]")
   // A worker's chunk takes 2 ms and the caller's nothing (a stand-in for a worker that waits for a core):
   // alone, a run takes microseconds, on any machine and under any load.
   for (int run = 0; run < 200; ++run) sleepy_run(pool, schedule, 0, 2000);
-  CHECK_FALSE(schedule.shared);
+  CHECK_FALSE(pool.sharing_state().shared);
   // The first period (20 runs) and the looks (6 runs each) are all it shared.
-  CHECK(schedule.shared_runs < 60);
-  CHECK(schedule.alone_runs > 140);
+  CHECK(pool.sharing_state().shared_runs < 60);
+  CHECK(pool.sharing_state().alone_runs > 140);
 }
 
 TEST_CASE("a sharing policy whose looks time nothing is refused", "[thread_pool]") {
@@ -164,4 +160,12 @@ TEST_CASE("a sharing policy whose looks time nothing is refused", "[thread_pool]
   p = quick_policy();
   p.first_period = 2;  // shorter than a look
   CHECK_THROWS_AS(ThreadPool(2, 0, p), std::invalid_argument);
+  p = quick_policy();
+  p.max_period = 4000000000u;  // doubling would wrap
+  CHECK_THROWS_AS(ThreadPool(2, 0, p), std::invalid_argument);
+  for (double bad : {0.0, -1.0, 1.5, std::nan("")}) {
+    p = quick_policy();
+    p.switch_below = bad;
+    CHECK_THROWS_AS(ThreadPool(2, 0, p), std::invalid_argument);
+  }
 }

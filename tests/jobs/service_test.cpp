@@ -1,6 +1,8 @@
 // The service in process with real (tiny) DEM runs: a repose job end to end, and cancel.
 #include "jobs/service.hpp"
 
+#include <sched.h>
+
 #include <catch2/catch.hpp>
 #include <filesystem>
 
@@ -63,6 +65,28 @@ TEST_CASE("the cores are shared out among the workers, never oversubscribed", "[
   CHECK(engine_threads_per_run({"", "", 0, 0}, 2) == 2);  // no workers (an API-only server)
   CHECK(engine_threads_per_run({"", "", 2, 0}, 0) == 1);  // the core count unknown
   CHECK(engine_threads_per_run({"", "", 2, 3}, 2) == 3);  // set by hand: as given
+}
+
+TEST_CASE("the cores counted are those the process may run on", "[jobs][service]") {
+  cpu_set_t all;
+  REQUIRE(sched_getaffinity(0, sizeof all, &all) == 0);
+  const unsigned allowed = available_cores();
+  CHECK(allowed >= 1);
+  CHECK(allowed <= static_cast<unsigned>(CPU_COUNT(&all)));
+  // Pinned to one core (as by taskset -c 0), the service would share out one core, not the host's.
+  cpu_set_t one;
+  CPU_ZERO(&one);
+  for (int cpu = 0; cpu < CPU_SETSIZE; ++cpu) {
+    if (CPU_ISSET(cpu, &all)) {
+      CPU_SET(cpu, &one);
+      break;
+    }
+  }
+  REQUIRE(sched_setaffinity(0, sizeof one, &one) == 0);
+  const unsigned pinned = available_cores();
+  REQUIRE(sched_setaffinity(0, sizeof all, &all) == 0);
+  CHECK(pinned == 1);
+  CHECK(engine_threads_per_run({"", "", 1, 0}, pinned) == 1);
 }
 
 TEST_CASE("a run asking for more threads than its share runs on its share and says so", "[jobs][service]") {
