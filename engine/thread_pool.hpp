@@ -33,8 +33,6 @@ class ThreadPool {
   /// 7.8-7.9 s at 512, 8.4 s when every loop is shared; 9.5-9.7 s on one thread).
   static constexpr std::size_t kDefaultMinItemsToShare = 128;
 
-  using SharingPolicy = engine::SharingPolicy;
-
   /// A pool of `threads` threads in all: the caller of for_each_chunk plus threads - 1 workers.
   /// Loops over fewer than `min_items_to_share` items run on the caller alone.
   explicit ThreadPool(int threads, std::size_t min_items_to_share = kDefaultMinItemsToShare,
@@ -66,27 +64,24 @@ class ThreadPool {
   template <class Body>
   void for_each_chunk(std::size_t chunks, std::size_t items, Body&& body, Schedule* schedule = nullptr) {
     if (chunks == 0) return;
-    if (workers_.empty() || chunks < kMinChunksToShare || items < min_items_to_share_ ||
-        (!schedule && !sharing_state_.share_now())) {
+    if (workers_.empty() || chunks < kMinChunksToShare || items < min_items_to_share_) {
       for (std::size_t c = 0; c < chunks; ++c) body(c);
       return;
     }
-    const ChunkFunction function = [](void* context, std::size_t c) {
-      (*static_cast<std::remove_reference_t<Body>*>(context))(c);
-    };
-    if (!schedule) {
-      run(chunks, function, &body, nullptr);
-      return;
-    }
-    const bool shared = sharing_state_.start_run(sharing_);
+    // A scheduled loop (one of every step's) counts toward the sharing policy's periods and is timed; the
+    // others follow the way of the moment.
+    const bool shared = schedule ? sharing_state_.start_run(sharing_) : sharing_state_.share_now();
     const std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
     if (shared) {
-      run(chunks, function, &body, schedule);
+      run(chunks, [](void* context, std::size_t c) { (*static_cast<std::remove_reference_t<Body>*>(context))(c); },
+          &body, schedule);
     } else {
       for (std::size_t c = 0; c < chunks; ++c) body(c);
     }
-    sharing_state_.end_run(sharing_, shared, chunks,
-                           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    if (schedule) {
+      sharing_state_.end_run(sharing_, shared, chunks,
+                             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    }
   }
 
  private:
