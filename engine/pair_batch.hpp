@@ -86,13 +86,13 @@ struct PairBatchArrays {
     r.lever_j = a.sphere_count[bj] == 1 ? reach_j : (a.arm[j] + g.normal * reach_j).norm();
     r.inverse_inertia_i = a.inverse_smallest_inertia[bi];
     r.inverse_inertia_j = a.inverse_smallest_inertia[bj];
-    r.rolling_radius = g.effective_radius;
+    r.effective_radius = g.effective_radius;
     r.normal_stiffness = cf.normal_stiffness;
-    if (params.rolling_model == RollingModel::ElasticPlastic) {
+    if (has_rolling_spring(params.rolling_model)) {
       r.rolling_inertia = 1.0 / (1.0 / (a.smallest_inertia[bi] + a.mass[bi] * r.lever_i * r.lever_i) +
                                  1.0 / (a.smallest_inertia[bj] + a.mass[bj] * r.lever_j * r.lever_j));
     }
-    const RollingTorque rt = rolling_resistance(params, r, cf.normal_force, a.rolling[p], a.dt);
+    const RollingTorque rt = rolling_resistance(params, r, cf, a.rolling[p], a.dt);
     torque_first += rt.on_i;
     torque_second += rt.on_j;
   }

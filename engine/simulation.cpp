@@ -637,8 +637,8 @@ void Simulation::Impl::compute_forces(bool finish_step, bool drift_next) {
     const PairBatchArrays a = arrays;
     std::uint8_t* const touching = pair_touching.data();
     const std::size_t materials = material_count;
-    // Touching pairs wait here until a batch is full; those of the elastic-plastic rolling model are
-    // computed one by one at once.
+    // Touching pairs wait here until a batch is full; those of a rolling convention the batch does not
+    // compute (PairParameters::batched_rolling) are computed one by one at once.
     constexpr std::size_t kBatch = 64;
     std::uint32_t batch[kBatch];
     double overlap[kBatch];
@@ -670,7 +670,7 @@ void Simulation::Impl::compute_forces(bool finish_step, bool drift_next) {
         continue;
       }
       touching[p] = 1;
-      if (a.table[a.material[i] * materials + a.material[j]].rolling_model == RollingModel::ElasticPlastic) {
+      if (!a.table[a.material[i] * materials + a.material[j]].batched_rolling()) {
         note(static_cast<std::uint32_t>(p), touching_pair_contact(a, static_cast<std::uint32_t>(p)));
         continue;
       }
@@ -769,10 +769,10 @@ void Simulation::Impl::compute_forces(bool finish_step, bool drift_next) {
             r.relative_angular_velocity = B.angular_velocity[b];
             r.lever_i = lone ? reach : (S.arm[i] + arm).norm();  // Eq. (18), as for pairs
             r.inverse_inertia_i = inverse_smallest_inertia[b];
-            r.rolling_radius = radius;
+            r.effective_radius = radius;
             r.rolling_inertia = smallest_inertia[b] + B.mass[b] * r.lever_i * r.lever_i;
             r.normal_stiffness = cf.normal_stiffness;
-            rolling_torque = rolling_resistance(params, r, cf.normal_force, record.rolling, dt).on_i;
+            rolling_torque = rolling_resistance(params, r, cf, record.rolling, dt).on_i;
           }
           force += cf.force;
           torque += normal.cross(cf.force) * -reach + rolling_torque;

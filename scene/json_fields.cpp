@@ -77,22 +77,26 @@ void check_finite(const json& value, const std::string& pointer, int depth = 0) 
     throw SceneFileError(pointer, "nested more than " + std::to_string(kMaxNesting) + " levels deep");
   }
   if (value.is_object()) {
-    for (const auto& [key, child] : value.items()) check_finite(child, child_pointer(pointer, key), depth + 1);
+    for (const auto& [key, child] : value.items())
+      check_finite(child, child_pointer(pointer, key), depth + 1);
   } else if (value.is_array()) {
-    for (std::size_t i = 0; i < value.size(); ++i) check_finite(value[i], child_pointer(pointer, i), depth + 1);
+    for (std::size_t i = 0; i < value.size(); ++i)
+      check_finite(value[i], child_pointer(pointer, i), depth + 1);
   }
 }
 
 }  // namespace
 
-SchemaValidator::SchemaValidator(const std::string& schema_text, const std::map<std::string, std::string>& referenced)
+SchemaValidator::SchemaValidator(const std::string& schema_text,
+                                 const std::map<std::string, std::string>& referenced)
     : schema_(std::make_unique<valijson::Schema>()) {
   const json doc = json::parse(schema_text);
   valijson::SchemaParser parser(valijson::SchemaParser::kDraft7);
   // "$ref": "scene.schema.json#/..." is served from `referenced`, never from a file or the network.
   auto fetch = [&referenced](const std::string& uri) -> const json* {
     const auto it = referenced.find(uri);
-    if (it == referenced.end()) throw std::runtime_error("schema refers to an unknown document '" + uri + "'");
+    if (it == referenced.end())
+      throw std::runtime_error("schema refers to an unknown document '" + uri + "'");
     return new json(json::parse(it->second));
   };
   auto release = [](const json* fetched) { delete fetched; };
@@ -163,17 +167,65 @@ std::vector<engine::Interaction> read_interactions(const json& interactions, con
     interaction.restitution = item.at("restitution").get<double>();
     interaction.static_friction = item.at("static_friction").get<double>();
     interaction.rolling_friction = item.at("rolling_friction").get<double>();
-    if (const auto it = item.find("rolling_model"); it != item.end()) {
-      const auto model = engine::rolling_model_from_name(it->get<std::string>());
-      // The schema lists the same names as the engine's table; this only trips if the two drift apart.
-      if (!model) throw SceneFileError(pointer + "/rolling_model", "unknown rolling model");
-      interaction.rolling_model = *model;
-    }
-    if (const auto it = item.find("rolling_stiffness"); it != item.end()) {
-      interaction.rolling_stiffness = it->get<double>();
-    }
-    read_optional(item, "rolling_damping_ratio", interaction.rolling_damping_ratio);
+    read_rolling_conventions(item, pointer, interaction);
     out.push_back(interaction);
+  }
+  return out;
+}
+
+namespace {
+
+// A named choice: the schema lists the same names as the engine's tables, so an unknown name only trips if
+// the two drift apart.
+template <typename E, typename Lookup>
+void read_choice(const json& item, const std::string& pointer, const char* key, Lookup lookup, E& out) {
+  const auto it = item.find(key);
+  if (it == item.end()) return;
+  const auto value = lookup(it->template get<std::string>());
+  if (!value)
+    throw SceneFileError(pointer + "/" + key, "unknown value '" + it->template get<std::string>() + "'");
+  out = *value;
+}
+
+}  // namespace
+
+void read_rolling_conventions(const json& item, const std::string& pointer, engine::Interaction& out) {
+  read_choice(item, pointer, "rolling_model", engine::rolling_model_from_name, out.rolling_model);
+  read_choice(item, pointer, "rolling_lever", engine::rolling_lever_from_name, out.rolling_lever);
+  read_choice(item, pointer, "rolling_stiffness_basis", engine::rolling_stiffness_basis_from_name,
+              out.rolling_stiffness_basis);
+  read_choice(item, pointer, "rolling_limit_force", engine::rolling_limit_force_from_name,
+              out.rolling_limit_force);
+  if (const auto it = item.find("rolling_torque_cap"); it != item.end())
+    out.rolling_torque_cap = it->get<bool>();
+  if (const auto it = item.find("rolling_stiffness"); it != item.end())
+    out.rolling_stiffness = it->get<double>();
+  read_optional(item, "rolling_damping_ratio", out.rolling_damping_ratio);
+  if (const auto it = item.find("rolling_stiffness_factor"); it != item.end()) {
+    // epsd fixes Ai et al.'s 2.25; a factor given to another model would silently do nothing.
+    if (out.rolling_model != engine::RollingModel::ElasticPlasticScaled) {
+      throw SceneFileError(pointer + "/rolling_stiffness_factor",
+                           "only the 'epsd3' rolling model takes a stiffness factor (epsd uses 2.25)");
+    }
+    out.rolling_stiffness_factor = it->get<double>();
+  }
+}
+
+json rolling_conventions_json(const engine::Interaction& i) {
+  json out = {{"rolling_model", engine::rolling_model_name(i.rolling_model)}};
+  if (i.rolling_model == engine::RollingModel::None) return out;
+  out["rolling_lever"] = engine::rolling_lever_name(i.rolling_lever);
+  if (i.rolling_model == engine::RollingModel::ConstantTorque) {
+    out["rolling_torque_cap"] = i.rolling_torque_cap;
+    return out;
+  }
+  out["rolling_limit_force"] = engine::rolling_limit_force_name(i.rolling_limit_force);
+  if (i.rolling_stiffness) out["rolling_stiffness"] = *i.rolling_stiffness;
+  if (i.rolling_model != engine::RollingModel::ElasticPlasticNoDashpot) {
+    out["rolling_damping_ratio"] = i.rolling_damping_ratio;
+    out["rolling_stiffness_basis"] = engine::rolling_stiffness_basis_name(i.rolling_stiffness_basis);
+    out["rolling_stiffness_factor"] =
+        i.rolling_model == engine::RollingModel::ElasticPlasticScaled ? i.rolling_stiffness_factor : 2.25;
   }
   return out;
 }
@@ -184,11 +236,13 @@ std::vector<engine::ClumpTemplate> read_templates(const json& templates, const s
   std::vector<engine::ClumpTemplate> out;
   for (const auto& [name, item] : templates.items()) {
     const std::string pointer = child_pointer("/templates", name);
-    const int forms = int(item.contains("spheres")) + int(item.contains("stl")) + int(item.contains("builtin"));
+    const int forms =
+        int(item.contains("spheres")) + int(item.contains("stl")) + int(item.contains("builtin"));
     if (forms != 1) throw SceneFileError(pointer, "give exactly one of 'spheres', 'stl' and 'builtin'");
     if (item.contains("spheres")) {
       for (const char* mesh_only : {"scale", "fill_spheres", "fill_min_radius_ratio"}) {
-        if (item.contains(mesh_only)) throw SceneFileError(pointer + "/" + mesh_only, "applies to 'stl' or 'builtin' only");
+        if (item.contains(mesh_only))
+          throw SceneFileError(pointer + "/" + mesh_only, "applies to 'stl' or 'builtin' only");
       }
       engine::ClumpTemplate t{name, {}};
       for (const json& sphere : item.at("spheres")) {
@@ -239,18 +293,21 @@ engine::Grading read_grading(const json& item) {
   const bool curve = item.contains("sieve_sizes") || item.contains("passing_pct");
   const bool classes = item.contains("sizes") || item.contains("mass_fractions");
   if (curve == classes) {
-    throw SceneFileError("/grading", "give either sieve_sizes with passing_pct, or sizes with mass_fractions");
+    throw SceneFileError("/grading",
+                         "give either sieve_sizes with passing_pct, or sizes with mass_fractions");
   }
   const std::string source = item.value("source", std::string("scene file"));
   try {
     if (curve) {
       if (!item.contains("sieve_sizes") || !item.contains("passing_pct"))
         throw SceneFileError("/grading", "a sieve curve needs both sieve_sizes and passing_pct");
-      return engine::grading_from_sieve_curve(numbers(item.at("sieve_sizes")), numbers(item.at("passing_pct")), source);
+      return engine::grading_from_sieve_curve(numbers(item.at("sieve_sizes")),
+                                              numbers(item.at("passing_pct")), source);
     }
     if (!item.contains("sizes") || !item.contains("mass_fractions"))
       throw SceneFileError("/grading", "size classes need both sizes and mass_fractions");
-    return engine::grading_from_size_classes(numbers(item.at("sizes")), numbers(item.at("mass_fractions")), source);
+    return engine::grading_from_size_classes(numbers(item.at("sizes")), numbers(item.at("mass_fractions")),
+                                             source);
   } catch (const engine::SceneError& error) {
     throw SceneFileError("/grading", error.what());
   }

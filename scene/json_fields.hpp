@@ -40,7 +40,8 @@ class SchemaValidator {
  public:
   /// Compiles the schema text; documents its "$ref"s name are looked up in `referenced` (URI -> text).
   /// Throws std::runtime_error for invalid JSON or an unknown referenced document.
-  explicit SchemaValidator(const std::string& schema_text, const std::map<std::string, std::string>& referenced = {});
+  explicit SchemaValidator(const std::string& schema_text,
+                           const std::map<std::string, std::string>& referenced = {});
   ~SchemaValidator();
   /// Throws SceneFileError at the most specific offending value (an unknown property name wins over the
   /// missing required one a misspelling also causes), then rejects non-finite numbers, which documents built
@@ -91,17 +92,26 @@ class MaterialTable {
   std::string known_;
 };
 
-
 /// The interactions array at "/interactions": material names resolved, duplicates refused.
-std::vector<engine::Interaction> read_interactions(const nlohmann::json& interactions, const MaterialTable& materials);
+std::vector<engine::Interaction> read_interactions(const nlohmann::json& interactions,
+                                                   const MaterialTable& materials);
+/// The rolling model and its conventions ("rolling_model", "rolling_lever", "rolling_torque_cap",
+/// "rolling_stiffness_basis", "rolling_stiffness_factor", "rolling_limit_force", "rolling_damping_ratio",
+/// "rolling_stiffness") of an interaction or a repose config's "parameters", over what `out` holds.
+void read_rolling_conventions(const nlohmann::json& item, const std::string& pointer,
+                              engine::Interaction& out);
+/// The same fields of an interaction, every one that its rolling model reads, so a result names the
+/// conventions it ran under.
+nlohmann::json rolling_conventions_json(const engine::Interaction& interaction);
 
 /// The templates object at "/templates", in the object's order: given as spheres, or as a stone mesh (paths
 /// relative to `base_dir`) or built-in shape filled with spheres here.
-std::vector<engine::ClumpTemplate> read_templates(const nlohmann::json& templates, const std::string& base_dir);
+std::vector<engine::ClumpTemplate> read_templates(const nlohmann::json& templates,
+                                                  const std::string& base_dir);
 
 /// The index of the template a name refers to, or a refusal at `pointer`.
-std::int32_t template_index(const nlohmann::json& name_value, const std::vector<engine::ClumpTemplate>& templates,
-                            const std::string& pointer);
+std::int32_t template_index(const nlohmann::json& name_value,
+                            const std::vector<engine::ClumpTemplate>& templates, const std::string& pointer);
 
 /// The grading object at "/grading": a sieve curve or size classes.
 engine::Grading read_grading(const nlohmann::json& item);

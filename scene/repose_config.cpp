@@ -67,9 +67,7 @@ std::vector<engine::Interaction> read_pairs(const json& doc, const std::vector<e
   ballast.restitution = p.value("restitution", 0.72);
   ballast.static_friction = p.value("static_friction", 0.56);
   ballast.rolling_friction = p.value("rolling_friction", 0.27);
-  // The schema's enum and the engine's table list the same names.
-  ballast.rolling_model =
-      engine::rolling_model_from_name(p.value("rolling_model", std::string("cdt"))).value_or(engine::RollingModel::ConstantTorque);
+  read_rolling_conventions(p, "/parameters", ballast);
   engine::Interaction floor = ballast;
   floor.material_b = engine::kReposeFloor;
   floor.static_friction = object_or_empty(doc, "floor").value("static_friction", 0.52);

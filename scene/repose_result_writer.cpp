@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "scene/json_fields.hpp"
 #include "scene/result_writer.hpp"
 
 namespace ballast::scene {
@@ -25,12 +26,16 @@ json interaction_json(const engine::Interaction& i, const std::vector<engine::Ma
   json out = {{"materials", {materials.at(i.material_a).name, materials.at(i.material_b).name}},
               {"restitution", i.restitution},
               {"static_friction", i.static_friction},
-              {"rolling_friction", i.rolling_friction},
-              {"rolling_model", engine::rolling_model_name(i.rolling_model)}};
-  if (i.rolling_model == engine::RollingModel::ElasticPlastic) {
-    out["rolling_damping_ratio"] = i.rolling_damping_ratio;
-    if (i.rolling_stiffness) out["rolling_stiffness"] = *i.rolling_stiffness;
-  }
+              {"rolling_friction", i.rolling_friction}};
+  out.update(rolling_conventions_json(i));
+  return out;
+}
+
+json parameters_json(const engine::Interaction& ballast) {
+  json out = {{"restitution", ballast.restitution},
+              {"static_friction", ballast.static_friction},
+              {"rolling_friction", ballast.rolling_friction}};
+  out.update(rolling_conventions_json(ballast));
   return out;
 }
 
@@ -70,11 +75,7 @@ json repose_result_to_json(const engine::ReposeResult& r, const ReposeConfig& co
         {"strip_half_width_diameters", t.heap_rule.strip_half_width_diameters},
         {"min_height_diameters", t.heap_rule.min_height_diameters},
         {"min_heap_fraction", t.heap_rule.min_heap_fraction}}},
-      {"parameters",
-       {{"restitution", ballast.restitution},
-        {"static_friction", ballast.static_friction},
-        {"rolling_friction", ballast.rolling_friction},
-        {"rolling_model", engine::rolling_model_name(ballast.rolling_model)}}},
+      {"parameters", parameters_json(ballast)},
       {"youngs_modulus", t.materials.at(engine::kReposeBallast).youngs_modulus},
       {"materials", std::move(materials)},
       {"interactions", std::move(interactions)},

@@ -89,6 +89,13 @@ TEST_CASE("repose parameters, modulus, shape and interactions are read as the sc
   CHECK(t.heap_rule.directions == 8);
   CHECK(t.seed == 9);
 
+  // The rolling conventions go with the parameters to the ballast-floor pair as well.
+  const scene::ReposeConfig effective =
+      scene::parse_repose_config(json::parse(R"({"parameters": {"rolling_lever": "effective"}})"), kData);
+  CHECK(effective.test.interactions[0].rolling_lever == engine::RollingLever::Effective);
+  CHECK(effective.test.interactions[1].rolling_lever == engine::RollingLever::Effective);
+  CHECK(c.test.interactions[0].rolling_lever == engine::RollingLever::Contact);
+
   const scene::ReposeConfig spheres = scene::parse_repose_config(json::parse(R"({"shape": "sphere"})"), kData);
   CHECK(spheres.test.clump_template == engine::kLoneSphere);
   CHECK(spheres.shape == "sphere");

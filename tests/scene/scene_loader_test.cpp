@@ -9,9 +9,11 @@
 #include <variant>
 
 #include "engine/errors.hpp"
+#include "scene/json_fields.hpp"
 #include "scene/schemas.hpp"
 
 using ballast::scene::parse_scene;
+using ballast::scene::rolling_conventions_json;
 using ballast::scene::SceneFileError;
 using nlohmann::json;
 namespace engine = ballast::engine;
@@ -164,6 +166,35 @@ TEST_CASE("the optional extras map onto the scene", "[scene]") {
   CHECK(scene.guards.max_overlap_fraction == 0.1);
   CHECK(scene.time.time_step == 1e-6);
   CHECK(scene.seed == 42);
+}
+
+TEST_CASE("the rolling conventions are read, and a factor only for epsd3", "[scene][rolling]") {
+  json doc = example_without_mesh();
+  json& in = doc["interactions"][0];
+  const engine::Scene defaults = parse_scene(doc, kData);
+  CHECK(defaults.interactions[0].rolling_lever == engine::RollingLever::Contact);
+  CHECK(defaults.interactions[0].rolling_torque_cap);
+  in["rolling_model"] = "epsd3";
+  in["rolling_lever"] = "effective";
+  in["rolling_stiffness_basis"] = "secant";
+  in["rolling_stiffness_factor"] = 3.0;
+  in["rolling_limit_force"] = "absolute";
+  in["rolling_torque_cap"] = false;
+  const engine::Interaction read = parse_scene(doc, kData).interactions[0];
+  CHECK(read.rolling_model == engine::RollingModel::ElasticPlasticScaled);
+  CHECK(read.rolling_lever == engine::RollingLever::Effective);
+  CHECK(read.rolling_stiffness_basis == engine::RollingStiffnessBasis::Secant);
+  CHECK(read.rolling_stiffness_factor == 3.0);
+  CHECK(read.rolling_limit_force == engine::RollingLimitForce::Absolute);
+  CHECK_FALSE(read.rolling_torque_cap);
+  const json written = rolling_conventions_json(read);
+  CHECK(written.at("rolling_lever") == "effective");
+  CHECK(written.at("rolling_stiffness_factor") == 3.0);
+  in["rolling_model"] = "epsd";
+  require_refused(doc, "/interactions/0/rolling_stiffness_factor", "epsd3");
+  in["rolling_lever"] = "centre";
+  in.erase("rolling_stiffness_factor");
+  require_refused(doc, "/interactions/0/rolling_lever", "enum");
 }
 
 TEST_CASE("schema errors name the most specific bad field", "[scene]") {
