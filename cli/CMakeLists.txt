@@ -1,6 +1,7 @@
 # The `ballast` command: git-style subcommands over the engine and the scene-file edge.
 add_executable(ballast
   main.cpp
+  help_texts.cpp
   render_command.cpp
   repose_command.cpp
   run_command.cpp

@@ -2,6 +2,7 @@
 /// The subcommands of `ballast` and what they share: argument errors, scene loading and exit codes.
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "scene/scene_loader.hpp"
@@ -31,6 +32,10 @@ scene::SceneFile load_scene(const std::string& path);
 
 /// The whole of `text` as a finite number, or a UsageError "NAME: 'TEXT' is not a number".
 double parse_number(const std::string& name, const std::string& text);
+
+/// What `ballast COMMAND --help` prints (usage, options, defaults; cli/help_texts.cpp), or empty for a
+/// command that answers --help itself.
+std::string_view command_help(std::string_view command);
 
 /// A subcommand: called with the arguments after its name, returns the exit code, reports errors by throwing.
 using CommandFunction = int (*)(const std::vector<std::string>& args);

@@ -2,6 +2,8 @@
 #include <cmath>
 #include <exception>
 #include <iostream>
+#include <ostream>
+#include <string_view>
 #include <string>
 #include <vector>
 
@@ -76,30 +78,64 @@ constexpr Command kCommands[] = {
     {"help", "", "print this help", help_command},
 };
 
-void print_usage() {
-  std::cerr << "usage: ballast <command> [arguments]\n\ncommands:\n";
+void print_usage(std::ostream& out = std::cerr) {
+  out << "usage: ballast <command> [arguments]   (ballast COMMAND --help for its options)\n\ncommands:\n";
   for (const Command& command : kCommands) {
     const std::string synopsis = std::string(command.name) + " " + command.arguments;
-    std::cerr << "  " << synopsis << std::string(synopsis.size() < 32 ? 32 - synopsis.size() : 1, ' ')
-              << command.summary << "\n";
+    out << "  " << synopsis << std::string(synopsis.size() < 32 ? 32 - synopsis.size() : 1, ' ')
+        << command.summary << "\n";
   }
 }
 
-// Help is for people reading a terminal, not for scripts, so it shares the usage-error exit code.
-int help_command(const std::vector<std::string>&) {
-  print_usage();
-  return kExitBadInput;
+// A command's help: its own text, or its line of the table.
+int print_command_help(const Command& command) {
+  const std::string_view text = command_help(command.name);
+  if (text.empty()) {
+    std::cout << "usage: ballast " << command.name << " " << command.arguments << "\n\n" << command.summary << "\n";
+  } else {
+    std::cout << text;
+  }
+  return kExitOk;
+}
+
+const Command* find_command(const std::string& name) {
+  for (const Command& command : kCommands) {
+    if (name == command.name) return &command;
+  }
+  return nullptr;
+}
+
+// `ballast help [COMMAND]` asks for help, so it succeeds; a bare `ballast` is a usage error.
+int help_command(const std::vector<std::string>& args) {
+  if (args.empty()) {
+    print_usage(std::cout);
+    return kExitOk;
+  }
+  const Command* command = find_command(args[0]);
+  if (!command) throw UsageError("help: unknown command '" + args[0] + "'");
+  return print_command_help(*command);
+}
+
+bool asks_for_help(const std::vector<std::string>& args) {
+  return !args.empty() && (args[0] == "--help" || args[0] == "-h");
 }
 
 int dispatch(int argc, char** argv) {
-  if (argc < 2) return help_command({});
+  if (argc < 2) {
+    print_usage();
+    return kExitBadInput;
+  }
   const std::string name = argv[1];
   const std::vector<std::string> args(argv + 2, argv + argc);
-  for (const Command& command : kCommands) {
-    if (name == command.name) return command.function(args);
+  if (name == "--help" || name == "-h") return help_command({});
+  const Command* command = find_command(name);
+  if (!command) {
+    std::cerr << "error: unknown command '" << name << "'\n";
+    print_usage();
+    return kExitBadInput;
   }
-  std::cerr << "error: unknown command '" << name << "'\n";
-  return help_command({});
+  if (asks_for_help(args) && !command_help(name).empty()) return print_command_help(*command);
+  return command->function(args);
 }
 
 }  // namespace

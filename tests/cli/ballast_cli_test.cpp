@@ -92,7 +92,6 @@ TEST_CASE("a missing scene file exits 2", "[cli]") {
 TEST_CASE("usage errors print the usage and exit 2", "[cli]") {
   TempDir temp;
   const std::vector<std::vector<std::string>> bad_command_lines = {{},
-                                                                   {"help"},
                                                                    {"frobnicate"},
                                                                    {"run"},
                                                                    {"run", "a.json", "b.json"},
@@ -106,6 +105,26 @@ TEST_CASE("usage errors print the usage and exit 2", "[cli]") {
     CHECK_THAT(outcome.err, Catch::Contains("usage: ballast"));
     CHECK(outcome.out.empty());
   }
+}
+
+TEST_CASE("every subcommand answers --help and -h with its usage, exit 0", "[cli]") {
+  // Users look for help there; `serve --help` once answered "--help needs a value".
+  TempDir temp;
+  for (const char* command : {"run", "repose", "render", "shapes", "design", "fit", "optimize", "surface",
+                              "desirability", "ttest", "lab", "serve", "submit", "status", "version"}) {
+    for (const char* flag : {"--help", "-h"}) {
+      INFO("ballast " << command << " " << flag);
+      const Outcome outcome = run_ballast(temp, {command, flag});
+      CHECK(outcome.exit_code == 0);
+      CHECK_THAT(outcome.out, Catch::Contains(std::string("usage: ballast ") + command));
+    }
+  }
+  const Outcome help = run_ballast(temp, {"help"});
+  CHECK(help.exit_code == 0);
+  CHECK_THAT(help.out, Catch::Contains("commands:"));
+  const Outcome serve_help = run_ballast(temp, {"help", "serve"});
+  CHECK(serve_help.exit_code == 0);
+  CHECK_THAT(serve_help.out, Catch::Contains("--threads-per-run"));
 }
 
 TEST_CASE("ballast run drops a clump that settles on the floor and reports its orientation", "[cli][clump]") {

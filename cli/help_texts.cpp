@@ -1,0 +1,140 @@
+// What `ballast COMMAND --help` prints: each subcommand's usage, options and defaults, where a user looks.
+#include <string_view>
+
+#include "cli/commands.hpp"
+
+namespace ballast::cli {
+
+namespace {
+
+struct HelpText {
+  std::string_view command;
+  std::string_view text;
+};
+
+constexpr HelpText kHelp[] = {
+    {"run", R"(usage: ballast run SCENE.json [--out DIR]
+
+Runs a scene file (schemas/scene.schema.json): its rain fill if it has one, then time.duration more.
+  --out DIR   result folder (default ./result): DIR/scene.json is a byte copy of the input,
+              DIR/result.json the particles, wall forces, kinetic energy, warnings and engine version
+Exit codes: 0 done, 2 bad input (the JSON pointer named), 3 the simulation stopped on a guard, 1 other.
+)"},
+    {"repose", R"(usage: ballast repose CONFIG.json [--out DIR]
+
+The injection angle-of-repose test of the seed paper: rain-fill the cylinder to its rim, strike off, lift it,
+let the heap come to rest and measure H and L_i; alpha = arctan(n H / sum L_i) (Eq. 2).
+CONFIG.json follows schemas/repose.schema.json; every field is optional (echo '{}' > c.json is the paper's
+test: 250 x 900 mm cylinder, 10 mm/s, ballast_blocky clumps, parameters 0.72 / 0.56 / 0.27, cdt rolling with
+the contact lever, E = 5.45e8 Pa).
+  --out DIR   result folder (default ./result): config.json, result.json, snapshots/
+Exit codes: 0 done, 2 bad config, 3 the simulation stopped on a guard, 1 other.
+)"},
+    {"render", R"(usage: ballast render STATE.json [options]
+
+Draws a snapshot (DIR/snapshots/*.json) or a repose result.json with OSMesa.
+  --view front|top|iso|EYE:TARGET   default front; EYE:TARGET as x,y,z:x,y,z in metres
+  --size WxH                        default 1024x768
+  --color size|speed|height|clump   default size
+  --ortho                           parallel projection
+  --background RRGGBB               default ffffff
+  --no-walls, --no-scale-bar
+  -o, --out PNG                     the picture
+  --vtu FILE                        the spheres as a ParaView .vtu (give -o, --vtu or both)
+)"},
+    {"shapes", R"(usage: ballast shapes [--spheres N] [--min-radius-ratio R] [--stl FILE --scale S]
+
+Fills the built-in stones (or an STL stone) with spheres and prints how well each clump fits its stone.
+  --spheres N            spheres per clump, 1..10000 (default 20)
+  --min-radius-ratio R   smallest sphere / largest, within 0..1
+  --stl FILE             a closed stone mesh in metres; --scale S multiplies it
+)"},
+    {"design",
+     R"(usage: ballast design bbd|ccd|factorial --factors LETTER:LOW:HIGH[:NAME[:UNIT]],... [options]
+
+Writes a designed experiment's runs as CSV (run,std_order,point_type,A,B,...) or JSON.
+  --center N            centre points (default 3; 0 for factorial)
+  --ccd circumscribed|inscribed|face-centred, --alpha rotatable|A   (ccd)
+  --levels 2|3          (factorial)
+  --randomize SEED      run order from a portable seeded stream
+  --format csv|json     default csv
+)"},
+    {"fit", R"(usage: ballast fit DATA.csv --response Y [options]
+
+Response-surface fit by least squares with ANOVA, lack of fit and fit statistics (FIT.json).
+  --factors LETTER:LOW:HIGH,...   the coding limits (default: the data's range)
+  --model TERMS                   e.g. 1,A,B,AB,A2 (or --select)
+  --select backward               term selection; with --alpha (default 0.1),
+                                  --candidates quadratic|cubic|quartic (default quadratic), --hierarchy on|off (on)
+  --coding coded|actual           default coded
+  --ss partial|sequential         Type III (default) or Type I sums of squares
+  --out FIT.json, --table         write the fit; print the ANOVA table
+)"},
+    {"optimize", R"(usage: ballast optimize FIT.json --target T [--tolerance D] [options]
+
+Settings inside the limits whose prediction is the target: the one nearest the design centre (coded), a
+sample of the solution set and the intervals at each.
+  --tolerance D       half-width of the accepted band (default 0)
+  --fix A=V,...       hold factors; --from A=V,... start point; --check A=V,... judge given settings
+  --samples N         contour samples (default 24)
+  --confidence C      of the intervals (default 0.95)
+)"},
+    {"surface", R"(usage: ballast surface FIT.json --x B --y C [--at A=V,...] [--points N]
+
+Predictions of a fit on a grid over two factors (the others at --at, default the centre).
+  --points N (or --x-points, --y-points)   grid size per axis (default 21)
+)"},
+    {"desirability", R"(usage: ballast desirability --goal FIT.json=GOAL [--goal ...]
+
+Several responses at once (Derringer-Suich). GOAL: target:LOW:T:HIGH, max:LOW:HIGH or min:LOW:HIGH.
+)"},
+    {"ttest",
+     R"(usage: ballast ttest --sample X,X,... (--mu M | --against Y,Y,... | --against-lab LAB.json) [options]
+
+One-sample, Welch (default for two samples), --pooled or --paired t tests, with the interval of the
+difference; --margin D adds the equivalence test (TOST) with margin D.
+  --alpha A (TOST level, default 0.05), --confidence C (default 0.95)
+)"},
+    {"lab", R"(usage: ballast lab repose DATA.json
+
+The laboratory angle of repose from raw H and L_i (schemas/lab_repose.schema.json, units explicit): each
+test's angle (Eq. 2), the mean, sd, se and relative error (Eqs. 3-7).
+)"},
+    {"serve", R"(usage: ballast serve [options]
+
+The job service: a REST API under /api/v1 and the web page at /.
+  --db FILE              SQLite store (default ballast.db)
+  --data DIR             run folders DIR/runs/ID/ and STL stones DIR/stl/ (default ballast-data)
+  --host ADDRESS         default 127.0.0.1
+  --port N               default 8080 (0: any free port, printed at start)
+  --workers N            runs at once (default 2)
+  --threads-per-run N    engine threads per run (default: the usable cores divided among the workers)
+  --web DIR              the page's folder (default the source tree's web/)
+)"},
+    {"submit", R"(usage: ballast submit REQUEST.json [--wait] [--server URL] [--poll SECONDS]
+
+Submits a job (schemas/job_request.schema.json) and prints its id; --wait follows its progress to the end.
+  --server URL    default $BALLAST_SERVER or http://127.0.0.1:8080
+  --poll SECONDS  default 1
+)"},
+    {"status", R"(usage: ballast status ID [--server URL]
+
+Prints a job of the service (state, progress, result).
+  --server URL    default $BALLAST_SERVER or http://127.0.0.1:8080
+)"},
+    {"version", R"(usage: ballast version
+
+Prints the engine version and the commit it was built from (0.1.0+COMMIT, -dirty for uncommitted changes).
+)"},
+};
+
+}  // namespace
+
+std::string_view command_help(std::string_view command) {
+  for (const HelpText& help : kHelp) {
+    if (help.command == command) return help.text;
+  }
+  return {};
+}
+
+}  // namespace ballast::cli
