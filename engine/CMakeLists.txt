@@ -21,7 +21,17 @@ add_library(ballast_engine
 )
 target_include_directories(ballast_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(ballast_engine PUBLIC Eigen3::Eigen Threads::Threads)
-target_compile_definitions(ballast_engine PRIVATE BALLAST_ENGINE_VERSION="${PROJECT_VERSION}")
+
+# engine_version(): the project version and the commit of the source tree, rewritten at every build when it
+# changes (cmake/engine_version.cmake), so a result never names a stale commit.
+set(BALLAST_VERSION_SOURCE ${CMAKE_CURRENT_BINARY_DIR}/engine_version.cpp)
+add_custom_target(ballast_engine_version
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUTPUT=${BALLAST_VERSION_SOURCE}
+          -DVERSION=${PROJECT_VERSION} -P ${PROJECT_SOURCE_DIR}/cmake/engine_version.cmake
+  BYPRODUCTS ${BALLAST_VERSION_SOURCE}
+  COMMENT "engine version from git")
+target_sources(ballast_engine PRIVATE ${BALLAST_VERSION_SOURCE})
+add_dependencies(ballast_engine ballast_engine_version)
 
 # The batched pair law (pair_law.cpp), compiled once per instruction set; pair_batch.cpp picks the widest
 # the processor runs. Each build defines one function only (see the top of pair_law.cpp).

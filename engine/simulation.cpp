@@ -1153,6 +1153,4 @@ double Simulation::kinetic_energy() const {
   return energy;
 }
 
-const char* engine_version() { return BALLAST_ENGINE_VERSION; }
-
 }  // namespace ballast::engine

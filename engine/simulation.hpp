@@ -132,7 +132,8 @@ using ProgressCallback = std::function<void(const Simulation&)>;
 /// wall loads every output interval.
 RunResult run_scene(const Scene& scene, const ProgressCallback& progress = {});
 
-/// The engine's version, stored beside every result.
+/// The engine's version and the commit of its source tree ("0.1.0+3e1b0904e2a1", "-dirty" for a tree with
+/// uncommitted changes; cmake/engine_version.cmake), stored beside every result.
 const char* engine_version();
 
 }  // namespace ballast::engine
