@@ -7,6 +7,7 @@ add_library(ballast_jobs
   job_types.cpp
   pipeline_plan.cpp
   repose_runner.cpp
+  run_table.cpp
   service.cpp
   snapshot_pictures.cpp
   sqlite.cpp

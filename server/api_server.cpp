@@ -9,6 +9,7 @@
 #include "engine/simulation.hpp"
 #include "jobs/errors.hpp"
 #include "jobs/pipeline.hpp"
+#include "jobs/run_table.hpp"
 #include "jobs/snapshot_pictures.hpp"
 #include "render/picture.hpp"
 #include "server/json_views.hpp"
@@ -152,6 +153,29 @@ Reply job_runs(Context& c, const httplib::Request& req) {
   return {200, {{"job_id", job.id}, {"runs", list}}, ""};
 }
 
+// The runs as CSV for R and Design-Expert (jobs/run_table.hpp); ?stage=design|verification|single keeps one stage.
+Reply job_runs_csv(Context& c, const httplib::Request& req) {
+  jobs::Service& s = c.service;
+  const jobs::JobRow job = job_or_404(s, id_of(req, "job"));
+  const std::string stage = req.has_param("stage") ? req.get_param_value("stage") : "";
+  if (!stage.empty() && stage != "design" && stage != "verification" && stage != "single") {
+    throw HttpError(400, "Bad query parameter", "stage: '" + stage + "' is not design, verification or single",
+                    json::array({{{"pointer", "stage"}, {"detail", "design, verification or single"}}}));
+  }
+  std::vector<jobs::RunRow> runs;
+  std::vector<std::string> results;
+  for (const jobs::RunRow& r : s.store().runs_of(job.id)) {
+    if (!stage.empty() && r.stage != stage) continue;
+    runs.push_back(r);
+    results.push_back(s.store().run_result(r.id));
+  }
+  Reply reply;
+  reply.bytes = jobs::run_table_csv(job, runs, results);
+  reply.media_type = "text/csv; charset=utf-8";
+  reply.headers = {{"Content-Disposition", "attachment; filename=\"job-" + std::to_string(job.id) + "-runs.csv\""}};
+  return reply;
+}
+
 Reply job_surface(Context& c, const httplib::Request& req) {
   jobs::Service& s = c.service;
   const jobs::JobRow job = job_or_404(s, id_of(req, "job"));
@@ -236,6 +260,7 @@ const std::vector<Route>& route_table() {
       {"get", "/api/v1/jobs/{id}", R"(/api/v1/jobs/(\d+))", get_job},
       {"post", "/api/v1/jobs/{id}/cancel", R"(/api/v1/jobs/(\d+)/cancel)", cancel_job},
       {"get", "/api/v1/jobs/{id}/runs", R"(/api/v1/jobs/(\d+)/runs)", job_runs},
+      {"get", "/api/v1/jobs/{id}/runs.csv", R"(/api/v1/jobs/(\d+)/runs\.csv)", job_runs_csv},
       {"get", "/api/v1/jobs/{id}/surface", R"(/api/v1/jobs/(\d+)/surface)", job_surface},
       {"get", "/api/v1/runs/{id}", R"(/api/v1/runs/(\d+))", get_run},
       {"get", "/api/v1/runs/{id}/snapshot.png", R"(/api/v1/runs/(\d+)/snapshot\.png)", run_snapshot},

@@ -24,7 +24,7 @@ TEST_CASE("every route the server registers is in the OpenAPI document, and no o
   }
   for (const server::RouteSpec& r : server::ApiServer::routes()) registered.insert({r.method, r.path});
   CHECK(documented == registered);
-  CHECK(registered.size() == 9);
+  CHECK(registered.size() == 10);
 }
 
 TEST_CASE("the OpenAPI document's schemas compile, and the request schemas it names are embedded", "[server][openapi]") {

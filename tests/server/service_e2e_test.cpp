@@ -4,13 +4,16 @@
 #include <sqlite3.h>
 
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <iostream>
 #include <map>
+#include <sstream>
 
 #include "server_process.hpp"
 #include "server_test_support.hpp"
+#include "stats/csv_table.hpp"
 
 using namespace ballast;
 using nlohmann::json;
@@ -147,6 +150,44 @@ TEST_CASE("a tiny calibration end to end: 15 runs, a surface with its ANOVA, an 
       for (const auto& [name, value] : optimum.at("best").at("parameters").items()) CHECK(r.at("parameters").at(name) == value);
     }
   }
+  // The runs as CSV, as R and Design-Expert read them: one row per design run, the factors by letter in
+  // actual units with the same values as the JSON, and the angles.
+  const auto table_response = c.Get((url + "/runs.csv?stage=design").c_str());
+  REQUIRE(table_response);
+  REQUIRE(table_response->status == 200);
+  CHECK_THAT(table_response->get_header_value("Content-Type"), Catch::StartsWith("text/csv"));
+  std::istringstream table_text(table_response->body);
+  const stats::CsvTable table = stats::CsvTable::read(table_text, "runs.csv");
+  REQUIRE(table.rows() == 15);
+  const std::vector<double> restitution = table.numbers("A"), run_ids = table.numbers("run_id");
+  // A run without a heap has an empty angle cell, so the angles are read as text.
+  std::vector<std::string> lines;
+  std::istringstream line_text(table_response->body);
+  for (std::string line; std::getline(line_text, line);) lines.push_back(line);
+  const auto cells = [](const std::string& line) {
+    std::vector<std::string> out(1);
+    for (char ch : line) {
+      if (ch == ',') {
+        out.emplace_back();
+      } else {
+        out.back().push_back(ch);
+      }
+    }
+    return out;
+  };
+  const std::vector<std::string> header = cells(lines.at(0));
+  const auto angle_column = std::find(header.begin(), header.end(), "angle_of_repose_deg") - header.begin();
+  for (std::size_t k = 0; k < table.rows(); ++k) {
+    const json row_run = get(c, "/api/v1/runs/" + std::to_string(static_cast<std::int64_t>(run_ids[k])));
+    CHECK(restitution[k] == row_run.at("parameters").at("restitution").get<double>());
+    const std::string angle = cells(lines.at(k + 1)).at(static_cast<std::size_t>(angle_column));
+    if (row_run.at("angle_of_repose_deg").is_number()) {
+      CHECK(std::stod(angle) == row_run.at("angle_of_repose_deg").get<double>());
+    } else {
+      CHECK(angle.empty());
+    }
+  }
+  check_problem(c.Get((url + "/runs.csv?stage=final").c_str()), 400, "stage");
   CHECK(get(c, "/api/v1/health").at("status") == "ok");
 
   // Stopped cleanly (SIGTERM), the database holds everything the API showed.
