@@ -30,12 +30,10 @@ struct PairParameters {
   RollingStiffnessBasis rolling_stiffness_basis = RollingStiffnessBasis::Tangent;
   double rolling_stiffness_factor = 2.25;
   RollingLimitForce rolling_limit_force = RollingLimitForce::Compressive;
-  /// The default constant-torque law (contact lever, capped), which the batched pair law computes; any other
-  /// rolling convention takes the per-contact law.
+  /// No rolling model or the constant torque (either lever, capped or not), which the batched pair law
+  /// computes; the spring models take the per-contact law.
   bool batched_rolling() const {
-    return rolling_model == RollingModel::None ||
-           (rolling_model == RollingModel::ConstantTorque && rolling_lever == RollingLever::Contact &&
-            rolling_torque_cap);
+    return rolling_model == RollingModel::None || rolling_model == RollingModel::ConstantTorque;
   }
 };
 

@@ -39,6 +39,8 @@ ContactLaw law_for(int lane_width) {
 void set_parameters(Lanes& in, const PairParameters& params, std::size_t begin, std::size_t end) {
   const double damping_prefactor = -contact_detail::kDampingFactor * params.damping_ratio;
   const double rolling = params.rolling_model == RollingModel::ConstantTorque ? 1.0 : 0.0;
+  const double effective = params.rolling_lever == RollingLever::Effective ? 1.0 : 0.0;
+  const double cap = params.rolling_torque_cap ? 1.0 : 0.0;
   for (std::size_t l = begin; l < end; ++l) {
     in.youngs[l] = params.effective_youngs_modulus;
     in.shear[l] = params.effective_shear_modulus;
@@ -47,6 +49,8 @@ void set_parameters(Lanes& in, const PairParameters& params, std::size_t begin, 
     in.static_friction[l] = params.static_friction;
     in.rolling_friction[l] = params.rolling_friction;
     in.rolling[l] = rolling;
+    in.rolling_effective[l] = effective;
+    in.rolling_cap[l] = cap;
   }
 }
 

@@ -21,6 +21,8 @@ struct Lanes {
   // -2 sqrt(5/6) beta, the factor of sqrt(S_n m*) in Eq. (13), and sqrt(S_t / S_n) (PairParameters).
   double damping_prefactor[kLanes], damping_scale[kLanes];
   double static_friction[kLanes], rolling_friction[kLanes], rolling[kLanes];  // rolling: 1 for CDT, 0 none
+  // 1 or 0: the CDT's lever is R* (RollingLever::Effective), and its torque is capped (rolling_torque_cap).
+  double rolling_effective[kLanes], rolling_cap[kLanes];
   // In and out: the tangential spring.
   double hx[kLanes], hy[kLanes], hz[kLanes];
   // Out.

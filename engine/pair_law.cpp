@@ -132,21 +132,34 @@ void BALLAST_PAIR_LAW_NAME(Lanes& in, double dt) {
     const V lever_j = load(in.lone_j + l) != 0.0 ? reach_j : root(ljx * ljx + ljy * ljy + ljz * ljz);
     const V spin_sq = ox * ox + oy * oy + oz * oz;
     const V spin = root(spin_sq);
+    const M capped = load(in.rolling_cap + l) != 0.0;
+    const V inverse_inertia_i = load(in.inverse_inertia_i + l), inverse_inertia_j = load(in.inverse_inertia_j + l);
     const V torque = load(in.rolling_friction + l) * load_n;
-    const V spin_change_per_torque =
-        dt * (lever_i * load(in.inverse_inertia_i + l) + lever_j * load(in.inverse_inertia_j + l));
-    const V magnitude = torque * spin_change_per_torque > spin ? spin / spin_change_per_torque : torque;
+    const V spin_change_per_torque = dt * (lever_i * inverse_inertia_i + lever_j * inverse_inertia_j);
+    const V magnitude = capped & (torque * spin_change_per_torque > spin) ? spin / spin_change_per_torque : torque;
     const V per_spin = magnitude / spin;
-    // No load or no spin: the model's torque is zero, and zero is added.
-    const M turning = (load_n != 0.0) & (spin_sq != 0.0);
     const V on_i = -per_spin * lever_i, on_j = per_spin * lever_j;
+    // The effective lever (constant_torque_effective): M = mu_r F_el R* w/|w| less its part along n, -M on i
+    // and +M on j.
+    const V torque_e = load(in.rolling_friction + l) * elastic_normal * load(in.effective_radius + l);
+    const V spin_change_e = dt * (inverse_inertia_i + inverse_inertia_j);
+    const V magnitude_e = capped & (torque_e * spin_change_e > spin) ? spin / spin_change_e : torque_e;
+    const V per_spin_e = magnitude_e / spin;
+    const V mx0 = ox * per_spin_e, my0 = oy * per_spin_e, mz0 = oz * per_spin_e;
+    const V m_along = nx * mx0 + ny * my0 + nz * mz0;
+    const V mx = mx0 - nx * m_along, my = my0 - ny * m_along, mz = mz0 - nz * m_along;
+    const M effective = load(in.rolling_effective + l) != 0.0;
+    const V ai_x = effective ? -mx : ox * on_i, ai_y = effective ? -my : oy * on_i, ai_z = effective ? -mz : oz * on_i;
+    const V aj_x = effective ? mx : ox * on_j, aj_y = effective ? my : oy * on_j, aj_z = effective ? mz : oz * on_j;
+    // No load or no spin: the model's torque is zero, and zero is added.
+    const M turning = ((effective ? elastic_normal : load_n) != 0.0) & (spin_sq != 0.0);
     const M rolling = load(in.rolling + l) != 0.0;
-    store(in.tix + l, rolling ? tix + (turning ? ox * on_i : zero) : tix);
-    store(in.tiy + l, rolling ? tiy + (turning ? oy * on_i : zero) : tiy);
-    store(in.tiz + l, rolling ? tiz + (turning ? oz * on_i : zero) : tiz);
-    store(in.tjx + l, rolling ? tjx + (turning ? ox * on_j : zero) : tjx);
-    store(in.tjy + l, rolling ? tjy + (turning ? oy * on_j : zero) : tjy);
-    store(in.tjz + l, rolling ? tjz + (turning ? oz * on_j : zero) : tjz);
+    store(in.tix + l, rolling ? tix + (turning ? ai_x : zero) : tix);
+    store(in.tiy + l, rolling ? tiy + (turning ? ai_y : zero) : tiy);
+    store(in.tiz + l, rolling ? tiz + (turning ? ai_z : zero) : tiz);
+    store(in.tjx + l, rolling ? tjx + (turning ? aj_x : zero) : tjx);
+    store(in.tjy + l, rolling ? tjy + (turning ? aj_y : zero) : tjy);
+    store(in.tjz + l, rolling ? tjz + (turning ? aj_z : zero) : tjz);
     store(in.fx + l, fx);
     store(in.fy + l, fy);
     store(in.fz + l, fz);

@@ -33,7 +33,8 @@ struct Contacts {
   std::vector<Vec3> force, torque_first, torque_second;
   std::vector<PairParameters> table;
 
-  explicit Contacts(std::size_t pairs) {
+  // `lever` and `capped`: the constant torque's conventions for the pairs that roll.
+  Contacts(std::size_t pairs, RollingLever lever, bool capped) {
     std::mt19937_64 random(7);
     std::uniform_real_distribution<double> unit(-1.0, 1.0), share(0.0, 1.0);
     const auto vec = [&] { return Vec3(unit(random), unit(random), unit(random)); };
@@ -43,6 +44,8 @@ struct Contacts {
     with_rolling.static_friction = 0.56;
     with_rolling.rolling_friction = 0.27;
     with_rolling.rolling_model = RollingModel::ConstantTorque;
+    with_rolling.rolling_lever = lever;
+    with_rolling.rolling_torque_cap = capped;
     without_rolling.restitution = 0.5;
     without_rolling.static_friction = 0.3;
     without_rolling.rolling_model = RollingModel::None;
@@ -121,7 +124,10 @@ struct Contacts {
 
 TEST_CASE("the batched pair law matches the per-contact law bit for bit", "[contact][pair_batch]") {
   const std::size_t pairs = 203;
-  Contacts reference(pairs);
+  const auto lever = GENERATE(RollingLever::Contact, RollingLever::Effective);
+  const bool capped = GENERATE(true, false);
+  INFO("rolling lever " << rolling_lever_name(lever) << ", torque cap " << capped);
+  Contacts reference(pairs, lever, capped);
   const PairBatchArrays ref = reference.arrays();
   std::vector<double> reference_overlap(pairs);
   std::size_t sliding = 0, pulling = 0;
@@ -142,7 +148,7 @@ TEST_CASE("the batched pair law matches the per-contact law bit for bit", "[cont
       continue;
     }
     for (std::size_t count : {std::size_t{1}, std::size_t{7}, std::size_t{8}, std::size_t{9}, pairs}) {
-      Contacts batch(pairs);
+      Contacts batch(pairs, lever, capped);
       std::vector<std::uint32_t> list(count);
       for (std::size_t k = 0; k < count; ++k) list[k] = static_cast<std::uint32_t>(k * (pairs / count));
       std::vector<double> overlap(count);
