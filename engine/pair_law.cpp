@@ -133,10 +133,12 @@ void BALLAST_PAIR_LAW_NAME(Lanes& in, double dt) {
     const V spin_sq = ox * ox + oy * oy + oz * oz;
     const V spin = root(spin_sq);
     const M capped = load(in.rolling_cap + l) != 0.0;
-    const V inverse_inertia_i = load(in.inverse_inertia_i + l), inverse_inertia_j = load(in.inverse_inertia_j + l);
+    const V inverse_inertia_i = load(in.inverse_inertia_i + l),
+            inverse_inertia_j = load(in.inverse_inertia_j + l);
     const V torque = load(in.rolling_friction + l) * load_n;
     const V spin_change_per_torque = dt * (lever_i * inverse_inertia_i + lever_j * inverse_inertia_j);
-    const V magnitude = capped & (torque * spin_change_per_torque > spin) ? spin / spin_change_per_torque : torque;
+    const V magnitude =
+        capped & (torque * spin_change_per_torque > spin) ? spin / spin_change_per_torque : torque;
     const V per_spin = magnitude / spin;
     const V on_i = -per_spin * lever_i, on_j = per_spin * lever_j;
     // The effective lever (constant_torque_effective): M = mu_r F_el R* w/|w| less its part along n, -M on i
@@ -149,8 +151,10 @@ void BALLAST_PAIR_LAW_NAME(Lanes& in, double dt) {
     const V m_along = nx * mx0 + ny * my0 + nz * mz0;
     const V mx = mx0 - nx * m_along, my = my0 - ny * m_along, mz = mz0 - nz * m_along;
     const M effective = load(in.rolling_effective + l) != 0.0;
-    const V ai_x = effective ? -mx : ox * on_i, ai_y = effective ? -my : oy * on_i, ai_z = effective ? -mz : oz * on_i;
-    const V aj_x = effective ? mx : ox * on_j, aj_y = effective ? my : oy * on_j, aj_z = effective ? mz : oz * on_j;
+    const V ai_x = effective ? -mx : ox * on_i, ai_y = effective ? -my : oy * on_i,
+            ai_z = effective ? -mz : oz * on_i;
+    const V aj_x = effective ? mx : ox * on_j, aj_y = effective ? my : oy * on_j,
+            aj_z = effective ? mz : oz * on_j;
     // No load or no spin: the model's torque is zero, and zero is added.
     const M turning = ((effective ? elastic_normal : load_n) != 0.0) & (spin_sq != 0.0);
     const M rolling = load(in.rolling + l) != 0.0;
