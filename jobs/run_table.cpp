@@ -1,6 +1,7 @@
 #include "jobs/run_table.hpp"
 
 #include <cstdio>
+#include <cstdlib>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -10,10 +11,14 @@ using nlohmann::json;
 
 namespace {
 
-// Shortest text that reads back as the same double, so a table carries the stored bits.
+// The shortest text that reads back as the same double, so a table carries the stored bits and 0.15 stays
+// 0.15.
 std::string number(double value) {
   char text[32];
-  std::snprintf(text, sizeof text, "%.17g", value);
+  for (int digits = 15; digits <= 17; ++digits) {
+    std::snprintf(text, sizeof text, "%.*g", digits, value);
+    if (std::strtod(text, nullptr) == value) break;
+  }
   return text;
 }
 
