@@ -1,9 +1,11 @@
 #include "server/api_server.hpp"
 
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <functional>
 #include <nlohmann/json.hpp>
+#include <regex>
 #include <sstream>
 
 #include "engine/simulation.hpp"
@@ -106,8 +108,19 @@ Reply health(Context& c, const httplib::Request&) {
           ""};
 }
 
+// A job is JSON: a body sent as text/plain or a form is refused before it is read as one.
+void require_json_body(const httplib::Request& req) {
+  const std::string type = req.get_header_value("Content-Type");
+  const std::string media = type.substr(0, type.find(';'));
+  if (media == "application/json") return;
+  throw HttpError(415, "Unsupported media type",
+                  "the body must be application/json, not '" + (type.empty() ? std::string("(none)") : type) + "'",
+                  json::array({{{"pointer", ""}, {"detail", "Content-Type: application/json"}}}));
+}
+
 Reply create_job(Context& c, const httplib::Request& req) {
   jobs::Service& s = c.service;
+  require_json_body(req);
   const jobs::JobRequest request = validate_job_request(req.body);
   const std::int64_t id = s.submit(request);
   const jobs::JobRow job = job_or_404(s, id);
@@ -303,6 +316,54 @@ void mount_web_folder(httplib::Server& http, const std::string& web_dir) {
 
 }  // namespace
 
+namespace {
+
+// Sends a handler's reply, or the problem its exception names.
+void answer(const Route& route, Context& context, const httplib::Request& req, httplib::Response& res) {
+  try {
+    const Reply reply = route.handler(context, req);
+    res.status = reply.status;
+    if (!reply.location.empty()) res.set_header("Location", reply.location);
+    for (const auto& [name, value] : reply.headers) res.set_header(name.c_str(), value);
+    if (!reply.media_type.empty()) {
+      res.set_content(reply.bytes, reply.media_type.c_str());
+    } else {
+      res.set_content(reply.body.dump(2), "application/json");
+    }
+  } catch (...) {
+    send_problem(res, problem_from_current_exception());
+  }
+}
+
+// The methods the API allows on a path ("GET, POST"), empty for a path it does not know.
+std::string allowed_methods(const std::string& path) {
+  std::string allow;
+  for (const Route& route : route_table()) {
+    if (!std::regex_match(path, std::regex(route.pattern))) continue;
+    std::string method = route.method;
+    for (char& ch : method) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
+    if (allow.find(method) == std::string::npos) allow += (allow.empty() ? "" : ", ") + method;
+  }
+  return allow;
+}
+
+// A POST that sends neither Content-Length nor chunked encoding (curl -X POST without -d, the way a user
+// cancels) has an empty body; cpp-httplib 0.11 would answer 400 before routing, so such requests are
+// answered here with the body empty.
+bool answer_bodyless_post(Context& context, const httplib::Request& req, httplib::Response& res) {
+  if (req.method != "POST" || req.has_header("Content-Length") || req.has_header("Transfer-Encoding")) return false;
+  for (const Route& route : route_table()) {
+    if (std::string(route.method) != "post") continue;
+    httplib::Request matched = req;
+    if (!std::regex_match(req.path, matched.matches, std::regex(route.pattern))) continue;
+    answer(route, context, matched, res);
+    return true;
+  }
+  return false;
+}
+
+}  // namespace
+
 ApiServer::ApiServer(jobs::Service& service, ApiOptions options)
     : impl_(std::make_unique<Impl>(service, options.data_dir)) {
   httplib::Server& http = impl_->http;
@@ -311,19 +372,7 @@ ApiServer::ApiServer(jobs::Service& service, ApiOptions options)
   if (!options.web_dir.empty()) mount_web_folder(http, options.web_dir);
   for (const Route& route : route_table()) {
     auto handler = [this, &route](const httplib::Request& req, httplib::Response& res) {
-      try {
-        const Reply reply = route.handler(impl_->context, req);
-        res.status = reply.status;
-        if (!reply.location.empty()) res.set_header("Location", reply.location);
-        for (const auto& [name, value] : reply.headers) res.set_header(name.c_str(), value);
-        if (!reply.media_type.empty()) {
-          res.set_content(reply.bytes, reply.media_type.c_str());
-        } else {
-          res.set_content(reply.body.dump(2), "application/json");
-        }
-      } catch (...) {
-        send_problem(res, problem_from_current_exception());
-      }
+      answer(route, impl_->context, req, res);
     };
     if (std::string(route.method) == "get") {
       http.Get(route.pattern, handler);
@@ -331,11 +380,22 @@ ApiServer::ApiServer(jobs::Service& service, ApiOptions options)
       http.Post(route.pattern, handler);
     }
   }
-  // Statuses the router makes by itself (no route, body too large) get a problem document too; responses
-  // a handler already filled are left as they are.
+  http.set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
+    return answer_bodyless_post(impl_->context, req, res) ? httplib::Server::HandlerResponse::Handled
+                                                          : httplib::Server::HandlerResponse::Unhandled;
+  });
+  // Statuses the router makes by itself (no route, a method the path does not allow, body too large) get a
+  // problem document too; responses a handler already filled are left as they are.
   http.set_error_handler(httplib::Server::HandlerWithResponse(
       [max_body_bytes](const httplib::Request& req, httplib::Response& res) {
         if (!res.body.empty()) return httplib::Server::HandlerResponse::Unhandled;
+        if (res.status == 404) {
+          const std::string allow = allowed_methods(req.path);
+          if (!allow.empty()) {
+            res.status = 405;
+            res.set_header("Allow", allow);
+          }
+        }
         send_problem(res, problem_for_status(res.status, req.path, max_body_bytes));
         return httplib::Server::HandlerResponse::Handled;
       }));

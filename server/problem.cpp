@@ -18,6 +18,7 @@ const char* slug(int status) {
     case 405: return "method-not-allowed";
     case 409: return "conflict";
     case 413: return "payload-too-large";
+    case 415: return "unsupported-media-type";
     case 503: return "unavailable";
     default: return status < 500 ? "client-error" : "server-error";
   }
