@@ -29,6 +29,14 @@ void check(const ReposeTest& t) {
   positive(t.max_settle_time, "max_settle_time");
   if (t.materials.size() != 3) throw SceneError("materials: the repose test needs ballast, floor and cylinder");
   if (t.threads < 1) throw SceneError("threads must be >= 1");
+  const double expected = expected_fill_particles(t);
+  if (!(expected <= t.max_particles)) {
+    std::ostringstream s;
+    s << "about " << expected << " particles would fill a " << t.cylinder_diameter << " x " << t.cylinder_height
+      << " m cylinder with this grading, more than max_particles (" << t.max_particles
+      << "); the paper's 250 x 900 mm test holds about 900";
+    throw SceneError(s.str());
+  }
 }
 
 double active_mass(const ParticleArrays& b) {
@@ -74,6 +82,20 @@ std::size_t moving_bodies(const Simulation& sim, double speed) {
     if (b.active[i] && b.velocity[i].squaredNorm() > speed * speed) ++moving;
   }
   return moving;
+}
+
+double expected_fill_particles(const ReposeTest& t) {
+  constexpr double kPackingFraction = 0.6;
+  const double volume = M_PI * 0.25 * t.cylinder_diameter * t.cylinder_diameter * t.cylinder_height;
+  // Particles per unit of solid volume: sum of f_k E_k[1 / v(d)], v(d) = pi d^3 / 6, with d uniform over
+  // [a, b] in band k (E[1/d^3] = (1/a^2 - 1/b^2) / (2 (b - a))) or d = a for a discrete class.
+  double per_volume = 0.0;
+  for (const Grading::Band& band : t.grading.bands) {
+    const double a = band.smallest, b = band.largest;
+    const double inverse_cube = b > a ? (1.0 / (a * a) - 1.0 / (b * b)) / (2.0 * (b - a)) : 1.0 / (a * a * a);
+    per_volume += band.mass_fraction * 6.0 / M_PI * inverse_cube;
+  }
+  return kPackingFraction * volume * per_volume;
 }
 
 Scene repose_scene(const ReposeTest& t) {

@@ -42,6 +42,9 @@ struct ReposeTest {
   double static_kinetic_energy = 1e-5;       ///< J/kg: the heap counts as static below this
   double max_fill_time = 60.0;               ///< s simulated for the fill before it gives up
   double max_settle_time = 30.0;             ///< s simulated after the cylinder clears before giving up
+  /// The most particles the fill may need (expected_fill_particles): a cylinder or a grading that would
+  /// need more is refused before anything runs, not left to exhaust the memory or the night.
+  double max_particles = 200000.0;
   /// Simulated times (s) at which to keep a snapshot of the particles besides the three the test always
   /// keeps ("filled" after the strike-off, "lift" near the middle of the lift, "final").
   std::vector<double> snapshot_times;
@@ -82,6 +85,12 @@ struct ReposeResult {
 /// on the floor, axis through the origin), the fill of the cylinder to its rim, domain and time step.
 /// Throws SceneError naming the bad setting.
 Scene repose_scene(const ReposeTest& test);
+
+/// About how many particles fill the cylinder to its rim: a packing fraction of 0.6 of its volume in spheres
+/// of the grading's sizes (by mass as the fill draws them: evenly over sizes within a band). Clumps hold less
+/// than their sieve size's sphere, so a clump fill needs somewhat more; the figure is for a limit, not a
+/// prediction.
+double expected_fill_particles(const ReposeTest& test);
 
 /// Runs the whole test. Throws SceneError for bad settings, SimulationError when a guard trips or the
 /// fill does not settle, and RunCancelled when `test.stop` is set.

@@ -164,6 +164,7 @@ ReposeConfig parse_repose_config(const json& doc, const std::string& base_dir) {
   read_optional(doc, "static_kinetic_energy", t.static_kinetic_energy);
   read_optional(doc, "max_fill_time", t.max_fill_time);
   read_optional(doc, "max_settle_time", t.max_settle_time);
+  read_optional(doc, "max_particles", t.max_particles);
   t.seed = doc.value("seed", t.seed);
   t.threads = doc.value("threads", t.threads);
   // What only the whole test can check (a cylinder narrower than the largest stone, say) comes back as a

@@ -59,6 +59,10 @@ TEST_CASE("a scaled repose test fills, strikes off, lifts, settles and measures 
   // Tens to a hundred particles: about 0.6 of the cylinder's 0.785 L over a 20 mm stone's 4.2 mL.
   CHECK(r.body_count >= 50);
   CHECK(r.body_count <= 200);
+  // The estimate that guards against configs too large to run (0.6 of the volume in spheres of the
+  // grading: 125 here) is the fill's count to within a third.
+  INFO("filled " << r.fill.particles << ", estimated " << expected_fill_particles(t));
+  CHECK(expected_fill_particles(t) == Approx(static_cast<double>(r.fill.particles)).epsilon(0.33));
   CHECK(r.sphere_count == r.body_count);
   // The lift ends when the rim clears the column (at most the height at the lift speed, 1 s) and the
   // heap is lower than the column was.
@@ -140,6 +144,13 @@ TEST_CASE("a repose test with a bad setting is refused by name", "[repose]") {
   t = small_test(0.56, 0.27, 1, false);
   t.materials.pop_back();
   CHECK_THROWS_WITH(run_repose_test(t), Catch::Contains("materials"));
+  // A cylinder that would take millions of particles is refused before anything is allocated.
+  t = small_test(0.56, 0.27, 1, false);
+  t.cylinder_diameter = 20.0;
+  t.cylinder_height = 50.0;
+  CHECK_THROWS_WITH(run_repose_test(t), Catch::Contains("max_particles"));
+  t.cylinder_diameter = 1e300;
+  CHECK_THROWS_WITH(run_repose_test(t), Catch::Contains("max_particles"));
 }
 
 TEST_CASE("a repose test stops within a step once its stop flag is set", "[repose]") {

@@ -121,6 +121,12 @@ TEST_CASE("a bad repose config is refused at the offending field", "[scene][repo
   CHECK_THAT(refusal(json::parse(R"({"grading": {"sieve_sizes": [0.02, 0.01], "passing_pct": [0, 100]}})")), Catch::StartsWith("/grading"));
   CHECK_THAT(refusal(json::parse(R"({"interactions": [{"materials": ["ballast", "glass"], "restitution": 0.5,
               "static_friction": 0.5, "rolling_friction": 0}]})")), Catch::StartsWith("/interactions/0/materials/1"));
+  // Configs that would need 10^8 particles or more, refused by the stated limit (max_particles).
+  CHECK_THAT(refusal(json::parse(R"({"cylinder": {"diameter": 20, "height": 50}})")),
+             Catch::StartsWith("/cylinder") && Catch::Contains("max_particles"));
+  CHECK_THAT(refusal(json::parse(R"({"cylinder": {"diameter": 1e300}})")), Catch::StartsWith("/cylinder"));
+  CHECK_THAT(refusal(json::parse(R"({"shape": "sphere", "grading": {"sieve_sizes": [0.0001, 0.0002], "passing_pct": [0, 100]}})")),
+             Catch::StartsWith("/cylinder") && Catch::Contains("max_particles"));
   CHECK_THAT(refusal(json::parse(R"({"directions": 0})")), Catch::StartsWith("/directions"));
   CHECK_THAT(refusal(json::parse(R"({"threads": 1.5})")), Catch::StartsWith("/threads"));
   // A cylinder narrower than the largest stone is refused before the run: a 10 mm tube cannot take the
