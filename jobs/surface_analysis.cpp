@@ -117,7 +117,11 @@ CalibrationAnalysis analyse_design(const JobRequest& r, const std::vector<RunRow
 
   const json& sel = r.full.at("selection");
   const std::string candidates = sel.at("candidates").get<std::string>();
-  const int degree = candidates == "linear" ? 1 : candidates == "interaction" ? 2 : candidates == "cubic" ? 3 : 2;
+  const int degree = candidates == "linear"        ? 1
+                     : candidates == "interaction" ? 2
+                     : candidates == "cubic"       ? 3
+                     : candidates == "quartic"     ? 4
+                                                   : 2;
   std::vector<st::Term> candidate_terms = st::polynomial_terms(factors.size(), degree);
   if (candidates == "interaction") {
     // Two-factor interactions without the squares.

@@ -101,6 +101,32 @@ TEST_CASE("the design stage recovers a known surface, reaches the target and ver
   CHECK_THAT(far.at("status").get<std::string>(), Catch::Contains("closest"));
 }
 
+TEST_CASE("quartic candidates are cut to what a Box-Behnken design estimates, with the aliases said",
+          "[jobs][pipeline]") {
+  // The seed paper's Eq. (20) (actual units) has A2B and A2B2; a job may start from the quartic to look for
+  // such terms. On a BBD, ABC is zero at every run and A3 equals A, so they cannot be estimated and are cut,
+  // each reported with the reason; what remains fits Eq. (20)'s angles at Table 3's points.
+  JobRequest request = normalise_request(json{{"kind", "calibration"},
+                                              {"selection", {{"candidates", "quartic"}, {"hierarchy", false}}}});
+  const auto eq20 = [](const json& p) {
+    const double a = p.at("restitution"), b = p.at("static_friction"), c = p.at("rolling_friction");
+    return 27.73 - 25.63 * b + 216.87 * c + 132.29 * a * b - 566.07 * b * c + 53.91 * b * b - 80.03 * a * a * b -
+           196.04 * a * b * b + 352.53 * b * b * c + 121.58 * a * a * b * b;
+  };
+  std::size_t k = 0;
+  const auto runs = finished_runs(first_stage_runs(request), [&](const json& p) {
+    return eq20(p) + 0.05 * std::sin(static_cast<double>(++k));  // a wobble, so the residual is not zero
+  });
+  const CalibrationAnalysis a = analyse_design(request, runs, "test");
+  const json selection = json::parse(a.surface.selection);
+  CHECK(selection.at("candidates") == "quartic");
+  std::vector<std::string> cut;
+  for (const json& n : selection.at("not_estimable")) cut.push_back(n.at("term"));
+  CHECK_THAT(cut, Catch::VectorContains(std::string("ABC")));
+  CHECK_THAT(cut, Catch::VectorContains(std::string("A3")));
+  CHECK(json::parse(a.surface.statistics).at("r2").get<double>() > 0.99);
+}
+
 TEST_CASE("the design stage fails with the reason when too few runs measured a heap", "[jobs][pipeline]") {
   const JobRequest request = normalise_request(json{{"kind", "calibration"}});
   auto runs = finished_runs(first_stage_runs(request), [](const json&) { return 30.0; });
