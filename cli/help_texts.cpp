@@ -109,6 +109,7 @@ The job service: a REST API under /api/v1 and the web page at /.
   --port N               default 8080 (0: any free port, printed at start)
   --workers N            runs at once (default 2)
   --threads-per-run N    engine threads per run (default: the usable cores divided among the workers)
+  --max-queued-jobs N    jobs queued or running at most; POST /jobs answers 429 beyond (default 100)
   --web DIR              the page's folder (default the source tree's web/)
 )"},
     {"submit", R"(usage: ballast submit REQUEST.json [--wait] [--server URL] [--poll SECONDS]

@@ -36,6 +36,19 @@ class Conflict : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// The queue holds as many unfinished jobs as the service takes (ServiceOptions::max_unfinished_jobs): a
+/// new one must wait, not pile up without end.
+class QueueFull : public std::runtime_error {
+ public:
+  QueueFull(const std::string& what, int retry_after_seconds)
+      : std::runtime_error(what), retry_after_seconds_(retry_after_seconds) {}
+  /// When to try again, for the Retry-After header.
+  int retry_after_seconds() const { return retry_after_seconds_; }
+
+ private:
+  int retry_after_seconds_;
+};
+
 /// The database could not be read or written; the message has SQLite's reason.
 class StoreError : public std::runtime_error {
  public:

@@ -79,6 +79,13 @@ void Service::stop() {
 
 std::int64_t Service::submit(const JobRequest& request) {
   check_request_files(request, stl_folder(options_.data_dir));
+  // Counted before the transaction: two submissions racing past a full queue by one are harmless, a queue
+  // that grows without end is not.
+  if (const std::int64_t unfinished = store_.unfinished_jobs(); unfinished >= options_.max_unfinished_jobs) {
+    throw QueueFull("the queue holds " + std::to_string(unfinished) + " unfinished jobs, the most this server takes (" +
+                        std::to_string(options_.max_unfinished_jobs) + ", --max-queued-jobs); submit again when one finishes",
+                    60);
+  }
   std::int64_t id = 0;
   // The job and its lab data set together: a crash between the two would leave a job without the data its
   // target came from.

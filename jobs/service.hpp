@@ -26,6 +26,8 @@ struct ServiceOptions {
   int workers = 2;                        ///< runs at once
   /// Engine threads per run; 0 shares the machine's cores out among the workers (engine_threads_per_run).
   int threads_per_run = 0;
+  /// Jobs queued or running at most; a further submission is refused (HTTP 429) until one finishes.
+  int max_unfinished_jobs = 100;
 };
 
 /// The cores this process may run on: those of its CPU affinity (taskset, docker --cpuset-cpus), and no

@@ -259,6 +259,13 @@ std::pair<std::int64_t, std::int64_t> Store::run_counts() {
   return {s.integer(0), s.integer(1)};
 }
 
+std::int64_t Store::unfinished_jobs() {
+  std::lock_guard lock(mutex_);
+  Statement s(db_, "SELECT count(*) FROM jobs WHERE state IN ('queued', 'running')");
+  s.step();
+  return s.integer(0);
+}
+
 std::optional<RunRow> Store::claim_next_run(const std::string& engine_version) {
   std::optional<RunRow> claimed;
   transaction([&] {

@@ -86,6 +86,8 @@ class Store {
   std::string run_result(std::int64_t id);
   /// How many runs are in each state, for /health: {queued, running}.
   std::pair<std::int64_t, std::int64_t> run_counts();
+  /// Jobs queued or running.
+  std::int64_t unfinished_jobs();
 
   /// Takes the next queued run (highest job priority, then oldest job, then run order) of a job that is
   /// not final, marks it running and its job running; nullopt when none is waiting.

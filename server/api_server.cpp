@@ -330,6 +330,9 @@ void answer(const Route& route, Context& context, const httplib::Request& req, h
     } else {
       res.set_content(reply.body.dump(2), "application/json");
     }
+  } catch (const jobs::QueueFull& e) {
+    res.set_header("Retry-After", std::to_string(e.retry_after_seconds()));
+    send_problem(res, problem_from_current_exception());
   } catch (...) {
     send_problem(res, problem_from_current_exception());
   }

@@ -19,6 +19,7 @@ const char* slug(int status) {
     case 409: return "conflict";
     case 413: return "payload-too-large";
     case 415: return "unsupported-media-type";
+    case 429: return "too-many-requests";
     case 503: return "unavailable";
     default: return status < 500 ? "client-error" : "server-error";
   }
@@ -59,6 +60,8 @@ Problem problem_from_current_exception() {
     return {404, "Not found", e.what(), json::array()};
   } catch (const jobs::Conflict& e) {
     return {409, "Conflict with the job's state", e.what(), json::array()};
+  } catch (const jobs::QueueFull& e) {
+    return {429, "Too many unfinished jobs", e.what(), json::array()};
   } catch (const jobs::StoreError& e) {
     return {503, "The database is unavailable", e.what(), json::array()};
   } catch (const std::exception& e) {

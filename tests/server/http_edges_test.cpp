@@ -74,3 +74,27 @@ TEST_CASE("a body-less POST cancels, a wrong method is 405 with Allow, a text bo
   CHECK(with_charset->status == 400);  // read as JSON, refused for its kind
   CHECK(server.alive());
 }
+
+TEST_CASE("a full queue answers 429 with Retry-After, and takes jobs again once one is done", "[e2e][http]") {
+  test::ServiceDir dir("e2e-queue-full");
+  test::ServerProcess server(dir.db(), dir.data(), (dir.path / "serve.log").string(), 0,
+                             {"--max-queued-jobs", "2"});
+  httplib::Client c("127.0.0.1", server.port());
+  const std::string body = test::job_data("tiny_repose_job.json").dump();
+  std::string first_url;
+  for (int k = 0; k < 2; ++k) {
+    const auto r = c.Post("/api/v1/jobs", body, "application/json");
+    REQUIRE(r);
+    CHECK(r->status == 201);
+    if (k == 0) first_url = json::parse(r->body).at("url");
+  }
+  const auto full = c.Post("/api/v1/jobs", body, "application/json");
+  REQUIRE(full);
+  CHECK(full->status == 429);
+  CHECK(full->get_header_value("Retry-After") == "60");
+  CHECK_THAT(full->body, Catch::Contains("--max-queued-jobs"));
+  REQUIRE(c.Post((first_url + "/cancel").c_str(), "", "application/json")->status == 200);
+  const auto again = c.Post("/api/v1/jobs", body, "application/json");
+  REQUIRE(again);
+  CHECK(again->status == 201);
+}

@@ -12,22 +12,28 @@
 #include <stdexcept>
 #include <string>
 #include <thread>
+#include <vector>
 
 namespace ballast::test {
 
 /// `ballast serve --port 0` on a database; the port is read from its "listening on" line.
 class ServerProcess {
  public:
-  /// Starts the server and waits (up to 20 s) until it listens.
-  ServerProcess(const std::string& db, const std::string& data, const std::string& log, int workers = 2) : log_(log) {
+  /// Starts the server (with `extra` options after the usual ones) and waits (up to 20 s) until it listens.
+  ServerProcess(const std::string& db, const std::string& data, const std::string& log, int workers = 2,
+                const std::vector<std::string>& extra = {})
+      : log_(log) {
     std::filesystem::remove(log);
     pid_ = ::fork();
     if (pid_ < 0) throw std::runtime_error("fork failed");
     if (pid_ == 0) {
       if (!std::freopen(log.c_str(), "w", stderr)) ::_exit(127);
       const std::string w = std::to_string(workers);
-      ::execl(BALLAST_EXE, BALLAST_EXE, "serve", "--db", db.c_str(), "--data", data.c_str(), "--port", "0", "--workers",
-              w.c_str(), static_cast<char*>(nullptr));
+      std::vector<const char*> argv = {BALLAST_EXE, "serve", "--db", db.c_str(), "--data", data.c_str(),
+                                       "--port", "0", "--workers", w.c_str()};
+      for (const std::string& e : extra) argv.push_back(e.c_str());
+      argv.push_back(nullptr);
+      ::execv(BALLAST_EXE, const_cast<char* const*>(argv.data()));
       ::_exit(127);
     }
     const std::regex listening("listening on http://127\\.0\\.0\\.1:([0-9]+)");
