@@ -9,3 +9,6 @@ add_executable(ballast_bench_stiffness stiffness.cpp)
 target_link_libraries(ballast_bench_stiffness PRIVATE ballast_scene)
 add_executable(ballast_bench_lift lift.cpp)
 target_link_libraries(ballast_bench_lift PRIVATE ballast_scene)
+# The same repose case in ballast and in LIGGGHTS (docs/peer.md); needs `liggghts` (scripts/setup --peer).
+add_executable(ballast_bench_peer peer.cpp liggghts_deck.cpp peer_summary.cpp)
+target_link_libraries(ballast_bench_peer PRIVATE ballast_scene ballast_stats)

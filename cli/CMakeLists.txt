@@ -2,6 +2,7 @@
 add_executable(ballast
   main.cpp
   help_texts.cpp
+  measure_heap_command.cpp
   render_command.cpp
   repose_command.cpp
   run_command.cpp

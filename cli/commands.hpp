@@ -46,5 +46,7 @@ int shapes_command(const std::vector<std::string>& args);  ///< `ballast shapes`
 /// `ballast repose CONFIG.json [--out DIR]`: the injection repose test.
 int repose_command(const std::vector<std::string>& args);
 int render_command(const std::vector<std::string>& args);  ///< `ballast render STATE.json`: PNG and .vtu.
+/// `ballast measure-heap FILE`: a LIGGGHTS dump or x,y,z,r CSV measured by the repose test's heap rule.
+int measure_heap_command(const std::vector<std::string>& args);
 
 }  // namespace ballast::cli

@@ -62,6 +62,8 @@ constexpr Command kCommands[] = {
     {"repose", "CONFIG.json [--out DIR]", "the injection angle-of-repose test; write DIR/result.json", repose_command},
     {"render", "STATE.json [--view V] [--size WxH] [--color F] [--ortho] [-o PNG] [--vtu VTU]",
      "a PNG picture (OSMesa) and/or ParaView .vtu of a particle state", render_command},
+    {"measure-heap", "FILE [--format csv|liggghts] [--json]", "a heap from any code measured by the repose rule",
+     measure_heap_command},
     {"shapes", "[--spheres N] [--min-radius-ratio R] [--stl FILE --scale S]", "ballast shapes filled with spheres", shapes_command},
     {"design", "bbd|ccd|factorial ...", "a designed experiment's runs (CSV or JSON)", design_command},
     {"fit", "DATA.csv --response Y ...", "response-surface fit, ANOVA, term selection (FIT.json)", fit_command},

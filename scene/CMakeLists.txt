@@ -10,6 +10,7 @@ configure_file(schemas.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/schemas.cpp @ONLY)
 
 add_library(ballast_scene
   json_fields.cpp
+  particle_dump.cpp
   repose_config.cpp
   repose_result_writer.cpp
   result_writer.cpp

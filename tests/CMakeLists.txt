@@ -36,7 +36,8 @@ catch_discover_tests(ballast_render_tests TEST_PREFIX "render: ")
 # End-to-end: the real `ballast` executable on a tiny scene.
 file(GLOB CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(ballast_cli_tests ${CLI_TESTS})
-target_link_libraries(ballast_cli_tests PRIVATE ballast_test_main nlohmann_json::nlohmann_json)
+# measure_heap_test.cpp sets the command's output beside engine::measure_heap's for the same spheres.
+target_link_libraries(ballast_cli_tests PRIVATE ballast_test_main ballast_engine nlohmann_json::nlohmann_json)
 target_compile_definitions(ballast_cli_tests PRIVATE BALLAST_EXE="$<TARGET_FILE:ballast>"
                                                      BALLAST_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 add_dependencies(ballast_cli_tests ballast)

@@ -110,8 +110,9 @@ TEST_CASE("usage errors print the usage and exit 2", "[cli]") {
 TEST_CASE("every subcommand answers --help and -h with its usage, exit 0", "[cli]") {
   // Users look for help there; `serve --help` once answered "--help needs a value".
   TempDir temp;
-  for (const char* command : {"run", "repose", "render", "shapes", "design", "fit", "optimize", "surface",
-                              "desirability", "ttest", "lab", "serve", "submit", "status", "version"}) {
+  for (const char* command :
+       {"run", "repose", "render", "measure-heap", "shapes", "design", "fit", "optimize", "surface",
+        "desirability", "ttest", "lab", "serve", "submit", "status", "version"}) {
     for (const char* flag : {"--help", "-h"}) {
       INFO("ballast " << command << " " << flag);
       const Outcome outcome = run_ballast(temp, {command, flag});
