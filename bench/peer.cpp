@@ -277,9 +277,9 @@ void run_ballast(const PeerCase& c, const fs::path& dir, Run& run) {
     // Measured by the code that measures LIGGGHTS's heap, from the spheres left: the engine's own
     // measurement also counts the struck-off particles' sizes into the rule's mean size (a 0.05 deg
     // difference in the slope fit on the default case).
-    run.heap = scene::measure_sphere_heap(remaining_spheres(r.final_particles), placement_of(c.config.test),
-                                          c.config.test.heap_rule);
-    run.heap.stray_bodies += r.body_count - remaining_spheres(r.final_particles).centres.size();  // lost ones
+    const auto remaining = remaining_spheres(r.final_particles);
+    run.heap = scene::measure_sphere_heap(remaining, placement_of(c.config.test), c.config.test.heap_rule);
+    run.heap.stray_bodies += r.body_count - remaining.centres.size();  // lost ones
     run.engine_angle_deg = r.heap.angle_of_repose_deg;
     run.particles = r.body_count;
     run.wall_time = r.wall_time;
