@@ -14,6 +14,7 @@ add_library(ballast_engine
   run_scene.cpp
   sharing_policy.cpp
   simulation.cpp
+  simulation_state.cpp
   stl.cpp
   thread_pool.cpp
   time_step.cpp

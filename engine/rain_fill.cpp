@@ -9,6 +9,7 @@
 
 #include "engine/clump_template.hpp"
 #include "engine/errors.hpp"
+#include "engine/state_io.hpp"
 #include "engine/time_step.hpp"
 
 namespace ballast::engine {
@@ -123,126 +124,137 @@ void prepare_fill_scene(Scene& scene, const FillSpec& fill) {
   if (!scene.neighbor.skin) scene.neighbor.skin = scene.neighbor.skin_fraction * smallest_sphere;
 }
 
-FillResult rain_fill(Simulation& sim, const Scene& scene, const FillSpec& fill, const ProgressCallback& progress) {
+RainFill::RainFill(const Scene& scene, const FillSpec& fill) : fill_(fill) {
   if ((fill.target_mass > 0.0) == (fill.target_height > 0.0))
     throw SceneError("fill: give exactly one of target_mass and target_height (> 0)");
   if (fill.grading.bands.empty()) throw SceneError("fill/grading: no band holds any mass");
   if (!(region_area(fill.region) > 0.0)) throw SceneError("fill/region: the region has no area");
-  const FillShape shape = fill_shape(scene, fill);
-  const double density = scene.materials.at(fill.material).density;
-  const double mass_per_cubed_size = density * shape.volume_per_cubed_size;
+  shape_ = fill_shape(scene, fill);
+  mass_per_cubed_size_ = scene.materials.at(fill.material).density * shape_.volume_per_cubed_size;
   const double largest = largest_size(fill.grading);
   const double gravity = std::max(1e-9, -scene.gravity.z());
-
-  // Sizes come from one seeded sequence; a longer draw repeats a shorter one's start, so it can grow.
-  std::vector<double> sizes;
-  std::size_t next = 0;
-  auto next_size = [&]() {
-    if (next == sizes.size()) {
-      sizes = sample_sizes(fill.grading, std::max<std::size_t>(1024, 2 * sizes.size()), mass_per_cubed_size, fill.seed);
-    }
-    return sizes[next++];
-  };
-  std::mt19937_64 placement(fill.seed * 0x9E3779B97F4A7C15ull + 1);
-
-  const double base = region_base(fill.region);
-  const double slab_height = 2.0 * largest, gap = 0.5 * largest;
+  base_ = region_base(fill.region);
+  slab_height_ = 2.0 * largest;
+  gap_ = 0.5 * largest;
   // Time for a particle to fall through the slab and the gap at the drop speed plus gravity.
-  const double fall = slab_height + gap;
-  const double fall_time =
-      (-fill.drop_speed + std::sqrt(fill.drop_speed * fill.drop_speed + 2.0 * gravity * fall)) / gravity;
-  double inserted_mass = 0.0;
-  std::vector<double> inserted_sizes;
-  bool inserting = true;
-  while (inserting) {
-    if (sim.time() > fill.max_duration) {
-      std::ostringstream s;
-      s << "fill: the target was not reached within " << fill.max_duration << " s (inserted " << inserted_mass
-        << " kg in " << inserted_sizes.size() << " particles): is the region closed at its bottom?";
-      throw SimulationError(s.str());
-    }
-    const ParticleArrays& bodies = sim.particles();
-    double top = base;
-    for (std::size_t b = 0; b < bodies.size(); ++b) {
-      if (bodies.active[b]) top = std::max(top, bodies.position[b].z() + bodies.radius[b]);
-    }
-    const double slab_bottom = top + gap;
-    std::vector<ParticleSpec> batch;
-    std::vector<double> batch_bound;
-    for (;;) {
-      const double size = next_size();
-      const double bound = shape.bound_per_size * size;
-      bool placed = false;
-      ParticleSpec p;
-      for (int attempt = 0; attempt < 40 && !placed; ++attempt) {
-        double x = 0.0, y = 0.0;
-        if (!random_spot(fill.region, bound, placement, x, y)) break;
-        const double z = slab_bottom + bound + (slab_height - 2.0 * bound) * unit_uniform(placement);
-        const Vec3 at(x, y, z);
-        placed = std::none_of(batch.begin(), batch.end(), [&](const ParticleSpec& q) {
-          return (q.position - at).norm() < bound + batch_bound[static_cast<std::size_t>(&q - batch.data())];
-        });
-        p.position = at;
-      }
-      if (!placed) {
-        --next;  // this size waits for the next batch
-        break;
-      }
-      p.material = fill.material;
-      p.velocity = Vec3(0, 0, -fill.drop_speed);
-      if (fill.clump_template == kLoneSphere) {
-        p.radius = 0.5 * size;
-      } else {
-        p.clump_template = fill.clump_template;
-        p.scale = size / shape.sieve_size_per_scale;
-        p.orientation = random_orientation(placement);
-      }
-      batch.push_back(p);
-      batch_bound.push_back(bound);
-      inserted_sizes.push_back(size);
-      inserted_mass += mass_per_cubed_size * size * size * size;
-      if (fill.target_mass > 0.0 && inserted_mass >= fill.target_mass) {
-        inserting = false;
-        break;
-      }
-    }
-    if (batch.empty()) throw SceneError("fill/region: too narrow for the largest particle of the grading");
-    sim.add_particles(batch);
-    sim.advance_to(sim.time() + fall_time);
-    if (progress) progress(sim);
-    if (fill.target_height > 0.0) {
-      // The bed's height: the highest top among particles that have come to rest on it.
-      const ParticleArrays& now = sim.particles();
-      double bed = base;
-      for (std::size_t b = 0; b < now.size(); ++b) {
-        if (now.active[b] && now.velocity[b].norm() < 0.05) bed = std::max(bed, now.position[b].z() + now.radius[b]);
-      }
-      if (bed - base >= fill.target_height) inserting = false;
-    }
-  }
+  const double fall = slab_height_ + gap_;
+  fall_time_ = (-fill.drop_speed + std::sqrt(fill.drop_speed * fill.drop_speed + 2.0 * gravity * fall)) / gravity;
+  placement_.seed(fill.seed * 0x9E3779B97F4A7C15ull + 1);
+}
 
+// Sizes come from one seeded sequence; a longer draw repeats a shorter one's start, so it can grow.
+double RainFill::next_size() {
+  if (next_ == sizes_.size()) resample(std::max<std::size_t>(1024, 2 * sizes_.size()));
+  return sizes_[next_++];
+}
+
+void RainFill::resample(std::size_t count) {
+  sizes_ = count == 0 ? std::vector<double>{} : sample_sizes(fill_.grading, count, mass_per_cubed_size_, fill_.seed);
+}
+
+bool RainFill::advance(Simulation& sim) {
+  if (phase_ == Phase::Inserting) {
+    insert_batch(sim);
+    return true;
+  }
+  if (phase_ == Phase::Done) return false;
   // Settle: kinetic energy per kilogram below the threshold.
-  double total_mass = 0.0;
-  for (std::size_t b = 0; b < sim.particles().size(); ++b) {
-    if (sim.particles().active[b]) total_mass += sim.particles().mass[b];
+  if (sim.kinetic_energy() / total_mass_ <= fill_.settle_kinetic_energy) {
+    phase_ = Phase::Done;
+    return false;
   }
-  while (sim.kinetic_energy() / total_mass > fill.settle_kinetic_energy) {
-    if (sim.time() > fill.max_duration) {
-      std::ostringstream s;
-      s << "fill: the pack did not settle within " << fill.max_duration << " s (kinetic energy "
-        << sim.kinetic_energy() / total_mass << " J/kg, threshold " << fill.settle_kinetic_energy << ")";
-      throw SimulationError(s.str());
-    }
-    sim.advance_to(sim.time() + 0.01);
-    if (progress) progress(sim);
+  if (sim.time() > fill_.max_duration) {
+    std::ostringstream s;
+    s << "fill: the pack did not settle within " << fill_.max_duration << " s (kinetic energy "
+      << sim.kinetic_energy() / total_mass_ << " J/kg, threshold " << fill_.settle_kinetic_energy << ")";
+    throw SimulationError(s.str());
   }
+  sim.advance_to(sim.time() + 0.01);
+  return true;
+}
 
+void RainFill::insert_batch(Simulation& sim) {
+  const FillSpec& fill = fill_;
+  if (sim.time() > fill.max_duration) {
+    std::ostringstream s;
+    s << "fill: the target was not reached within " << fill.max_duration << " s (inserted " << inserted_mass_
+      << " kg in " << inserted_sizes_.size() << " particles): is the region closed at its bottom?";
+    throw SimulationError(s.str());
+  }
+  const ParticleArrays& bodies = sim.particles();
+  double top = base_;
+  for (std::size_t b = 0; b < bodies.size(); ++b) {
+    if (bodies.active[b]) top = std::max(top, bodies.position[b].z() + bodies.radius[b]);
+  }
+  const double slab_bottom = top + gap_;
+  bool inserting = true;
+  std::vector<ParticleSpec> batch;
+  std::vector<double> batch_bound;
+  for (;;) {
+    const double size = next_size();
+    const double bound = shape_.bound_per_size * size;
+    bool placed = false;
+    ParticleSpec p;
+    for (int attempt = 0; attempt < 40 && !placed; ++attempt) {
+      double x = 0.0, y = 0.0;
+      if (!random_spot(fill.region, bound, placement_, x, y)) break;
+      const double z = slab_bottom + bound + (slab_height_ - 2.0 * bound) * unit_uniform(placement_);
+      const Vec3 at(x, y, z);
+      placed = std::none_of(batch.begin(), batch.end(), [&](const ParticleSpec& q) {
+        return (q.position - at).norm() < bound + batch_bound[static_cast<std::size_t>(&q - batch.data())];
+      });
+      p.position = at;
+    }
+    if (!placed) {
+      --next_;  // this size waits for the next batch
+      break;
+    }
+    p.material = fill.material;
+    p.velocity = Vec3(0, 0, -fill.drop_speed);
+    if (fill.clump_template == kLoneSphere) {
+      p.radius = 0.5 * size;
+    } else {
+      p.clump_template = fill.clump_template;
+      p.scale = size / shape_.sieve_size_per_scale;
+      p.orientation = random_orientation(placement_);
+    }
+    batch.push_back(p);
+    batch_bound.push_back(bound);
+    inserted_sizes_.push_back(size);
+    inserted_mass_ += mass_per_cubed_size_ * size * size * size;
+    if (fill.target_mass > 0.0 && inserted_mass_ >= fill.target_mass) {
+      inserting = false;
+      break;
+    }
+  }
+  if (batch.empty()) throw SceneError("fill/region: too narrow for the largest particle of the grading");
+  sim.add_particles(batch);
+  sim.advance_to(sim.time() + fall_time_);
+  if (fill.target_height > 0.0) {
+    // The bed's height: the highest top among particles that have come to rest on it.
+    const ParticleArrays& now = sim.particles();
+    double bed = base_;
+    for (std::size_t b = 0; b < now.size(); ++b) {
+      if (now.active[b] && now.velocity[b].norm() < 0.05) bed = std::max(bed, now.position[b].z() + now.radius[b]);
+    }
+    if (bed - base_ >= fill.target_height) inserting = false;
+  }
+  if (!inserting) {
+    phase_ = Phase::Settling;
+    total_mass_ = 0.0;
+    for (std::size_t b = 0; b < sim.particles().size(); ++b) {
+      if (sim.particles().active[b]) total_mass_ += sim.particles().mass[b];
+    }
+  }
+}
+
+FillResult RainFill::result(const Simulation& sim) const {
   FillResult result;
   const ParticleArrays& bodies = sim.particles();
-  double top = base;
+  double top = base_;
   for (std::size_t b = 0; b < bodies.size(); ++b) {
     if (!bodies.active[b]) continue;
-    if (!inside(fill.region, bodies.position[b])) {
+    if (!inside(fill_.region, bodies.position[b])) {
       ++result.spilled;  // over the rim: neither part of the fill's mass nor of its height
       continue;
     }
@@ -250,15 +262,42 @@ FillResult rain_fill(Simulation& sim, const Scene& scene, const FillSpec& fill, 
     result.mass += bodies.mass[b];
     top = std::max(top, bodies.position[b].z() + bodies.radius[b]);
   }
-  result.fill_height = top - base;
-  result.bulk_density = result.mass / (region_area(fill.region) * result.fill_height);
+  result.fill_height = top - base_;
+  result.bulk_density = result.mass / (region_area(fill_.region) * result.fill_height);
   result.settled_at = sim.time();
   result.kinetic_energy_per_mass = sim.kinetic_energy() / result.mass;
-  result.settle_kinetic_energy = fill.settle_kinetic_energy;
-  result.sieve_sizes = fill.grading.sieve_sizes;
-  result.realised_passing_pct = passing_percent(fill.grading, inserted_sizes, mass_per_cubed_size);
-  result.target_passing_pct = target_passing_percent(fill.grading);
+  result.settle_kinetic_energy = fill_.settle_kinetic_energy;
+  result.sieve_sizes = fill_.grading.sieve_sizes;
+  result.realised_passing_pct = passing_percent(fill_.grading, inserted_sizes_, mass_per_cubed_size_);
+  result.target_passing_pct = target_passing_percent(fill_.grading);
   return result;
+}
+
+void RainFill::save(StateWriter& io) const {
+  io(static_cast<std::uint8_t>(phase_)), io(static_cast<std::uint64_t>(sizes_.size()));
+  io(static_cast<std::uint64_t>(next_)), io(placement_), io(inserted_mass_), io(inserted_sizes_), io(total_mass_);
+}
+
+void RainFill::load(StateReader& io) {
+  std::uint8_t phase = 0;
+  std::uint64_t sampled = 0, next = 0;
+  io(phase), io(sampled), io(next), io(placement_), io(inserted_mass_), io(inserted_sizes_), io(total_mass_);
+  // Every size drawn was inserted, and the draw is at most twice what was used (next_size).
+  if (phase > static_cast<std::uint8_t>(Phase::Done) || next != inserted_sizes_.size() ||
+      sampled > std::max<std::uint64_t>(1024, 2 * next)) {
+    throw SceneError("checkpoint: damaged (the fill's counters)");
+  }
+  phase_ = static_cast<Phase>(phase);
+  resample(static_cast<std::size_t>(sampled));
+  next_ = static_cast<std::size_t>(next);
+}
+
+FillResult rain_fill(Simulation& sim, const Scene& scene, const FillSpec& fill, const ProgressCallback& progress) {
+  RainFill rain(scene, fill);
+  while (rain.advance(sim)) {
+    if (progress) progress(sim);
+  }
+  return rain.result(sim);
 }
 
 }  // namespace ballast::engine

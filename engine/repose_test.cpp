@@ -3,10 +3,16 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <optional>
 #include <sstream>
 
 #include "engine/errors.hpp"
 #include "engine/rain_fill.hpp"
+#include "engine/state_fields.hpp"
+#include "engine/state_io.hpp"
 
 namespace ballast::engine {
 namespace {
@@ -27,6 +33,8 @@ void check(const ReposeTest& t) {
   positive(t.static_kinetic_energy, "static_kinetic_energy");
   positive(t.max_fill_time, "max_fill_time");
   positive(t.max_settle_time, "max_settle_time");
+  if (!(t.checkpoint_interval >= 0.0) || !std::isfinite(t.checkpoint_interval))
+    throw SceneError("checkpoint_interval must be >= 0");
   if (t.materials.size() != 3) throw SceneError("materials: the repose test needs ballast, floor and cylinder");
   if (t.threads < 1) throw SceneError("threads must be >= 1");
   const double expected = expected_fill_particles(t);
@@ -150,145 +158,317 @@ std::vector<std::uint32_t> struck_off_bodies(const ParticleArrays& bodies, const
   return excess;
 }
 
-ReposeResult run_repose_test(const ReposeTest& t, const ReposeProgress& progress) {
-  const auto start = std::chrono::steady_clock::now();
-  const Scene scene = repose_scene(t);
-  Simulation sim(scene);
-  sim.set_stop_flag(t.stop);
-  ReposeResult r;
-  // Requested snapshots, taken at the first look at the run at or after each time.
-  std::vector<double> wanted = t.snapshot_times;
-  std::sort(wanted.begin(), wanted.end());
-  std::size_t next_wanted = 0;
-  std::vector<ParticleSnapshot> requested;
-  auto keep_requested = [&](const Simulation& s) {
-    while (next_wanted < wanted.size() && s.time() >= wanted[next_wanted]) {
-      requested.push_back(take_snapshot(s, "t=" + std::to_string(wanted[next_wanted])));
-      ++next_wanted;
-    }
-  };
-  double sphere_steps = 0.0;
-  auto advance = [&](double duration) {
-    const std::uint64_t before = sim.steps();
-    sim.advance_to(sim.time() + duration);
-    sphere_steps += static_cast<double>(sim.steps() - before) * static_cast<double>(active_count(sim.spheres().active));
-  };
+namespace {
 
-  // 1. Fill to the rim. rain_fill reports after each batch has fallen and during its settle, with the
-  //    particles of that stretch all present, so the sphere-steps are counted exactly there.
-  std::uint64_t counted = sim.steps();
-  r.fill = rain_fill(sim, scene, *scene.fill, [&](const Simulation& s) {
-    sphere_steps += static_cast<double>(s.steps() - counted) * static_cast<double>(active_count(s.spheres().active));
-    counted = s.steps();
-    keep_requested(s);
-    if (progress) progress(ReposePhase::Fill, s);
-  });
-  r.fill_end_time = sim.time();
+constexpr char kCheckpointMagic[] = "ballast repose checkpoint";
+constexpr std::uint32_t kCheckpointFormat = 1;
+
+// The test as a sequence of stretches (a fill batch, a look at the lift or the settle), so that it can
+// write a checkpoint between two of them and a later run can resume there with the same bits.
+class ReposeRun {
+ public:
+  ReposeRun(const ReposeTest& t, const ReposeProgress& progress) : t_(t), progress_(progress), scene_(repose_scene(t)) {
+    wanted_ = t.snapshot_times;
+    std::sort(wanted_.begin(), wanted_.end());
+    start_over();
+  }
+  ReposeRun(const ReposeRun&) = delete;
+  ReposeRun& operator=(const ReposeRun&) = delete;
+
+  ReposeResult run() {
+    const auto start = std::chrono::steady_clock::now();
+    last_checkpoint_ = start;
+    resume();
+    while (p_.phase != Phase::Done) {
+      maybe_checkpoint();
+      const auto stretch_start = std::chrono::steady_clock::now();
+      const Phase phase = p_.phase;
+      switch (phase) {
+        case Phase::Fill: fill_stretch(); break;
+        case Phase::Lift: lift_stretch(); break;
+        case Phase::Settle: settle_stretch(); break;
+        case Phase::Done: break;
+      }
+      const double spent = std::chrono::duration<double>(std::chrono::steady_clock::now() - stretch_start).count();
+      (phase == Phase::Fill ? r_.fill_wall_time : phase == Phase::Lift ? r_.lift_wall_time : r_.settle_wall_time) += spent;
+    }
+    measure();
+    r_.wall_time = p_.earlier_wall_time + std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    std::error_code ignored;
+    if (!t_.checkpoint_file.empty()) std::filesystem::remove(t_.checkpoint_file, ignored);
+    return std::move(p_.result);
+  }
+
+ private:
+  enum class Phase : std::uint8_t { Fill, Lift, Settle, Done };
+
+  void advance(double duration) {
+    const std::uint64_t before = sim_->steps();
+    sim_->advance_to(sim_->time() + duration);
+    p_.sphere_steps +=
+        static_cast<double>(sim_->steps() - before) * static_cast<double>(active_count(sim_->spheres().active));
+  }
+
+  // Requested snapshots, taken at the first look at the run at or after each time.
+  void keep_requested() {
+    while (p_.next_wanted < wanted_.size() && sim_->time() >= wanted_[p_.next_wanted]) {
+      p_.requested.push_back(take_snapshot(*sim_, "t=" + std::to_string(wanted_[p_.next_wanted])));
+      ++p_.next_wanted;
+    }
+  }
+
+  // 1. Fill to the rim. The fill's stretches have its particles all present, so the sphere-steps are
+  //    counted exactly after each.
+  void fill_stretch() {
+    if (rain_->advance(*sim_)) {
+      p_.sphere_steps +=
+          static_cast<double>(sim_->steps() - p_.counted) * static_cast<double>(active_count(sim_->spheres().active));
+      p_.counted = sim_->steps();
+      keep_requested();
+      if (progress_) progress_(ReposePhase::Fill, *sim_);
+      return;
+    }
+    r_.fill = rain_->result(*sim_);
+    r_.fill_end_time = sim_->time();
+    strike_off();
+    begin_lift();
+  }
 
   // 2. Strike off what lies above the rim or outside the cylinder, as the lab levels the fill.
-  const double radius = 0.5 * t.cylinder_diameter;
-  const std::vector<std::uint32_t> excess = struck_off_bodies(sim.particles(), t);
-  sim.remove_bodies(excess);
-  const std::size_t lost_in_fill = sim.lost_particles().size();  // spilled over the rim and rolled far
-  r.struck_off = excess.size() + lost_in_fill;
-  r.body_count = active_count(sim.particles().active);
-  r.sphere_count = active_count(sim.spheres().active);
-  r.mass = active_mass(sim.particles());
-  if (r.body_count == 0) throw SceneError("cylinder: the fill left no particle inside the cylinder");
-  r.snapshots.push_back(take_snapshot(sim, "filled"));
+  void strike_off() {
+    const std::vector<std::uint32_t> excess = struck_off_bodies(sim_->particles(), t_);
+    sim_->remove_bodies(excess);
+    p_.lost_in_fill = sim_->lost_particles().size();  // spilled over the rim and rolled far
+    r_.struck_off = excess.size() + p_.lost_in_fill;
+    r_.body_count = active_count(sim_->particles().active);
+    r_.sphere_count = active_count(sim_->spheres().active);
+    r_.mass = active_mass(sim_->particles());
+    if (r_.body_count == 0) throw SceneError("cylinder: the fill left no particle inside the cylinder");
+    r_.snapshots.push_back(take_snapshot(*sim_, "filled"));
+  }
 
-  // 3. Lift until the cylinder's lower rim clears every particle, then stop it there.
-  r.lift_start_time = sim.time();
-  sim.set_wall_velocity(kReposeCylinderWall, Vec3(0, 0, t.lift_speed));
-  const double lift_limit = r.lift_start_time + (t.cylinder_height + 0.5 * t.cylinder_diameter) / t.lift_speed;
-  // Frames every kLiftFrameInterval, thinned to every other one when there are too many, so the one
-  // nearest the middle of the lift can be kept without knowing in advance when the lift ends.
-  constexpr double kLiftFrameInterval = 0.25;
-  constexpr std::size_t kMaxLiftFrames = 16;
-  std::vector<ParticleSnapshot> lift_frames;
-  double frame_every = kLiftFrameInterval, next_frame = sim.time();
-  for (;;) {
+  // 3. Lift until the cylinder's lower rim clears every particle, then stop it there. Frames every
+  //    kLiftFrameInterval, thinned to every other one when there are too many, so the one nearest the middle
+  //    of the lift can be kept without knowing in advance when the lift ends.
+  static constexpr double kLiftFrameInterval = 0.25;
+  static constexpr std::size_t kMaxLiftFrames = 16;
+
+  void begin_lift() {
+    r_.lift_start_time = sim_->time();
+    sim_->set_wall_velocity(kReposeCylinderWall, Vec3(0, 0, t_.lift_speed));
+    p_.lift_limit = r_.lift_start_time + (t_.cylinder_height + 0.5 * t_.cylinder_diameter) / t_.lift_speed;
+    p_.frame_every = kLiftFrameInterval;
+    p_.next_frame = sim_->time();
+    p_.phase = Phase::Lift;
+  }
+
+  void lift_stretch() {
     advance(kCheckInterval);
-    keep_requested(sim);
-    if (sim.time() >= next_frame) {
-      lift_frames.push_back(take_snapshot(sim, "lift"));
-      next_frame = sim.time() + frame_every;
-      if (lift_frames.size() > kMaxLiftFrames) {
-        for (std::size_t k = 1; k < lift_frames.size() / 2 + 1; ++k) lift_frames[k] = std::move(lift_frames[2 * k]);
-        lift_frames.resize(lift_frames.size() / 2 + 1);
-        frame_every *= 2.0;
+    keep_requested();
+    if (sim_->time() >= p_.next_frame) {
+      p_.lift_frames.push_back(take_snapshot(*sim_, "lift"));
+      p_.next_frame = sim_->time() + p_.frame_every;
+      if (p_.lift_frames.size() > kMaxLiftFrames) {
+        for (std::size_t k = 1; k < p_.lift_frames.size() / 2 + 1; ++k) p_.lift_frames[k] = std::move(p_.lift_frames[2 * k]);
+        p_.lift_frames.resize(p_.lift_frames.size() / 2 + 1);
+        p_.frame_every *= 2.0;
       }
     }
-    if (progress) progress(ReposePhase::Lift, sim);
-    const double rim = sim.wall_displacement(kReposeCylinderWall).z();
-    if (rim > highest_top_under_cylinder(sim.spheres(), radius)) break;
-    if (sim.time() > lift_limit) {
-      r.warnings.push_back("the cylinder was lifted by its height plus its radius and particles still reach into it");
-      break;
+    if (progress_) progress_(ReposePhase::Lift, *sim_);
+    const double rim = sim_->wall_displacement(kReposeCylinderWall).z();
+    const double radius = 0.5 * t_.cylinder_diameter;
+    if (rim > highest_top_under_cylinder(sim_->spheres(), radius)) return end_lift();
+    if (sim_->time() > p_.lift_limit) {
+      r_.warnings.push_back("the cylinder was lifted by its height plus its radius and particles still reach into it");
+      end_lift();
     }
   }
-  sim.set_wall_velocity(kReposeCylinderWall, Vec3::Zero());
-  r.cylinder_clear_time = sim.time();
-  if (!lift_frames.empty()) {
-    const double middle = 0.5 * (r.lift_start_time + r.cylinder_clear_time);
-    const auto nearest = std::min_element(lift_frames.begin(), lift_frames.end(), [&](const auto& a, const auto& b) {
-      return std::abs(a.time - middle) < std::abs(b.time - middle);
-    });
-    r.snapshots.push_back(std::move(*nearest));
+
+  void end_lift() {
+    sim_->set_wall_velocity(kReposeCylinderWall, Vec3::Zero());
+    r_.cylinder_clear_time = sim_->time();
+    if (!p_.lift_frames.empty()) {
+      const double middle = 0.5 * (r_.lift_start_time + r_.cylinder_clear_time);
+      const auto nearest = std::min_element(p_.lift_frames.begin(), p_.lift_frames.end(), [&](const auto& a, const auto& b) {
+        return std::abs(a.time - middle) < std::abs(b.time - middle);
+      });
+      r_.snapshots.push_back(std::move(*nearest));
+    }
+    p_.lift_frames.clear();
+    p_.settle_limit = sim_->time() + t_.max_settle_time;
+    p_.phase = Phase::Settle;
   }
-  lift_frames.clear();
 
   // 4. Leave the heap until it is static: kinetic energy per kilogram below the threshold.
-  const double settle_limit = sim.time() + t.max_settle_time;
-  for (;;) {
-    const double mass = active_mass(sim.particles());
-    r.final_kinetic_energy_per_mass = mass > 0.0 ? sim.kinetic_energy() / mass : 0.0;
-    if (r.final_kinetic_energy_per_mass < t.static_kinetic_energy) {
-      r.static_reached = true;
-      break;
+  void settle_stretch() {
+    const double mass = active_mass(sim_->particles());
+    r_.final_kinetic_energy_per_mass = mass > 0.0 ? sim_->kinetic_energy() / mass : 0.0;
+    if (r_.final_kinetic_energy_per_mass < t_.static_kinetic_energy) {
+      r_.static_reached = true;
+      p_.phase = Phase::Done;
+      return;
     }
-    if (sim.time() > settle_limit) break;
+    if (sim_->time() > p_.settle_limit) {
+      std::ostringstream w;
+      w << "the heap was not static " << t_.max_settle_time << " s after the cylinder cleared (kinetic energy "
+        << r_.final_kinetic_energy_per_mass << " J/kg, threshold " << t_.static_kinetic_energy
+        << "): measured as it stood";
+      r_.warnings.push_back(w.str());
+      p_.phase = Phase::Done;
+      return;
+    }
     advance(kCheckInterval);
-    keep_requested(sim);
-    if (progress) progress(ReposePhase::Settle, sim);
-  }
-  if (!r.static_reached) {
-    std::ostringstream w;
-    w << "the heap was not static " << t.max_settle_time << " s after the cylinder cleared (kinetic energy "
-      << r.final_kinetic_energy_per_mass << " J/kg, threshold " << t.static_kinetic_energy
-      << "): measured as it stood";
-    r.warnings.push_back(w.str());
+    keep_requested();
+    if (progress_) progress_(ReposePhase::Settle, *sim_);
   }
 
   // 5. Measure: every active sphere, each body sized by its sieve size (from its mass and the shape).
-  const ParticleArrays& bodies = sim.particles();
-  const SphereArrays& spheres = sim.spheres();
-  const FillShape shape = fill_shape(scene, *scene.fill);
-  const double mass_per_cubed_size = t.materials[kReposeBallast].density * shape.volume_per_cubed_size;
-  HeapInput in;
-  in.cylinder_radius = radius;
-  in.absent_bodies = sim.lost_particles().size() - lost_in_fill;
-  in.body_sizes.resize(bodies.size());
-  for (std::size_t b = 0; b < bodies.size(); ++b) in.body_sizes[b] = std::cbrt(bodies.mass[b] / mass_per_cubed_size);
-  for (std::size_t k = 0; k < spheres.size(); ++k) {
-    if (!spheres.active[k]) continue;
-    in.centres.push_back(spheres.position[k]);
-    in.radii.push_back(spheres.radius[k]);
-    in.body.push_back(spheres.body[k]);
-  }
-  r.heap = measure_heap(in, t.heap_rule);
+  void measure() {
+    const ParticleArrays& bodies = sim_->particles();
+    const SphereArrays& spheres = sim_->spheres();
+    const FillShape shape = fill_shape(scene_, *scene_.fill);
+    const double mass_per_cubed_size = t_.materials[kReposeBallast].density * shape.volume_per_cubed_size;
+    HeapInput in;
+    in.cylinder_radius = 0.5 * t_.cylinder_diameter;
+    in.absent_bodies = sim_->lost_particles().size() - p_.lost_in_fill;
+    in.body_sizes.resize(bodies.size());
+    for (std::size_t b = 0; b < bodies.size(); ++b) in.body_sizes[b] = std::cbrt(bodies.mass[b] / mass_per_cubed_size);
+    for (std::size_t k = 0; k < spheres.size(); ++k) {
+      if (!spheres.active[k]) continue;
+      in.centres.push_back(spheres.position[k]);
+      in.radii.push_back(spheres.radius[k]);
+      in.body.push_back(spheres.body[k]);
+    }
+    r_.heap = measure_heap(in, t_.heap_rule);
 
-  r.final_particles = bodies;
-  for (ParticleSnapshot& snapshot : requested) r.snapshots.push_back(std::move(snapshot));
-  r.snapshots.push_back(take_snapshot(sim, "final"));
-  r.lost_particles = sim.lost_particles();
-  r.time_step = sim.time_step();
-  r.steps = sim.steps();
-  r.sphere_steps = sphere_steps;
-  r.simulated_time = sim.time();
-  for (const std::string& w : sim.warnings()) r.warnings.push_back(w);
-  r.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return r;
+    r_.final_particles = bodies;
+    for (ParticleSnapshot& snapshot : p_.requested) r_.snapshots.push_back(std::move(snapshot));
+    r_.snapshots.push_back(take_snapshot(*sim_, "final"));
+    r_.lost_particles = sim_->lost_particles();
+    r_.time_step = sim_->time_step();
+    r_.steps = sim_->steps();
+    r_.sphere_steps = p_.sphere_steps;
+    r_.simulated_time = sim_->time();
+    for (const std::string& w : sim_->warnings()) r_.warnings.push_back(w);
+  }
+
+  // The protocol's own state; the simulation and the fill save theirs.
+  template <class Io>
+  void protocol_fields(Io& io) {
+    io(p_.phase), io(p_.sphere_steps), io(p_.counted), io(p_.next_wanted), io(p_.requested), io(p_.lost_in_fill);
+    io(p_.lift_limit), io(p_.frame_every), io(p_.next_frame), io(p_.lift_frames), io(p_.settle_limit);
+    io(r_.fill), io(r_.struck_off), io(r_.body_count), io(r_.sphere_count), io(r_.mass), io(r_.fill_end_time);
+    io(r_.lift_start_time), io(r_.cylinder_clear_time), io(r_.final_kinetic_energy_per_mass), io(r_.warnings);
+    io(r_.snapshots), io(r_.checkpoint_resumes), io(r_.fill_wall_time), io(r_.lift_wall_time), io(r_.settle_wall_time);
+  }
+
+  // A fresh simulation, fill and protocol: the run from its beginning.
+  void start_over() {
+    sim_ = std::make_unique<Simulation>(scene_);
+    sim_->set_stop_flag(t_.stop);
+    rain_.emplace(scene_, *scene_.fill);
+    p_ = Protocol{};
+    p_.counted = sim_->steps();
+  }
+
+  // A checkpoint that cannot be written (a full disk, a folder gone) costs only the ability to resume: the
+  // run goes on, with one warning, and tries again at the next interval.
+  void maybe_checkpoint() {
+    if (t_.checkpoint_file.empty()) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (std::chrono::duration<double>(now - last_checkpoint_).count() < t_.checkpoint_interval) return;
+    last_checkpoint_ = now;
+    const std::filesystem::path file(t_.checkpoint_file);
+    const std::filesystem::path part = file.string() + ".part";
+    std::error_code error;
+    {
+      std::ofstream out(part, std::ios::binary | std::ios::trunc);
+      StateWriter io(out);
+      io(std::string(kCheckpointMagic)), io(kCheckpointFormat), io(std::string(engine_version()));
+      io(t_.checkpoint_key);
+      io(p_.earlier_wall_time + std::chrono::duration<double>(now - run_start_).count());
+      protocol_fields(io);
+      rain_->save(io);
+      try {
+        if (out) sim_->save_state(out);
+      } catch (const SimulationError&) {
+        out.setstate(std::ios::badbit);
+      }
+      out.flush();
+      if (!out) error = std::make_error_code(std::errc::io_error);
+    }
+    // A reader sees the old checkpoint or the new one, never half of one.
+    if (!error) std::filesystem::rename(part, file, error);
+    if (error) {
+      std::filesystem::remove(part, error);
+      if (!checkpoint_warned_) {
+        r_.warnings.push_back("checkpoint: cannot write " + part.string() + " (is the disk full?); the run went on");
+        checkpoint_warned_ = true;
+      }
+    }
+  }
+
+  // Resumes from the checkpoint file if there is one of this config and engine version; a file that does not
+  // match or does not read is set aside with a warning and the run starts from the beginning.
+  void resume() {
+    run_start_ = std::chrono::steady_clock::now();
+    if (t_.checkpoint_file.empty() || !std::filesystem::exists(t_.checkpoint_file)) return;
+    const std::string file = t_.checkpoint_file;
+    try {
+      const std::uint64_t bytes = std::filesystem::file_size(file);
+      std::ifstream in(file, std::ios::binary);
+      StateReader io(in, bytes);
+      std::string magic;
+      io(magic);
+      if (magic != kCheckpointMagic) throw SceneError("checkpoint: not a repose checkpoint");
+      io.expect(kCheckpointFormat, "the checkpoint's format");
+      io.expect(std::string(engine_version()), "the engine version");
+      io.expect(t_.checkpoint_key, "the config");
+      io(p_.earlier_wall_time);
+      protocol_fields(io);
+      rain_->load(io);
+      sim_->load_state(in, bytes);
+      if (p_.phase > Phase::Done) throw SceneError("checkpoint: damaged (the phase)");
+    } catch (const SceneError& error) {
+      start_over();
+      r_.warnings.push_back(std::string(error.what()) + ": " + file + " was not resumed; the run started again");
+      std::error_code ignored;
+      std::filesystem::rename(file, file + ".refused", ignored);
+      return;
+    }
+    ++r_.checkpoint_resumes;
+  }
+
+  // Where the protocol is: everything a checkpoint keeps besides the simulation and the fill.
+  struct Protocol {
+    Phase phase = Phase::Fill;
+    ReposeResult result;
+    std::size_t next_wanted = 0;
+    std::vector<ParticleSnapshot> requested;
+    double sphere_steps = 0.0;
+    std::uint64_t counted = 0;
+    std::size_t lost_in_fill = 0;
+    double lift_limit = 0.0, frame_every = kLiftFrameInterval, next_frame = 0.0, settle_limit = 0.0;
+    std::vector<ParticleSnapshot> lift_frames;
+    double earlier_wall_time = 0.0;  // s of wall time spent before the checkpoint this run resumed from
+  };
+
+  const ReposeTest& t_;
+  ReposeProgress progress_;
+  Scene scene_;
+  std::unique_ptr<Simulation> sim_;
+  std::optional<RainFill> rain_;
+  std::vector<double> wanted_;
+  Protocol p_;
+  ReposeResult& r_ = p_.result;
+  std::chrono::steady_clock::time_point run_start_, last_checkpoint_;
+  bool checkpoint_warned_ = false;
+};
+
+}  // namespace
+
+ReposeResult run_repose_test(const ReposeTest& t, const ReposeProgress& progress) {
+  return ReposeRun(t, progress).run();
 }
 
 }  // namespace ballast::engine

@@ -48,6 +48,15 @@ struct ReposeTest {
   /// Simulated times (s) at which to keep a snapshot of the particles besides the three the test always
   /// keeps ("filled" after the strike-off, "lift" near the middle of the lift, "final").
   std::vector<double> snapshot_times;
+  /// Checkpoints. With a file named, the run writes its whole state there every checkpoint_interval s of
+  /// wall time (0: at every look at the run), between two stretches of the protocol, replacing the file
+  /// whole; a run started with the file present resumes from it and takes the same steps as the run that
+  /// wrote it, to the bit. A file of another engine version or another checkpoint_key (the caller's name
+  /// for the config, its hash say), or one that does not read, is renamed FILE.refused and the run starts
+  /// from the beginning with a warning. The file is removed when the run completes.
+  std::string checkpoint_file;
+  double checkpoint_interval = 300.0;  ///< s of wall time between checkpoints
+  std::string checkpoint_key;
   /// Set from another thread to cancel the run: run_repose_test then throws RunCancelled within a step.
   const std::atomic<bool>* stop = nullptr;
 };
@@ -75,7 +84,11 @@ struct ReposeResult {
   double fill_end_time = 0.0, lift_start_time = 0.0, cylinder_clear_time = 0.0, simulated_time = 0.0;  ///< s
   bool static_reached = false;  ///< kinetic energy fell below static_kinetic_energy within max_settle_time
   double final_kinetic_energy_per_mass = 0.0;  ///< J/kg
-  double wall_time = 0.0;                      ///< s
+  double wall_time = 0.0;  ///< s, over every attempt that led here (resumed runs add their predecessors')
+  std::uint32_t checkpoint_resumes = 0;  ///< times the run was resumed from a checkpoint
+  /// s of wall time in each phase (the strike-off counts to the fill, the measurement to none), over every
+  /// attempt: where a run's time goes.
+  double fill_wall_time = 0.0, lift_wall_time = 0.0, settle_wall_time = 0.0;
   std::vector<std::string> warnings;
   /// "filled", "lift", the requested times in order, and "final".
   std::vector<ParticleSnapshot> snapshots;

@@ -4,8 +4,10 @@
 #include <chrono>
 #include <cstdint>
 #include <functional>
+#include <istream>
 #include <memory>
 #include <optional>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -55,6 +57,15 @@ class Simulation {
   void advance_to(double end_time);
   /// Takes `count` steps, as advance_to does.
   void advance_steps(std::uint64_t count);
+
+  /// Writes the whole state (bodies, contact histories, neighbour lists, the walls' motion, time, warnings)
+  /// between steps: a simulation built from the same scene and loaded from it takes exactly the steps this
+  /// one would (the same bits). Throws SimulationError when the stream fails.
+  void save_state(std::ostream& out) const;
+  /// Replaces the state with one save_state wrote from a simulation of the same scene with the same engine
+  /// version; `bytes` is the stream's length, a bound on what it may hold. Throws SceneError naming what does
+  /// not match or that the stream is damaged; after a throw, build a new simulation rather than use this one.
+  void load_state(std::istream& in, std::uint64_t bytes);
 
   double time() const;
   double time_step() const;

@@ -11,33 +11,13 @@
 #include "engine/ballast_shapes.hpp"
 #include "engine/errors.hpp"
 #include "engine/repose_test.hpp"
+#include "repose_scenes.hpp"
 
 using namespace ballast::engine;
 
 namespace {
 
-// A 100 mm x 150 mm cylinder, particles of 17-22 mm sieve size, the paper's materials at 5.45e8 Pa.
-ReposeTest small_test(double static_friction, double rolling_friction, std::uint64_t seed, bool clumps) {
-  ReposeTest t;
-  t.cylinder_diameter = 0.1;
-  t.cylinder_height = 0.1;
-  t.lift_speed = 0.1;
-  t.materials = {{"ballast", 2600.0, 5.45e8, 0.24}, {"floor", 2600.0, 5.45e8, 0.24}, {"pvc", 1400.0, 5.45e8, 0.38}};
-  t.interactions = {
-      {kReposeBallast, kReposeBallast, 0.72, static_friction, rolling_friction, RollingModel::ConstantTorque, {}, 0.3},
-      {kReposeBallast, kReposeFloor, 0.72, 0.52, rolling_friction, RollingModel::ConstantTorque, {}, 0.3},
-      {kReposeBallast, kReposeCylinder, 0.72, 0.0, 0.0, RollingModel::None, {}, 0.3}};
-  t.grading = grading_from_sieve_curve({0.017, 0.022}, {0.0, 100.0}, "test: one narrow band");
-  if (clumps) {
-    t.templates = {builtin_shape("ballast_blocky", ShapeFillSettings{4}).clump};
-    t.clump_template = 0;
-  }
-  t.seed = seed;
-  t.threads = 1;
-  t.static_kinetic_energy = 1e-4;
-  t.max_settle_time = 5.0;
-  return t;
-}
+using ballast::test::small_test;
 
 double mean_angle(double static_friction, double rolling_friction, bool clumps) {
   double sum = 0.0;
