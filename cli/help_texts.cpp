@@ -20,14 +20,18 @@ Runs a scene file (schemas/scene.schema.json): its rain fill if it has one, then
               DIR/result.json the particles, wall forces, kinetic energy, warnings and engine version
 Exit codes: 0 done, 2 bad input (the JSON pointer named), 3 the simulation stopped on a guard, 1 other.
 )"},
-    {"repose", R"(usage: ballast repose CONFIG.json [--out DIR]
+    {"repose", R"(usage: ballast repose CONFIG.json [--out DIR] [--checkpoint-interval S | --no-checkpoint]
 
 The injection angle-of-repose test of the seed paper: rain-fill the cylinder to its rim, strike off, lift it,
 let the heap come to rest and measure H and L_i; alpha = arctan(n H / sum L_i) (Eq. 2).
 CONFIG.json follows schemas/repose.schema.json; every field is optional (echo '{}' > c.json is the paper's
 test: 250 x 900 mm cylinder, 10 mm/s, ballast_blocky clumps, parameters 0.72 / 0.56 / 0.27, cdt rolling with
 the contact lever, E = 5.45e8 Pa).
-  --out DIR   result folder (default ./result): config.json, result.json, snapshots/
+  --out DIR                  result folder (default ./result): config.json, result.json, snapshots/
+  --checkpoint-interval S    write DIR/checkpoint.bin every S s of wall time (default 300); a run killed part
+                             way and started again with the same config and --out resumes there and gives
+                             the same result to the bit; the file goes once the run completes
+  --no-checkpoint            write none
 Exit codes: 0 done, 2 bad config, 3 the simulation stopped on a guard, 1 other.
 )"},
     {"render", R"(usage: ballast render STATE.json [options]
@@ -110,6 +114,9 @@ The job service: a REST API under /api/v1 and the web page at /.
   --workers N            runs at once (default 2)
   --threads-per-run N    engine threads per run (default: the usable cores divided among the workers)
   --max-queued-jobs N    jobs queued or running at most; POST /jobs answers 429 beyond (default 100)
+  --checkpoint-interval S  s of wall time between a run's checkpoints in DIR/runs/ID/checkpoint.bin (default
+                         300; -1 none): a run cut off by a stop, a crash or a lost machine resumes there
+                         when the service starts again, and gives the result it would have given
   --web DIR              the page's folder (default the source tree's web/)
 )"},
     {"submit", R"(usage: ballast submit REQUEST.json [--wait] [--server URL] [--poll SECONDS]

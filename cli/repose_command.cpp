@@ -17,8 +17,16 @@ namespace ballast::cli {
 
 namespace {
 
+// Kinetic energy per kilogram of the active bodies, the quantity the fill and settle thresholds compare.
+double kinetic_energy_per_mass(const engine::Simulation& sim) {
+  const engine::ParticleArrays& b = sim.particles();
+  double mass = 0.0;
+  for (std::size_t i = 0; i < b.size(); ++i) mass += b.active[i] ? b.mass[i] : 0.0;
+  return mass > 0.0 ? sim.kinetic_energy() / mass : 0.0;
+}
+
 /// One stderr line per phase change and then every `interval` s of simulated time: the phase, the time,
-/// the cylinder's lift and how many particles still move.
+/// the cylinder's lift, how many particles still move and their kinetic energy.
 class ReposeProgressReporter {
  public:
   explicit ReposeProgressReporter(double interval) : interval_(interval) {}
@@ -29,7 +37,8 @@ class ReposeProgressReporter {
     next_report_ = sim.time() + interval_;
     std::cerr << engine::phase_name(phase) << ": t = " << sim.time() << " s, cylinder lifted "
               << sim.wall_displacement(1).z() * 1000.0 << " mm, " << engine::moving_bodies(sim) << " of "
-              << sim.particles().size() << " particles moving\n";
+              << sim.particles().size() << " particles moving, kinetic energy " << kinetic_energy_per_mass(sim)
+              << " J/kg\n";
   }
 
  private:
@@ -43,10 +52,18 @@ class ReposeProgressReporter {
 int repose_command(const std::vector<std::string>& args) {
   std::optional<std::string> config_path;
   std::string out_dir = "result";
+  std::optional<double> checkpoint_interval;
+  bool checkpoints = true;
   for (std::size_t i = 0; i < args.size(); ++i) {
     if (args[i] == "--out") {
       if (i + 1 == args.size()) throw UsageError("--out needs a folder");
       out_dir = args[++i];
+    } else if (args[i] == "--checkpoint-interval") {
+      if (i + 1 == args.size()) throw UsageError("--checkpoint-interval needs a number of seconds");
+      checkpoint_interval = parse_number("--checkpoint-interval", args[++i]);
+      if (*checkpoint_interval < 0.0) throw UsageError("--checkpoint-interval: must be >= 0 s");
+    } else if (args[i] == "--no-checkpoint") {
+      checkpoints = false;
     } else if (!args[i].empty() && args[i][0] == '-') {
       throw UsageError("unknown option '" + args[i] + "' for repose");
     } else if (config_path) {
@@ -64,7 +81,15 @@ int repose_command(const std::vector<std::string>& args) {
   } catch (const scene::SceneFileError& error) {
     throw SceneInputError("config " + *config_path + ": " + error.what());
   }
-  const engine::ReposeTest& test = file.config.test;
+  engine::ReposeTest& test = file.config.test;
+  // A run killed part way resumes when started again with the same --out (and the same config).
+  if (checkpoints) {
+    std::filesystem::create_directories(out_dir);
+    test.checkpoint_file = (std::filesystem::path(out_dir) / "checkpoint.bin").string();
+    test.checkpoint_key = scene::sha256_hex(file.bytes);
+    if (checkpoint_interval) test.checkpoint_interval = *checkpoint_interval;
+    if (std::filesystem::exists(test.checkpoint_file)) std::cerr << "resuming from " << test.checkpoint_file << "\n";
+  }
   std::cerr << "repose test: " << test.cylinder_diameter * 1000.0 << " x " << test.cylinder_height * 1000.0
             << " mm cylinder lifted at " << test.lift_speed * 1000.0 << " mm/s, shape " << file.config.shape
             << ", E = " << test.materials[engine::kReposeBallast].youngs_modulus << " Pa, seed " << test.seed << "\n";

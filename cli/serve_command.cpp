@@ -58,6 +58,8 @@ int serve_command(const std::vector<std::string>& args) {
       options.workers = whole("--workers", v, 0, 256);
     } else if (a == "--threads-per-run") {
       options.threads_per_run = whole("--threads-per-run", v, 0, 256);
+    } else if (a == "--checkpoint-interval") {
+      options.checkpoint_interval = parse_number("--checkpoint-interval", v);
     } else if (a == "--max-queued-jobs") {
       options.max_unfinished_jobs = whole("--max-queued-jobs", v, 1, 1000000);
     } else {

@@ -17,9 +17,14 @@ namespace ballast::jobs {
 
 using nlohmann::json;
 
+void discard_checkpoint(const std::filesystem::path& data_dir, std::int64_t run_id) {
+  std::error_code ignored;
+  std::filesystem::remove(run_folder(data_dir, run_id) / "checkpoint.bin", ignored);
+}
+
 RunOutcome run_repose(const json& config, const std::filesystem::path& data_dir, std::int64_t run_id,
                       const std::atomic<bool>* stop,
-                      const std::function<void(const RunProgress&)>& progress, int max_threads) {
+                      const std::function<void(const RunProgress&)>& progress, const ReposeRunSettings& settings) {
   RunOutcome outcome;
   const std::string bytes = config.dump(2);
   const std::filesystem::path stl_dir = stl_folder(data_dir);
@@ -39,7 +44,15 @@ RunOutcome run_repose(const json& config, const std::filesystem::path& data_dir,
   // Filling an STL stone can take a while: a cancel in the meantime need not wait for the first step.
   if (stop && *stop) throw engine::RunCancelled("the run was cancelled before it started");
   parsed.test.stop = stop;
-  if (max_threads > 0) parsed.test.threads = std::min(parsed.test.threads, max_threads);
+  if (settings.max_threads > 0) parsed.test.threads = std::min(parsed.test.threads, settings.max_threads);
+  const std::string sha = scene::sha256_hex(bytes);
+  const std::filesystem::path run_dir = run_folder(data_dir, run_id);
+  if (settings.checkpoint_interval >= 0.0) {
+    std::filesystem::create_directories(run_dir);
+    parsed.test.checkpoint_file = (run_dir / "checkpoint.bin").string();
+    parsed.test.checkpoint_interval = settings.checkpoint_interval;
+    parsed.test.checkpoint_key = sha;
+  }
   const double lift_duration = parsed.test.cylinder_height / parsed.test.lift_speed;
   const double settle = parsed.test.max_settle_time;
   double lift_start = -1.0;
@@ -54,16 +67,16 @@ RunOutcome run_repose(const json& config, const std::filesystem::path& data_dir,
   try {
     result = engine::run_repose_test(parsed.test, report);
   } catch (const engine::SimulationError& error) {
+    discard_checkpoint(data_dir, run_id);  // a failed run is final: nothing will resume it
     outcome.state = RunState::Failed;
     outcome.error = std::string("simulation stopped: ") + error.what();
     return outcome;
   } catch (const engine::SceneError& error) {
+    discard_checkpoint(data_dir, run_id);
     outcome.state = RunState::Failed;
     outcome.error = std::string("scene: ") + error.what();
     return outcome;
   }
-  const std::string sha = scene::sha256_hex(bytes);
-  const std::filesystem::path run_dir = run_folder(data_dir, run_id);
   std::filesystem::create_directories(run_dir);
   scene::write_repose_result(run_dir.string(), result, parsed, bytes, sha);
   json stored = scene::repose_result_to_json(result, parsed, sha);

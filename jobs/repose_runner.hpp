@@ -22,15 +22,26 @@ struct RunProgress {
   double fraction = 0.0;
 };
 
+/// How the service runs a repose run, whatever its config says.
+struct ReposeRunSettings {
+  /// With > 0 the run uses at most that many engine threads (the result records the number used; the
+  /// angle does not depend on it).
+  int max_threads = 0;
+  /// s of wall time between checkpoints in DATA/runs/RUN_ID/checkpoint.bin, from which a run interrupted
+  /// by a stop, a crash or a killed machine resumes when it is taken again (to the same bits); < 0: none.
+  double checkpoint_interval = 300.0;
+};
+
 /// Runs the repose test of `config` (a repose CONFIG.json object, its STL names relative to DATA/stl/ and
 /// checked again here: the folder may have changed since submission) and writes DATA/runs/RUN_ID/
 /// (config.json, result.json); the result's "result_folder" is "runs/RUN_ID", relative to the data folder.
 /// A config that cannot be built or a simulation that stops on a guard is a failed outcome, not an
-/// exception; a set `stop` throws engine::RunCancelled. With `max_threads` > 0 the run uses at most that
-/// many engine threads whatever its config asks (the result records the number used; the angle does not
-/// depend on it).
+/// exception; a set `stop` throws engine::RunCancelled.
 RunOutcome run_repose(const nlohmann::json& config, const std::filesystem::path& data_dir,
                       std::int64_t run_id, const std::atomic<bool>* stop,
-                      const std::function<void(const RunProgress&)>& progress, int max_threads = 0);
+                      const std::function<void(const RunProgress&)>& progress, const ReposeRunSettings& settings = {});
+
+/// Removes a run's checkpoint (a run cancelled by request or failed: nothing will resume it).
+void discard_checkpoint(const std::filesystem::path& data_dir, std::int64_t run_id);
 
 }  // namespace ballast::jobs

@@ -171,9 +171,10 @@ void Service::execute(const RunRow& run) {
         run_repose(json::parse(run.input), options_.data_dir, run.id, flag.get(), [&](const RunProgress& p) {
           std::lock_guard lock(runs_mutex_);
           running_[run.id].progress = p;
-        }, threads_per_run_);
+        }, ReposeRunSettings{threads_per_run_, options_.checkpoint_interval});
   } catch (const engine::RunCancelled&) {
     interrupted = stopping_;
+    if (!interrupted) discard_checkpoint(options_.data_dir, run.id);  // cancelled by request
     outcome = RunOutcome{};
     outcome.state = RunState::Cancelled;
     outcome.error = "cancelled";

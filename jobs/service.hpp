@@ -28,6 +28,8 @@ struct ServiceOptions {
   int threads_per_run = 0;
   /// Jobs queued or running at most; a further submission is refused (HTTP 429) until one finishes.
   int max_unfinished_jobs = 100;
+  /// s of wall time between a run's checkpoints (ReposeRunSettings); < 0 writes none.
+  double checkpoint_interval = 300.0;
 };
 
 /// The cores this process may run on: those of its CPU affinity (taskset, docker --cpuset-cpus), and no

@@ -1,10 +1,15 @@
 // The service survives its process: SIGKILL mid-calibration, a new server on the same file finishes the
-// job without running finished runs again; cancel over HTTP; `ballast submit --wait` and `ballast status`.
+// job without running finished runs again, and a run cut off part way resumes from its checkpoint; cancel
+// over HTTP; `ballast submit --wait` and `ballast status`.
 #include <catch2/catch.hpp>
+#include <atomic>
 #include <chrono>
+#include <filesystem>
 #include <map>
 
 #include "cli/cli_test_support.hpp"
+#include "jobs/data_folder.hpp"
+#include "jobs/repose_runner.hpp"
 #include "server_process.hpp"
 #include "server_test_support.hpp"
 
@@ -80,6 +85,54 @@ TEST_CASE("after SIGKILL a new server finishes the calibration and keeps the fin
   }
   CHECK(rerun >= 1);  // the runs the kill interrupted were taken again
   CHECK_THAT(second.log_text(), Catch::Contains("queued again") || Catch::Contains("listening"));
+}
+
+TEST_CASE("a run cut off by SIGKILL resumes from its checkpoint and gives the uninterrupted run's angle",
+          "[e2e][restart][checkpoint]") {
+  test::ServiceDir dir("e2e-checkpoint");
+  std::string url;
+  std::int64_t run_id = 0;
+  {
+    // A checkpoint at every look at the run, so that the kill below finds one.
+    test::ServerProcess first(dir.db(), dir.data(), (dir.path / "first.log").string(), 1,
+                              {"--checkpoint-interval", "0"});
+    httplib::Client c("127.0.0.1", first.port());
+    url = post_job(c, test::job_data("tiny_repose_job.json"));
+    // Killed in the lift, past the fill: the resumed run must carry the fill's and the lift's state.
+    REQUIRE(test::wait_for([&] {
+      const json running = get(c, url).at("progress").at("running");
+      if (running.empty() || running.at(0).at("phase") != "lift") return false;
+      run_id = running.at(0).at("run_id").get<std::int64_t>();
+      return true;
+    }, 120));
+    first.stop(SIGKILL);
+  }
+  const auto checkpoint = jobs::run_folder(dir.data(), run_id) / "checkpoint.bin";
+  REQUIRE(std::filesystem::exists(checkpoint));
+
+  test::ServerProcess second(dir.db(), dir.data(), (dir.path / "second.log").string(), 1);
+  httplib::Client c("127.0.0.1", second.port());
+  json job;
+  REQUIRE(test::wait_for([&] {
+    job = get(c, url);
+    return job.at("state") != "running" && job.at("state") != "queued";
+  }, 300));
+  INFO(job.dump(2));
+  REQUIRE(job.at("state") == "succeeded");
+  const json run = get(c, "/api/v1/runs/" + std::to_string(run_id));
+  CHECK(run.at("attempts") == 2);
+  CHECK(run.at("result").at("checkpoint_resumes") == 1);
+  CHECK_FALSE(std::filesystem::exists(checkpoint));
+
+  // The same config run straight through, without checkpoints, in another data folder.
+  test::ServiceDir other("e2e-checkpoint-reference");
+  std::atomic<bool> stop{false};
+  const jobs::RunOutcome straight =
+      jobs::run_repose(run.at("input"), other.data(), 1, &stop, {}, jobs::ReposeRunSettings{0, -1.0});
+  REQUIRE(straight.state == jobs::RunState::Succeeded);
+  REQUIRE(straight.angle_deg);
+  CHECK(run.at("angle_of_repose_deg").get<double>() == *straight.angle_deg);
+  CHECK(run.at("result").at("steps") == json::parse(straight.result).at("steps"));
 }
 
 TEST_CASE("cancel over HTTP stops a running job within a second", "[e2e][cancel]") {
