@@ -123,4 +123,41 @@ double f_quantile(double probability, double df1, double df2) {
                           1.0 - probability);
 }
 
+double regularized_upper_gamma(double a, double x) {
+  if (!(a > 0.0) || std::isnan(x)) return kNaN;
+  if (x <= 0.0) return 1.0;
+  if (std::isinf(x)) return 0.0;
+  const double log_prefactor = a * std::log(x) - x - std::lgamma(a);
+  if (x < a + 1.0) {
+    // The series for P(a, x) (A&S 6.5.29), then Q = 1 - P.
+    double term = 1.0 / a, sum = term;
+    for (int n = 1; n < 1000 && std::abs(term) > 1e-17 * std::abs(sum); ++n) {
+      term *= x / (a + n);
+      sum += term;
+    }
+    return 1.0 - sum * std::exp(log_prefactor);
+  }
+  // The continued fraction for Q(a, x) (A&S 6.5.31), by the modified Lentz method.
+  constexpr double tiny = 1e-300;
+  double b = x + 1.0 - a, c = 1.0 / tiny, d = 1.0 / b, h = d;
+  for (int n = 1; n < 1000; ++n) {
+    const double an = -n * (n - a);
+    b += 2.0;
+    d = an * d + b;
+    if (std::abs(d) < tiny) d = tiny;
+    c = b + an / c;
+    if (std::abs(c) < tiny) c = tiny;
+    d = 1.0 / d;
+    const double delta = d * c;
+    h *= delta;
+    if (std::abs(delta - 1.0) < 1e-16) break;
+  }
+  return std::exp(log_prefactor) * h;
+}
+
+double chi_square_upper_tail(double x, double df) {
+  if (!(df > 0.0)) return kNaN;
+  return regularized_upper_gamma(0.5 * df, 0.5 * x);
+}
+
 }  // namespace ballast::stats

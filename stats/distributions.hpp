@@ -1,6 +1,7 @@
 #pragma once
 /// The distributions behind every p-value and interval: the regularised incomplete beta function and, from
-/// it, Student's t and Fisher's F (Abramowitz & Stegun 26.5.27, 26.6.2, 26.7.1).
+/// it, Student's t and Fisher's F (Abramowitz & Stegun 26.5.27, 26.6.2, 26.7.1); the incomplete gamma
+/// function and, from it, the chi-square distribution.
 
 namespace ballast::stats {
 
@@ -27,5 +28,12 @@ double f_upper_tail(double f, double df1, double df2);
 
 /// The f with P(F <= f) = probability, for 0 < probability < 1.
 double f_quantile(double probability, double df1, double df2);
+
+/// The regularised upper incomplete gamma function Q(a, x) = Gamma(a, x) / Gamma(a) for a > 0, x >= 0: the
+/// series of Abramowitz & Stegun 6.5.29 below x = a + 1, the continued fraction 6.5.31 above.
+double regularized_upper_gamma(double a, double x);
+
+/// P(X > x) for a chi-square variable with `df` > 0 degrees of freedom.
+double chi_square_upper_tail(double x, double df);
 
 }  // namespace ballast::stats

@@ -53,6 +53,11 @@ struct EquivalenceResult {
 /// TOST on a t test's result. Throws InputError for a margin <= 0 or alpha outside (0, 0.5).
 EquivalenceResult equivalence_test(const TTestResult& test, double margin, double alpha = 0.05);
 
+/// Holm's step-down adjustment of a family of p-values (Holm 1979): the k-th smallest becomes
+/// max over j <= k of min(1, (m - j + 1) p_(j)); rejecting where the adjusted p < alpha holds the
+/// family-wise error at alpha. In the input order; R's p.adjust(p, "holm").
+std::vector<double> holm_adjusted(const std::vector<double>& p);
+
 /// Sample mean.
 double mean_of(const std::vector<double>& x);
 

@@ -103,3 +103,16 @@ TEST_CASE("F quantiles match the printed table", "[stats][distributions]") {
   for (double p : {0.05, 0.5, 0.99})
     CHECK(1.0 - f_upper_tail(f_quantile(p, 3.0, 4.0), 3.0, 4.0) == relative(p, 1e-10));
 }
+
+TEST_CASE("chi-square tails match closed forms and the printed table", "[stats][distributions]") {
+  // Closed forms: P(chi2_2 > x) = exp(-x/2); P(chi2_1 > x) = P(|Z| > sqrt x) = P(|t_inf| > sqrt x).
+  for (double x : {0.01, 0.5, 2.0, 7.0, 30.0}) {
+    CHECK(chi_square_upper_tail(x, 2.0) == relative(std::exp(-0.5 * x), 1e-12));
+    CHECK(chi_square_upper_tail(x, 1.0) == relative(std::erfc(std::sqrt(0.5 * x)), 1e-10));
+  }
+  // Montgomery, 8th ed., Appendix Table III (percentage points of chi-square), printed to 2 decimals.
+  CHECK(chi_square_upper_tail(3.84, 1.0) == Approx(0.05).margin(2e-4));
+  CHECK(chi_square_upper_tail(9.49, 4.0) == Approx(0.05).margin(2e-4));
+  CHECK(chi_square_upper_tail(23.21, 10.0) == Approx(0.01).margin(1e-4));
+  CHECK(chi_square_upper_tail(0.0, 3.0) == 1.0);
+}

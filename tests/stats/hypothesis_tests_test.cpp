@@ -85,3 +85,19 @@ TEST_CASE("equivalence (TOST): the runs agree within the lab's sd of 4.00 deg, n
   CHECK((narrow.ci_low < -1.27 || narrow.ci_high > 1.27));
   CHECK_THROWS_AS(equivalence_test(test, 0.0), InputError);
 }
+
+TEST_CASE("Holm's adjustment follows its definition", "[stats][hypothesis]") {
+  // By Holm's definition (as R's p.adjust(p, "holm") computes it): sorted 0.005, 0.01, 0.03, 0.04 times
+  // 4, 3, 2, 1 are 0.02, 0.03, 0.06, 0.04, made monotone: 0.02, 0.03, 0.06, 0.06.
+  const std::vector<double> adjusted = holm_adjusted({0.01, 0.04, 0.03, 0.005});
+  REQUIRE(adjusted.size() == 4);
+  CHECK(adjusted[0] == Approx(0.03));
+  CHECK(adjusted[1] == Approx(0.06));
+  CHECK(adjusted[2] == Approx(0.06));
+  CHECK(adjusted[3] == Approx(0.02));
+  // Capped at 1, and monotone in the order of the raw p-values.
+  const std::vector<double> capped = holm_adjusted({0.6, 0.5});
+  CHECK(capped[0] == 1.0);
+  CHECK(capped[1] == 1.0);
+  CHECK(holm_adjusted({}).empty());
+}
