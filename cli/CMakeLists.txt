@@ -2,6 +2,8 @@
 add_executable(ballast
   main.cpp
   help_texts.cpp
+  local_runs.cpp
+  loop_command.cpp
   measure_heap_command.cpp
   render_command.cpp
   repose_command.cpp
@@ -11,6 +13,6 @@ add_executable(ballast
   stats_commands.cpp
   submit_command.cpp
 )
-target_link_libraries(ballast PRIVATE ballast_scene ballast_stats ballast_server ballast_render)
+target_link_libraries(ballast PRIVATE ballast_scene ballast_stats ballast_loop ballast_server ballast_render)
 # `ballast serve` serves the source tree's web page unless --web names another folder.
 target_compile_definitions(ballast PRIVATE BALLAST_WEB_DIR="${PROJECT_SOURCE_DIR}/web")

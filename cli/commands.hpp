@@ -49,4 +49,9 @@ int render_command(const std::vector<std::string>& args);  ///< `ballast render 
 /// `ballast measure-heap FILE`: a LIGGGHTS dump or x,y,z,r CSV measured by the repose test's heap rule.
 int measure_heap_command(const std::vector<std::string>& args);
 
+/// `ballast loop DATA.json --model MODEL.json`: residuals of a model against a measured data set.
+int loop_command(const std::vector<std::string>& args);
+/// `ballast synth --out DATA.json ...`: a measured data set made by the engine.
+int synth_command(const std::vector<std::string>& args);
+
 }  // namespace ballast::cli

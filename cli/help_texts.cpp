@@ -104,6 +104,42 @@ difference; --margin D adds the equivalence test (TOST) with margin D.
 The laboratory angle of repose from raw H and L_i (schemas/lab_repose.schema.json, units explicit): each
 test's angle (Eq. 2), the mean, sd, se and relative error (Eqs. 3-7).
 )"},
+    {"loop", R"(usage: ballast loop DATA.json [--model MODEL] [--seeds N] [--first-seed S] [--jobs N] [--alpha A]
+                   [--json OUT.json]
+
+Checks a model against measured data it was not fitted to. DATA.json is a measured data set
+(schemas/measured_data.schema.json; a `ballast lab repose` file is one of a single condition): tests with the
+conditions the laboratory declares and their H and L_i. Each condition is run under the model with N seeds
+(the same seeds in every condition); per condition and observable (angle, H, mean L) the residual measured -
+predicted and its standard error from the laboratory's replicate scatter and the model's seed scatter
+(Welch); then a family of tests, Holm-adjusted: a bias per observable, a trend against each config field that
+varies across the conditions, and a scatter of the residuals beyond their noise; each with the smallest
+effect these data detect (alpha over the family, power 0.8).
+  --model MODEL       a repose config (file or inline JSON) with the model's own fields, such as
+                      {"parameters": {"restitution": 0.72, "static_friction": 0.56, "rolling_friction": 0.27}};
+                      the conditions' declared fields are merged over it (default: the repose defaults)
+  --seeds N           model runs per condition (default 6, at least 2)
+  --first-seed S      the seeds are S .. S+N-1 (default 1)
+  --jobs N            runs at once, one engine thread each (default: the cores)
+  --alpha A           family-wise level (default 0.05)
+  --json OUT.json     the whole report: conditions, residuals, tests, notes, cost, engine version
+Naming the missing effect (candidate knobs, model comparison) is still to come: today's loop says whether
+and where the model misses something, and how big an effect these data could have shown.
+)"},
+    {"synth", R"(usage: ballast synth --out DATA.json [--declared J] [--condition J].. [--actual J] [--model J]
+                    [--replicates N] [--first-seed S] [--units cm] [--round R] [--jobs N]
+
+Makes a measured data set with the engine, as a laboratory would measure it: each condition run with
+N independent fills, H and L_i rounded to R units. J is a repose config (file or inline JSON):
+  --declared J     the conditions common to all tests, written to the set as declared (default {})
+  --condition J    one condition's fields over --declared (repeat for several; default one condition)
+  --actual J       fields set in the runs but not declared: the undeclared effect, such as
+                   {"floor": {"static_friction": 0.25}}; recorded under "synthetic", which the loop never reads
+  --model J        the material's own fields (contact parameters, shape), not written as declared
+  --replicates N   tests per condition (default 5)
+  --first-seed S   the fills' seeds are S, S+1, ... (default 1001, apart from the loop's 1..N)
+  --units U        m, cm or mm (default cm);  --round R: readings to R units (default 0.5; 0: none)
+)"},
     {"serve", R"(usage: ballast serve [options]
 
 The job service: a REST API under /api/v1 and the web page at /.

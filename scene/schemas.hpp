@@ -10,4 +10,7 @@ const std::string& scene_schema_text();
 /// The text of schemas/repose.schema.json (the repose test's CONFIG.json) as it was when the library was built.
 const std::string& repose_schema_text();
 
+/// The text of schemas/measured_data.schema.json (`ballast loop`'s measured data sets).
+const std::string& measured_data_schema_text();
+
 }  // namespace ballast::scene

@@ -9,6 +9,12 @@ add_executable(ballast_engine_tests ${ENGINE_TESTS})
 target_link_libraries(ballast_engine_tests PRIVATE ballast_test_main ballast_engine)
 catch_discover_tests(ballast_engine_tests TEST_PREFIX "engine: ")
 
+file(GLOB LOOP_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/loop/*.cpp)
+add_executable(ballast_loop_tests ${LOOP_TESTS})
+target_link_libraries(ballast_loop_tests PRIVATE ballast_test_main ballast_loop)
+target_compile_definitions(ballast_loop_tests PRIVATE BALLAST_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+catch_discover_tests(ballast_loop_tests TEST_PREFIX "loop: ")
+
 file(GLOB SCENE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/scene/*.cpp)
 add_executable(ballast_scene_tests ${SCENE_TESTS})
 target_link_libraries(ballast_scene_tests PRIVATE ballast_test_main ballast_scene)

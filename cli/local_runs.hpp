@@ -1,0 +1,28 @@
+#pragma once
+/// Repose runs made in this process, several at once (one engine thread each), for commands that need a
+/// batch of heaps without the service: `ballast loop` and `ballast synth`.
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace ballast::cli {
+
+/// What one run measured, or why it has no heap.
+struct LocalHeap {
+  bool heap = false;
+  double height_m = 0.0;
+  std::vector<double> radii_m;
+  std::string reason;  ///< no heap: the measurement's reason or the error that stopped the run
+  double wall_time = 0.0;
+};
+
+/// Runs each repose config (STL paths relative to `base_dir`) on `jobs` threads; progress lines on stderr.
+/// A config the schema refuses throws SceneInputError naming the run; a run that stops on a guard is a
+/// LocalHeap without a heap.
+std::vector<LocalHeap> run_repose_configs(const std::vector<nlohmann::json>& configs,
+                                          const std::string& base_dir, int jobs);
+
+/// A JSON argument given inline ("{...}") or as a file name; `what` names it in errors.
+nlohmann::json json_argument(const std::string& text, const std::string& what);
+
+}  // namespace ballast::cli

@@ -1,0 +1,255 @@
+// `ballast loop`: a model checked against a measured data set (residuals, their noise and the tests of
+// bias, trend and scatter), and `ballast synth`: a measured data set made by the engine, with fields set
+// away from what it declares, for testing the loop and planning a laboratory's tests.
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <optional>
+#include <sstream>
+#include <thread>
+
+#include "cli/commands.hpp"
+#include "cli/local_runs.hpp"
+#include "engine/simulation.hpp"
+#include "loop/predictions.hpp"
+#include "loop/report_json.hpp"
+#include "loop/residuals.hpp"
+#include "scene/json_fields.hpp"
+#include "scene/measured_data.hpp"
+#include "stats/errors.hpp"
+
+namespace ballast::cli {
+
+using nlohmann::json;
+
+namespace {
+
+int whole_number(const std::string& option, const std::string& text, int low) {
+  const double v = parse_number(option, text);
+  if (v != std::floor(v) || v < low || v > 1e6)
+    throw UsageError(option + ": a whole number >= " + std::to_string(low));
+  return static_cast<int>(v);
+}
+
+int default_jobs() { return static_cast<int>(std::max(1u, std::thread::hardware_concurrency())); }
+
+void write_json(const std::string& path, const json& doc) {
+  const std::string part = path + ".part";
+  {
+    std::ofstream out(part);
+    out << doc.dump(2) << "\n";
+    if (!out) throw std::runtime_error("cannot write " + part);
+  }
+  std::filesystem::rename(part, path);
+}
+
+void print_report(const loop::LoopInput& input, const loop::ResidualReport& report) {
+  std::cout << std::fixed;
+  std::cout << "residuals (measured - predicted), by condition:\n";
+  for (const loop::Residual& r : report.residuals) {
+    const double scale = r.observable == loop::Observable::Angle ? 1.0 : 100.0;  // lengths in cm
+    const char* unit = r.observable == loop::Observable::Angle ? "deg" : "cm";
+    std::cout << "  " << std::left << std::setw(28) << input.conditions[r.condition].name << std::setw(20)
+              << loop::observable_name(r.observable) << std::right << std::setprecision(2) << std::setw(8)
+              << r.residual * scale << " +- " << std::setw(5) << r.standard_error * scale << " " << unit
+              << "  (lab " << r.measured_n << ", model " << r.predicted_n << ", p " << std::setprecision(3)
+              << r.p << ")\n";
+  }
+  std::cout << "tests (Holm over " << report.tests.size() << ", alpha " << report.alpha << "):\n";
+  for (const loop::ResidualTest& t : report.tests) {
+    std::string name = t.kind + (t.covariate.empty() ? "" : " in " + t.covariate);
+    std::cout << "  " << std::left << std::setw(30) << name << std::setw(20)
+              << loop::observable_name(t.observable) << std::right << std::setprecision(4) << "estimate "
+              << std::setw(10) << t.estimate << "  p_holm " << std::setprecision(3) << t.p_holm
+              << (t.beyond_noise ? "  BEYOND NOISE" : "");
+    if (std::isfinite(t.detectable)) std::cout << "  detectable " << std::setprecision(4) << t.detectable;
+    std::cout << "\n";
+  }
+  for (const std::string& n : input.notes) std::cout << "note: " << n << "\n";
+  for (const std::string& n : report.notes) std::cout << "note: " << n << "\n";
+  std::cout << (report.beyond_noise ? "verdict: the model misses something these data show\n"
+                                    : "verdict: no residual beyond the noise of these data\n");
+}
+
+}  // namespace
+
+int loop_command(const std::vector<std::string>& args) {
+  std::optional<std::string> data_path, model_text, json_path;
+  int seeds = 6, first_seed = 1, jobs = default_jobs();
+  double alpha = 0.05;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    auto value = [&]() -> const std::string& {
+      if (i + 1 == args.size()) throw UsageError("loop: " + a + " needs a value");
+      return args[++i];
+    };
+    if (a == "--model") {
+      model_text = value();
+    } else if (a == "--seeds") {
+      seeds = whole_number("--seeds", value(), 2);
+    } else if (a == "--first-seed") {
+      first_seed = whole_number("--first-seed", value(), 0);
+    } else if (a == "--jobs") {
+      jobs = whole_number("--jobs", value(), 1);
+    } else if (a == "--alpha") {
+      alpha = parse_number("--alpha", value());
+    } else if (a == "--json") {
+      json_path = value();
+    } else if (!a.empty() && a[0] == '-') {
+      throw UsageError("loop: unknown option '" + a + "'");
+    } else if (data_path) {
+      throw UsageError("loop takes one data set");
+    } else {
+      data_path = a;
+    }
+  }
+  if (!data_path) throw UsageError("loop needs a measured data set (schemas/measured_data.schema.json)");
+  scene::MeasuredDataSet data;
+  try {
+    data = scene::read_measured_data(*data_path);
+  } catch (const scene::SceneFileError& error) {
+    throw SceneInputError("data set " + *data_path + ": " + error.what());
+  }
+  for (const std::string& w : data.warnings) std::cerr << "warning: " << w << "\n";
+  const json model = model_text ? json_argument(*model_text, "--model") : json::object();
+  std::vector<std::uint64_t> seed_list;
+  for (int k = 0; k < seeds; ++k) seed_list.push_back(static_cast<std::uint64_t>(first_seed + k));
+
+  const auto start = std::chrono::steady_clock::now();
+  const std::vector<loop::PredictionRun> runs = loop::plan_predictions(data, model, seed_list);
+  std::vector<json> configs;
+  for (const loop::PredictionRun& r : runs) configs.push_back(r.config);
+  std::cerr << "loop: " << data.conditions.size() << " condition(s) x " << seeds << " seeds = " << runs.size()
+            << " runs on " << jobs << " thread(s)\n";
+  const std::string base_dir = std::filesystem::path(*data_path).parent_path().string();
+  const std::vector<LocalHeap> heaps = run_repose_configs(configs, base_dir, jobs);
+  std::vector<loop::PredictedHeap> predicted;
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    predicted.push_back({runs[k].condition, heaps[k].heap, heaps[k].height_m, heaps[k].radii_m});
+  }
+  const loop::LoopInput input = loop::loop_input(data, predicted);
+  loop::ResidualReport report;
+  try {
+    report = loop::analyse_residuals(input.conditions, alpha);
+  } catch (const stats::InputError& error) {
+    throw SceneInputError(std::string("loop: ") + error.what());
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  print_report(input, report);
+  std::cout << "cost: " << runs.size() << " DEM runs, " << std::setprecision(1) << wall
+            << " s of wall time\n";
+  if (json_path) {
+    json doc = loop::report_json(input, report);
+    doc["data_set"] = {{"path", *data_path}, {"source", data.source}, {"warnings", data.warnings}};
+    doc["model"] = model;
+    doc["seeds"] = seed_list;
+    doc["cost"] = {{"runs", runs.size()}, {"wall_time", wall}};
+    doc["engine_version"] = engine::engine_version();
+    write_json(*json_path, doc);
+  }
+  return kExitOk;
+}
+
+int synth_command(const std::vector<std::string>& args) {
+  std::optional<std::string> out_path;
+  json declared = json::object(), actual = json::object(), model = json::object();
+  std::vector<json> conditions;
+  int replicates = 5, first_seed = 1001, jobs = default_jobs();
+  std::string units = "cm";
+  double rounding = 0.5;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    auto value = [&]() -> const std::string& {
+      if (i + 1 == args.size()) throw UsageError("synth: " + a + " needs a value");
+      return args[++i];
+    };
+    if (a == "--declared") {
+      declared = json_argument(value(), "--declared");
+    } else if (a == "--condition") {
+      conditions.push_back(json_argument(value(), "--condition"));
+    } else if (a == "--actual") {
+      actual = json_argument(value(), "--actual");
+    } else if (a == "--model") {
+      model = json_argument(value(), "--model");
+    } else if (a == "--replicates") {
+      replicates = whole_number("--replicates", value(), 1);
+    } else if (a == "--first-seed") {
+      first_seed = whole_number("--first-seed", value(), 0);
+    } else if (a == "--units") {
+      units = value();
+      if (units != "m" && units != "cm" && units != "mm") throw UsageError("synth: --units is m, cm or mm");
+    } else if (a == "--round") {
+      rounding = parse_number("--round", value());
+      if (rounding < 0.0) throw UsageError("synth: --round must be >= 0");
+    } else if (a == "--jobs") {
+      jobs = whole_number("--jobs", value(), 1);
+    } else if (a == "--out") {
+      out_path = value();
+    } else {
+      throw UsageError("synth: unknown option '" + a + "'");
+    }
+  }
+  if (!out_path) throw UsageError("synth needs --out DATA.json");
+  if (conditions.empty()) conditions.push_back(json::object());
+  const double metres = units == "cm" ? 0.01 : units == "mm" ? 0.001 : 1.0;
+
+  // The runs: the model, the declared conditions, each condition, then what the laboratory did not
+  // declare, then the seed.
+  std::vector<json> configs;
+  std::vector<std::size_t> condition_of;
+  std::vector<std::uint64_t> seeds;
+  for (std::size_t c = 0; c < conditions.size(); ++c) {
+    for (int k = 0; k < replicates; ++k) {
+      json config = model;
+      config.merge_patch(declared);
+      config.merge_patch(conditions[c]);
+      config.merge_patch(actual);
+      const std::uint64_t seed = static_cast<std::uint64_t>(first_seed) + configs.size();
+      config["seed"] = seed;
+      configs.push_back(config);
+      condition_of.push_back(c);
+      seeds.push_back(seed);
+    }
+  }
+  std::cerr << "synth: " << conditions.size() << " condition(s) x " << replicates
+            << " replicates = " << configs.size() << " runs on " << jobs << " thread(s)\n";
+  const std::vector<LocalHeap> heaps = run_repose_configs(configs, ".", jobs);
+  // Readings as a laboratory takes them: to the nearest `rounding` of the unit.
+  auto reading = [&](double metres_value) {
+    const double v = metres_value / metres;
+    return rounding > 0.0 ? std::round(v / rounding) * rounding : v;
+  };
+  json tests = json::array();
+  std::size_t without_heap = 0;
+  for (std::size_t k = 0; k < heaps.size(); ++k) {
+    if (!heaps[k].heap) {
+      ++without_heap;
+      continue;
+    }
+    json l = json::array();
+    for (double r : heaps[k].radii_m) l.push_back(reading(r));
+    json test = {{"test", tests.size() + 1}, {"H", reading(heaps[k].height_m)}, {"L", l}};
+    if (!conditions[condition_of[k]].empty()) test["conditions"] = conditions[condition_of[k]];
+    tests.push_back(test);
+  }
+  if (tests.empty()) throw SceneInputError("synth: no run made a heap");
+  json doc = {{"units", units},
+              {"source", "ballast synth: engine-made heaps (" + std::string(engine::engine_version()) + ")"},
+              {"declared", declared},
+              {"tests", tests},
+              {"synthetic",
+               {{"model", model},
+                {"actual", actual},
+                {"seeds", seeds},
+                {"rounding", rounding},
+                {"runs_without_heap", without_heap},
+                {"engine_version", engine::engine_version()}}}};
+  write_json(*out_path, doc);
+  std::cout << *out_path << "\n";
+  return kExitOk;
+}
+
+}  // namespace ballast::cli

@@ -1,0 +1,11 @@
+# Closing the loop with measured data: measured conditions and the model's predictions with their seed
+# noise, residual tests, and (to come) candidate effects and model comparison. Decides which runs it needs
+# and reads their results; it does not run the engine itself.
+add_library(ballast_loop
+  observables.cpp
+  predictions.cpp
+  report_json.cpp
+  residuals.cpp
+)
+target_include_directories(ballast_loop PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(ballast_loop PUBLIC ballast_engine ballast_stats ballast_scene)

@@ -1,0 +1,158 @@
+#include "scene/measured_data.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "scene/json_fields.hpp"
+#include "scene/repose_config.hpp"
+#include "scene/schemas.hpp"
+
+namespace ballast::scene {
+
+using nlohmann::json;
+
+namespace {
+
+double unit_metres(const std::string& units) {
+  if (units == "cm") return 0.01;
+  if (units == "mm") return 0.001;
+  return 1.0;
+}
+
+void collect_numbers(const json& value, const std::string& pointer,
+                     std::vector<std::pair<std::string, double>>& out) {
+  if (value.is_object()) {
+    for (const auto& [key, item] : value.items()) collect_numbers(item, child_pointer(pointer, key), out);
+  } else if (value.is_array()) {
+    for (std::size_t k = 0; k < value.size(); ++k) collect_numbers(value[k], child_pointer(pointer, k), out);
+  } else if (value.is_number()) {
+    out.emplace_back(pointer, value.get<double>());
+  }
+}
+
+// What sets a condition apart from the others: the fields whose values differ between conditions, with this
+// condition's values ("cylinder/lift_speed = 0.1"), or "as declared" when all agree.
+std::string difference_name(const json& config, const std::vector<json>& all) {
+  const json flat = config.flatten();
+  std::map<std::string, std::set<std::string>> values;
+  for (const json& other : all) {
+    const json f = other.flatten();
+    for (const auto& [pointer, value] : f.items()) values[pointer].insert(value.dump());
+    for (const auto& [pointer, value] : flat.items()) {
+      if (!f.contains(pointer)) values[pointer].insert("(not given)");
+    }
+  }
+  std::ostringstream name;
+  for (const auto& [pointer, seen] : values) {
+    if (seen.size() < 2 || !flat.contains(pointer)) continue;
+    if (name.tellp() > 0) name << ", ";
+    name << pointer.substr(1) << " = " << flat.at(pointer).dump();
+  }
+  return name.tellp() > 0 ? name.str() : "as declared";
+}
+
+// A condition's config refused by the repose schema or the engine: the pointer into the test's own
+// conditions when it names a field there, else into `declared`.
+[[noreturn]] void refuse_condition(const SceneFileError& error, const json& doc, std::size_t entry) {
+  const json::json_pointer at(error.pointer());
+  const json& patch = doc.at("tests").at(entry).value("conditions", json::object());
+  if (!error.pointer().empty() && patch.contains(at)) {
+    throw SceneFileError("/tests/" + std::to_string(entry) + "/conditions" + error.pointer(), error.reason());
+  }
+  throw SceneFileError("/declared" + error.pointer(),
+                       error.reason() + " (the condition of test entry " + std::to_string(entry) + ")");
+}
+
+}  // namespace
+
+std::vector<std::pair<std::string, double>> numeric_fields(const json& config) {
+  std::vector<std::pair<std::string, double>> out;
+  collect_numbers(config, "", out);
+  return out;
+}
+
+MeasuredDataSet parse_measured_data(const json& doc, const std::string& base_dir) {
+  static const SchemaValidator validator(measured_data_schema_text());
+  validator.validate(doc);
+  MeasuredDataSet set;
+  set.source = doc.value("source", "");
+  set.units = doc.at("units").get<std::string>();
+  set.synthetic = doc.value("synthetic", json());
+  const double metres = unit_metres(set.units);
+  const json declared = doc.value("declared", json::object());
+
+  std::map<std::string, std::size_t> by_config;  // the merged config's text -> its condition
+  const json& tests = doc.at("tests");
+  for (std::size_t entry = 0; entry < tests.size(); ++entry) {
+    const json& test = tests[entry];
+    json config = declared;
+    if (test.contains("conditions")) config.merge_patch(test.at("conditions"));
+    MeasuredHeap heap;
+    heap.entry = entry;
+    heap.label = test.value("test", static_cast<int>(entry) + 1);
+    heap.height_m = test.at("H").get<double>() * metres;
+    for (const json& l : test.at("L")) heap.radii_m.push_back(l.get<double>() * metres);
+    // The model measures as many directions as the laboratory did, unless the condition says otherwise.
+    const std::size_t directions = heap.radii_m.size();
+    if (!config.contains("directions")) config["directions"] = directions;
+    if (config.at("directions") != directions) {
+      throw SceneFileError("/tests/" + std::to_string(entry) + "/L",
+                           std::to_string(directions) + " distances, but the condition measures " +
+                               config.at("directions").dump() + " directions");
+    }
+    if (test.contains("L_bar")) {
+      double sum = 0.0;
+      for (double l : heap.radii_m) sum += l;
+      const double printed = test.at("L_bar").get<double>() * metres;
+      if (std::abs(printed - sum / static_cast<double>(directions)) > 0.005 * metres) {
+        std::ostringstream w;
+        w << "test " << heap.label << ": the printed L_bar " << test.at("L_bar").get<double>() << " "
+          << set.units << " is not the mean of L (" << sum / static_cast<double>(directions) / metres
+          << "); the mean of L is used";
+        set.warnings.push_back(w.str());
+      }
+    }
+    const std::string key = config.dump();
+    auto found = by_config.find(key);
+    if (found == by_config.end()) {
+      try {
+        parse_repose_config(config, base_dir);
+      } catch (const SceneFileError& error) {
+        refuse_condition(error, doc, entry);
+      }
+      found = by_config.emplace(key, set.conditions.size()).first;
+      MeasuredCondition condition;
+      condition.kind = test.value("kind", "repose");
+      condition.config = config;
+      condition.name = test.value("condition", "");
+      set.conditions.push_back(std::move(condition));
+    }
+    set.conditions[found->second].heaps.push_back(std::move(heap));
+  }
+  std::vector<json> configs;
+  for (const MeasuredCondition& c : set.conditions) configs.push_back(c.config);
+  for (MeasuredCondition& c : set.conditions) {
+    if (c.name.empty()) c.name = difference_name(c.config, configs);
+    if (c.heaps.size() < 2) {
+      set.warnings.push_back("condition '" + c.name +
+                             "' has a single test: its own scatter is unknown, and the " +
+                             "residual's noise is taken from the other conditions' pooled scatter");
+    }
+  }
+  return set;
+}
+
+MeasuredDataSet read_measured_data(const std::string& path) {
+  json doc;
+  try {
+    doc = json::parse(read_bytes(path));
+  } catch (const json::exception& error) {
+    throw SceneFileError("", std::string("not valid JSON: ") + error.what());
+  }
+  return parse_measured_data(doc, std::filesystem::path(path).parent_path().string());
+}
+
+}  // namespace ballast::scene

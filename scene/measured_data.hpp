@@ -1,0 +1,52 @@
+#pragma once
+/// Measured data sets (schemas/measured_data.schema.json): laboratory tests grouped by the conditions they
+/// declare, each condition a full repose config, each test's observed lengths in metres.
+#include <cstddef>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace ballast::scene {
+
+/// One observed heap.
+struct MeasuredHeap {
+  int label = 0;                ///< the laboratory's test number
+  std::size_t entry = 0;        ///< its index in the file's `tests`
+  double height_m = 0.0;        ///< H
+  std::vector<double> radii_m;  ///< L_1 .. L_n
+};
+
+/// Tests that declare the same conditions: replicates of one condition.
+struct MeasuredCondition {
+  std::string
+      name;  ///< the tests' `condition`, or what sets the condition apart ("cylinder/lift_speed = 0.1")
+  std::string kind;  ///< "repose"
+  /// The condition as a whole repose config: `declared` with the tests' `conditions` merged over it. The
+  /// contact parameters are the model's, so a caller merges this over its model's config.
+  nlohmann::json config;
+  std::vector<MeasuredHeap> heaps;
+};
+
+/// A measured data set, parsed and checked.
+struct MeasuredDataSet {
+  std::string source;
+  std::string units;                          ///< as the file gives its lengths ("cm"); the heaps hold metres
+  std::vector<MeasuredCondition> conditions;  ///< in the order of their first test
+  std::vector<std::string> warnings;  ///< a single test in a condition, a printed L_bar that disagrees
+  nlohmann::json synthetic;           ///< ballast synth's record, or null; not for the loop to read
+};
+
+/// Validates `doc` against the schema, groups its tests by their merged conditions and checks each
+/// condition's config as a repose config (STL paths relative to `base_dir`) and against its tests (the
+/// number of directions). Throws SceneFileError at the offending value: "/tests/3/conditions/cylinder/
+/// lift_speed: must be > 0".
+MeasuredDataSet parse_measured_data(const nlohmann::json& doc, const std::string& base_dir);
+
+/// Reads and parses a file; STL paths are relative to its folder. Throws SceneFileError.
+MeasuredDataSet read_measured_data(const std::string& path);
+
+/// The numeric fields of a repose config as JSON pointers ("/cylinder/lift_speed") with their values, for
+/// finding what varies from one condition to the next.
+std::vector<std::pair<std::string, double>> numeric_fields(const nlohmann::json& config);
+
+}  // namespace ballast::scene

@@ -1,0 +1,79 @@
+// `ballast synth` and `ballast loop` end to end on tiny heaps (about a hundred spheres in a 100 x 100 mm
+// tube): engine-made data with an undeclared floor friction are found beyond the noise, clean data are not.
+// The expectation comes from the model itself: a floor friction of 0.25 instead of the declared 0.52 lets
+// the heap's foot spread, measured here at about 1 cm lower H on a 6 cm heap (0.3 cm standard error per
+// condition); a floor friction of 0.1 flattens these heaps below the heap rule's two particle sizes.
+#include <catch2/catch.hpp>
+
+#include "cli_test_support.hpp"
+
+using namespace ballast::test;
+
+namespace {
+
+json tiny_declared() {
+  json t = json::parse(read_text(kData + "/jobs/tiny_repose.json"));
+  t.erase("seed");
+  t.erase("threads");
+  return t;
+}
+
+json synth_and_loop(const TempDir& temp, const std::string& name, const json& actual) {
+  const std::string data = (temp.path / (name + ".json")).string(),
+                    report = (temp.path / (name + "-report.json")).string();
+  const Outcome synth = run_ballast(
+      temp, {"synth", "--declared", tiny_declared().dump(), "--condition",
+             R"({"cylinder": {"lift_speed": 0.05}})", "--condition", R"({"cylinder": {"lift_speed": 0.1}})",
+             "--actual", actual.dump(), "--replicates", "5", "--units", "mm", "--round", "1", "--out", data});
+  INFO(synth.err);
+  REQUIRE(synth.exit_code == 0);
+  const json set = json::parse(read_text(data));
+  CHECK(set.at("tests").size() == 10);
+  CHECK(set.at("synthetic").at("actual") == actual);
+  const Outcome loop = run_ballast(temp, {"loop", data, "--seeds", "5", "--json", report});
+  INFO(loop.out << loop.err);
+  REQUIRE(loop.exit_code == 0);
+  return json::parse(read_text(report));
+}
+
+bool beyond(const json& report, const std::string& kind, const std::string& observable) {
+  for (const json& t : report.at("tests")) {
+    if (t.at("kind") == kind && t.at("observable") == observable) return t.at("beyond_noise").get<bool>();
+  }
+  return false;
+}
+
+}  // namespace
+
+TEST_CASE("the loop finds an undeclared floor friction beyond the noise, and clean data within it",
+          "[loop][e2e]") {
+  TempDir temp("loop");
+  const json floor = synth_and_loop(temp, "floor", {{"floor", {{"static_friction", 0.25}}}});
+  CHECK(floor.at("beyond_noise") == true);
+  CHECK(beyond(floor, "bias", "height_m"));
+  CHECK(floor.at("conditions").size() == 2);
+  CHECK(floor.at("conditions").at(1).at("name") == "cylinder/lift_speed = 0.1");
+  CHECK(floor.at("cost").at("runs") == 10);
+  CHECK(floor.at("tests").size() == 9);  // bias, a lift-speed trend and scatter, for three observables
+
+  const json clean = synth_and_loop(temp, "clean", json::object());
+  CHECK(clean.at("beyond_noise") == false);
+  for (const json& t : clean.at("tests")) CHECK(t.at("p_holm").get<double>() >= 0.05);
+}
+
+TEST_CASE("loop and synth refuse bad input by name", "[loop]") {
+  TempDir temp("loop-bad");
+  const std::string data = (temp.path / "bad.json").string();
+  std::ofstream(data)
+      << R"({"units": "cm", "tests": [{"H": 5, "L": [10, 11, 12, 13], "conditions": {"cylinder": {"lift_speed": 0}}}]})";
+  const Outcome speed = run_ballast(temp, {"loop", data});
+  CHECK(speed.exit_code == 2);
+  CHECK_THAT(speed.err, Catch::Contains("/tests/0/conditions/cylinder/lift_speed"));
+  const Outcome seeds =
+      run_ballast(temp, {"loop", kData + "/../../examples/lab_table2.json", "--seeds", "1"});
+  CHECK(seeds.exit_code == 2);
+  CHECK_THAT(seeds.err, Catch::Contains("--seeds"));
+  const Outcome out = run_ballast(temp, {"synth", "--replicates", "2"});
+  CHECK(out.exit_code == 2);
+  CHECK_THAT(out.err, Catch::Contains("--out"));
+}

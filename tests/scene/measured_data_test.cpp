@@ -1,0 +1,93 @@
+// Measured data sets: a lab_repose file is a data set of one condition; tests that declare the same
+// conditions are replicates; bad sets are refused at the offending field.
+#include "scene/measured_data.hpp"
+
+#include <catch2/catch.hpp>
+
+#include "scene/json_fields.hpp"
+
+using namespace ballast::scene;
+using nlohmann::json;
+
+namespace {
+
+json three_speeds() {
+  json tests = json::array();
+  for (double speed : {0.01, 0.04, 0.1}) {
+    for (int k = 0; k < 2; ++k) {
+      tests.push_back({{"H", 30.0 - 20.0 * speed - k},
+                       {"L", {36.0, 37.0, 38.0, 39.0}},
+                       {"conditions", {{"cylinder", {{"lift_speed", speed}}}}}});
+    }
+  }
+  return {{"units", "cm"}, {"declared", {{"floor", {{"static_friction", 0.52}}}}}, {"tests", tests}};
+}
+
+std::string refusal(const json& doc) {
+  try {
+    parse_measured_data(doc, ".");
+  } catch (const SceneFileError& error) {
+    return error.what();
+  }
+  return "accepted";
+}
+
+}  // namespace
+
+TEST_CASE("a lab_repose file is a measured data set of one condition", "[measured]") {
+  const MeasuredDataSet set =
+      read_measured_data(std::string(BALLAST_TEST_DATA) + "/../../examples/lab_table2.json");
+  REQUIRE(set.conditions.size() == 1);
+  CHECK(set.conditions[0].heaps.size() == 10);
+  CHECK(set.conditions[0].name == "as declared");
+  CHECK(set.conditions[0].config.at("directions") == 4);
+  // Table 2's first test in metres (the file is in cm).
+  CHECK(set.conditions[0].heaps[0].height_m == Approx(0.326));
+  CHECK(set.conditions[0].heaps[0].radii_m[2] == Approx(0.43));
+  // The printed L_bar of several tests is not the mean of their L (seed-paper.json's misprint notes).
+  CHECK_FALSE(set.warnings.empty());
+}
+
+TEST_CASE("tests that declare the same conditions are replicates of one condition", "[measured]") {
+  const MeasuredDataSet set = parse_measured_data(three_speeds(), ".");
+  REQUIRE(set.conditions.size() == 3);
+  for (const MeasuredCondition& c : set.conditions) CHECK(c.heaps.size() == 2);
+  CHECK(set.conditions[1].name == "cylinder/lift_speed = 0.04");
+  CHECK(set.conditions[2].config.at("floor").at("static_friction") == 0.52);
+  CHECK(set.warnings.empty());
+  const auto fields = numeric_fields(set.conditions[1].config);
+  CHECK(std::find(fields.begin(), fields.end(), std::make_pair(std::string("/cylinder/lift_speed"), 0.04)) !=
+        fields.end());
+
+  json single = three_speeds();
+  single["tests"].erase(single["tests"].begin());
+  const MeasuredDataSet warned = parse_measured_data(single, ".");
+  REQUIRE(warned.warnings.size() == 1);
+  CHECK_THAT(warned.warnings[0], Catch::Contains("single test"));
+}
+
+TEST_CASE("a bad measured data set is refused at the field", "[measured]") {
+  json units = three_speeds();
+  units["units"] = "inch";
+  CHECK_THAT(refusal(units), Catch::StartsWith("/units"));
+
+  json missing = three_speeds();
+  missing["tests"][3].erase("H");
+  CHECK_THAT(refusal(missing), Catch::Contains("/tests/3") && Catch::Contains("H"));
+
+  json speed = three_speeds();
+  speed["tests"][4]["conditions"]["cylinder"]["lift_speed"] = -0.1;
+  CHECK_THAT(refusal(speed), Catch::StartsWith("/tests/4/conditions/cylinder/lift_speed"));
+
+  json declared = three_speeds();
+  declared["declared"]["floor"]["static_friction"] = -1.0;
+  CHECK_THAT(refusal(declared), Catch::StartsWith("/declared/floor/static_friction"));
+
+  json directions = three_speeds();
+  directions["declared"]["directions"] = 8;
+  CHECK_THAT(refusal(directions), Catch::StartsWith("/tests/0/L") && Catch::Contains("8 directions"));
+
+  json negative = three_speeds();
+  negative["tests"][0]["L"][1] = 0.0;
+  CHECK_THAT(refusal(negative), Catch::StartsWith("/tests/0/L/1"));
+}
