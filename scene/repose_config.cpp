@@ -58,8 +58,8 @@ std::vector<engine::Material> read_materials(const json& doc, double youngs_modu
   return {known.at("ballast"), known.at(floor_name), known.at(cylinder_name)};
 }
 
-/// Ballast-ballast from 'parameters', ballast-floor with the floor's friction, a frictionless cylinder; then
-/// each entry of 'interactions' replaces the pair it names.
+/// Ballast-ballast from 'parameters', ballast-floor with the floor's friction (and restitution), the cylinder
+/// with its own friction (none by default); then each entry of 'interactions' replaces the pair it names.
 std::vector<engine::Interaction> read_pairs(const json& doc, const std::vector<engine::Material>& materials) {
   const json& p = object_or_empty(doc, "parameters");
   engine::Interaction ballast;
@@ -71,11 +71,12 @@ std::vector<engine::Interaction> read_pairs(const json& doc, const std::vector<e
   engine::Interaction floor = ballast;
   floor.material_b = engine::kReposeFloor;
   floor.static_friction = object_or_empty(doc, "floor").value("static_friction", 0.52);
+  floor.restitution = object_or_empty(doc, "floor").value("restitution", ballast.restitution);
   engine::Interaction cylinder;
   cylinder.material_a = engine::kReposeBallast;
   cylinder.material_b = engine::kReposeCylinder;
   cylinder.restitution = ballast.restitution;
-  cylinder.static_friction = 0.0;
+  cylinder.static_friction = object_or_empty(doc, "cylinder").value("static_friction", 0.0);
   cylinder.rolling_friction = 0.0;
   cylinder.rolling_model = engine::RollingModel::None;
   std::vector<engine::Interaction> pairs = {ballast, floor, cylinder};

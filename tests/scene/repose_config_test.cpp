@@ -106,6 +106,19 @@ TEST_CASE("repose parameters, modulus, shape and interactions are read as the sc
   CHECK(own.test.templates.at(static_cast<std::size_t>(own.test.clump_template)).name == "pair");
 }
 
+TEST_CASE("the tube's friction and the floor's restitution are config fields", "[scene][repose]") {
+  const engine::ReposeTest t = scene::parse_repose_config(json::parse(R"({
+    "cylinder": {"static_friction": 0.4}, "floor": {"restitution": 0.3}, "parameters": {"restitution": 0.6}})"), kData)
+                                   .test;
+  CHECK(t.interactions[2].static_friction == 0.4);  // ballast-cylinder
+  CHECK(t.interactions[1].restitution == 0.3);
+  CHECK(t.interactions[0].restitution == 0.6);
+  CHECK(t.interactions[2].restitution == 0.6);  // the tube keeps the ballast's
+  const engine::ReposeTest plain = scene::parse_repose_config(json::object(), kData).test;
+  CHECK(plain.interactions[2].static_friction == 0.0);
+  CHECK(plain.interactions[1].restitution == plain.interactions[0].restitution);
+}
+
 TEST_CASE("a bad repose config is refused at the offending field", "[scene][repose]") {
   CHECK_THAT(refusal(json::parse(R"({"cylinder": {"diamter": 0.25}})")), Catch::Contains("/cylinder") && Catch::Contains("diamter"));
   CHECK_THAT(refusal(json::parse(R"({"cylinder": {"lift_speed": -0.01}})")), Catch::StartsWith("/cylinder/lift_speed"));
