@@ -122,9 +122,16 @@ effect these data detect (alpha over the family, power 0.8).
   --first-seed S      the seeds are S .. S+N-1 (default 1)
   --jobs N            runs at once, one engine thread each (default: the cores)
   --alpha A           family-wise level (default 0.05)
-  --json OUT.json     the whole report: conditions, residuals, tests, notes, cost, engine version
-Naming the missing effect (candidate knobs, model comparison) is still to come: today's loop says whether
-and where the model misses something, and how big an effect these data could have shown.
+  --knob SPEC         a candidate of your own: POINTER=LOW:HIGH[:DECLARED], or POINTER*=LOW:HIGH for a factor
+                      on the declared value ("/cylinder/static_friction=0:0.6:0")
+  --no-catalogue      only the --knob candidates (default: also the floor friction, tube wall friction,
+                      floor restitution and lift speed factor)
+  --json OUT.json     the whole report: conditions, residuals, tests, candidates, the effect added, cost
+Then the candidates: each knob run at two more values in every condition (the same seeds), fitted to H and
+mean L of all conditions at once; the likelihood ratio against its declared value (Holm over the candidates)
+names the missing effect, with its value, interval and held-out error, or says none is detectable and the
+change each knob would need. A named effect is run again with fresh seeds: the residuals before and after.
+Cost: conditions x seeds x (2 x knobs + 2) runs.
 )"},
     {"synth", R"(usage: ballast synth --out DATA.json [--declared J] [--condition J].. [--actual J] [--model J]
                     [--replicates N] [--first-seed S] [--units cm] [--round R] [--jobs N]

@@ -14,6 +14,8 @@
 #include "cli/commands.hpp"
 #include "cli/local_runs.hpp"
 #include "engine/simulation.hpp"
+#include "loop/candidates.hpp"
+#include "loop/comparison.hpp"
 #include "loop/predictions.hpp"
 #include "loop/report_json.hpp"
 #include "loop/residuals.hpp"
@@ -74,12 +76,37 @@ void print_report(const loop::LoopInput& input, const loop::ResidualReport& repo
                                     : "verdict: no residual beyond the noise of these data\n");
 }
 
+// Runs configs and returns each one's heap; `condition[k]` is run k's condition.
+std::vector<loop::PredictedHeap> run_all(const std::vector<json>& configs,
+                                         const std::vector<std::size_t>& condition,
+                                         const std::string& base_dir, int jobs) {
+  const std::vector<LocalHeap> heaps = run_repose_configs(configs, base_dir, jobs);
+  std::vector<loop::PredictedHeap> out;
+  for (std::size_t k = 0; k < heaps.size(); ++k) {
+    out.push_back({condition[k], heaps[k].heap, heaps[k].height_m, heaps[k].radii_m});
+  }
+  return out;
+}
+
+// The root mean square over the conditions of the residuals of one observable.
+double rms_residual(const loop::ResidualReport& report, loop::Observable o) {
+  double sum = 0.0, n = 0.0;
+  for (const loop::Residual& r : report.residuals) {
+    if (r.observable != o) continue;
+    sum += r.residual * r.residual;
+    n += 1.0;
+  }
+  return std::sqrt(sum / n);
+}
+
 }  // namespace
 
 int loop_command(const std::vector<std::string>& args) {
   std::optional<std::string> data_path, model_text, json_path;
   int seeds = 6, first_seed = 1, jobs = default_jobs();
   double alpha = 0.05;
+  bool catalogue = true;
+  std::vector<loop::Knob> knobs;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
     auto value = [&]() -> const std::string& {
@@ -98,6 +125,14 @@ int loop_command(const std::vector<std::string>& args) {
       alpha = parse_number("--alpha", value());
     } else if (a == "--json") {
       json_path = value();
+    } else if (a == "--knob") {
+      try {
+        knobs.push_back(loop::parse_knob(value()));
+      } catch (const stats::InputError& error) {
+        throw UsageError(std::string("loop: --knob: ") + error.what());
+      }
+    } else if (a == "--no-catalogue") {
+      catalogue = false;
     } else if (!a.empty() && a[0] == '-') {
       throw UsageError("loop: unknown option '" + a + "'");
     } else if (data_path) {
@@ -125,28 +160,109 @@ int loop_command(const std::vector<std::string>& args) {
   std::cerr << "loop: " << data.conditions.size() << " condition(s) x " << seeds << " seeds = " << runs.size()
             << " runs on " << jobs << " thread(s)\n";
   const std::string base_dir = std::filesystem::path(*data_path).parent_path().string();
-  const std::vector<LocalHeap> heaps = run_repose_configs(configs, base_dir, jobs);
-  std::vector<loop::PredictedHeap> predicted;
-  for (std::size_t k = 0; k < runs.size(); ++k) {
-    predicted.push_back({runs[k].condition, heaps[k].heap, heaps[k].height_m, heaps[k].radii_m});
-  }
-  const loop::LoopInput input = loop::loop_input(data, predicted);
+  std::vector<std::size_t> run_condition;
+  for (const loop::PredictionRun& r : runs) run_condition.push_back(r.condition);
+  const loop::LoopInput input = loop::loop_input(data, run_all(configs, run_condition, base_dir, jobs));
+  std::size_t run_count = runs.size();
   loop::ResidualReport report;
   try {
     report = loop::analyse_residuals(input.conditions, alpha);
   } catch (const stats::InputError& error) {
     throw SceneInputError(std::string("loop: ") + error.what());
   }
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   print_report(input, report);
-  std::cout << "cost: " << runs.size() << " DEM runs, " << std::setprecision(1) << wall
-            << " s of wall time\n";
+
+  // The candidates: each knob at two more values in every condition, with the same seeds.
+  if (catalogue) {
+    std::vector<loop::Knob> all = loop::repose_catalogue();
+    all.insert(all.end(), knobs.begin(), knobs.end());
+    knobs = all;
+  }
+  json comparison_doc, after_doc;
+  if (!knobs.empty()) {
+    loop::SensitivityPlan plan;
+    try {
+      plan = loop::plan_sensitivities(runs, knobs);
+    } catch (const stats::InputError& error) {
+      throw SceneInputError(std::string("loop: ") + error.what());
+    }
+    std::cerr << "loop: " << plan.knobs.size() << " candidate(s), " << plan.runs.size()
+              << " sensitivity runs\n";
+    std::vector<json> sensitivity_configs;
+    std::vector<std::size_t> sensitivity_condition;
+    for (const loop::SensitivityRun& r : plan.runs) {
+      sensitivity_configs.push_back(r.config);
+      sensitivity_condition.push_back(r.condition);
+    }
+    const std::vector<loop::PredictedHeap> heaps =
+        run_all(sensitivity_configs, sensitivity_condition, base_dir, jobs);
+    run_count += heaps.size();
+    std::vector<std::vector<std::array<std::vector<loop::HeapObservables>, 3>>> sensitivities(
+        plan.knobs.size(),
+        std::vector<std::array<std::vector<loop::HeapObservables>, 3>>(data.conditions.size()));
+    for (std::size_t k = 0; k < heaps.size(); ++k) {
+      if (!heaps[k].heap) continue;
+      sensitivities[plan.runs[k].knob][plan.runs[k].condition][plan.runs[k].level].push_back(
+          loop::observe_heap(heaps[k].height_m, heaps[k].radii_m));
+    }
+    loop::Comparison comparison;
+    try {
+      comparison = loop::compare_candidates(input.conditions, plan, sensitivities, alpha);
+    } catch (const stats::InputError& error) {
+      throw SceneInputError(std::string("loop: ") + error.what());
+    }
+    std::cout << "candidates (H and mean L of every condition; Holm over " << comparison.candidates.size()
+              << "):\n";
+    for (const loop::CandidateResult& c : comparison.candidates) {
+      std::cout << "  " << std::left << std::setw(20) << c.knob.name << std::right << std::setprecision(3)
+                << " declared " << std::setw(7) << c.declared << "  best " << std::setw(7) << c.best << " ["
+                << c.interval_low << ", " << c.interval_high << "]  evidence " << std::setw(7) << c.evidence
+                << "  p_holm " << c.p_holm << "  detectable change " << c.detectable_change
+                << "  held-out chi2 " << c.held_out_before << " -> " << c.held_out_after << "\n";
+    }
+    for (const std::string& n : comparison.notes) std::cout << "note: " << n << "\n";
+    std::cout << comparison.verdict << "\n";
+    comparison_doc = loop::comparison_json(comparison);
+
+    // The effect added: the named knob at its fitted value, fresh seeds, and the error before and after.
+    if (comparison.named) {
+      const loop::CandidateResult& named = comparison.candidates[*comparison.named];
+      std::vector<json> fresh;
+      for (const loop::PredictionRun& r : runs) {
+        json config = loop::with_knob(r.config, named.knob, named.best);
+        config["seed"] = r.seed + 1000;
+        fresh.push_back(config);
+      }
+      const loop::LoopInput after_input =
+          loop::loop_input(data, run_all(fresh, run_condition, base_dir, jobs));
+      run_count += fresh.size();
+      const loop::ResidualReport after = loop::analyse_residuals(after_input.conditions, alpha);
+      std::cout << "with " << named.knob.name << " = " << named.best << " (fresh seeds):\n";
+      json rms = json::object();
+      for (loop::Observable o : loop::kObservables) {
+        const double before = rms_residual(report, o), now = rms_residual(after, o);
+        std::cout << "  rms residual of " << loop::observable_name(o) << ": " << std::setprecision(4)
+                  << before << " -> " << now << "\n";
+        rms[loop::observable_name(o)] = {{"before", before}, {"after", now}};
+      }
+      std::cout << (after.beyond_noise ? "  something is still beyond the noise\n"
+                                       : "  the residuals are now within the noise\n");
+      after_doc = loop::report_json(after_input, after);
+      after_doc["rms_residual"] = rms;
+      after_doc["knob"] = {{"pointer", named.knob.pointer}, {"value", named.best}};
+    }
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::cout << "cost: " << run_count << " DEM runs, " << std::setprecision(1) << wall << " s of wall time\n";
   if (json_path) {
     json doc = loop::report_json(input, report);
+    doc["comparison"] = comparison_doc;
+    doc["effect_added"] = after_doc;
+
     doc["data_set"] = {{"path", *data_path}, {"source", data.source}, {"warnings", data.warnings}};
     doc["model"] = model;
     doc["seeds"] = seed_list;
-    doc["cost"] = {{"runs", runs.size()}, {"wall_time", wall}};
+    doc["cost"] = {{"runs", run_count}, {"wall_time", wall}};
     doc["engine_version"] = engine::engine_version();
     write_json(*json_path, doc);
   }

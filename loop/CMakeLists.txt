@@ -1,7 +1,9 @@
 # Closing the loop with measured data: measured conditions and the model's predictions with their seed
-# noise, residual tests, and (to come) candidate effects and model comparison. Decides which runs it needs
+# noise, residual tests, the catalogue of candidate effects and model comparison. Decides which runs it needs
 # and reads their results; it does not run the engine itself.
 add_library(ballast_loop
+  candidates.cpp
+  comparison.cpp
   observables.cpp
   predictions.cpp
   report_json.cpp

@@ -1,5 +1,6 @@
 // `ballast synth` and `ballast loop` end to end on tiny heaps (about a hundred spheres in a 100 x 100 mm
-// tube): engine-made data with an undeclared floor friction are found beyond the noise, clean data are not.
+// tube): engine-made data with an undeclared floor friction are found beyond the noise and the floor friction
+// is named among the catalogue's four candidates; clean data are within the noise and nothing is named.
 // The expectation comes from the model itself: a floor friction of 0.25 instead of the declared 0.52 lets
 // the heap's foot spread, measured here at about 1 cm lower H on a 6 cm heap (0.3 cm standard error per
 // condition); a floor friction of 0.1 flattens these heaps below the heap rule's two particle sizes.
@@ -53,12 +54,26 @@ TEST_CASE("the loop finds an undeclared floor friction beyond the noise, and cle
   CHECK(beyond(floor, "bias", "height_m"));
   CHECK(floor.at("conditions").size() == 2);
   CHECK(floor.at("conditions").at(1).at("name") == "cylinder/lift_speed = 0.1");
-  CHECK(floor.at("cost").at("runs") == 10);
   CHECK(floor.at("tests").size() == 9);  // bias, a lift-speed trend and scatter, for three observables
+  // The comparison names the floor's friction among the four candidates, with the true 0.25 in its interval,
+  // and the model with it predicts the held-out conditions far better than without.
+  const json& comparison = floor.at("comparison");
+  INFO(comparison.dump(2));
+  CHECK(comparison.at("named") == "floor friction");
+  const json& named = comparison.at("candidates").at(0);
+  REQUIRE(named.at("pointer") == "/floor/static_friction");
+  CHECK(named.at("interval").at(0).get<double>() <= 0.25);
+  CHECK(named.at("interval").at(1).get<double>() >= 0.25);
+  CHECK(named.at("held_out_chi2_after").get<double>() < 0.5 * named.at("held_out_chi2_before").get<double>());
+  CHECK(floor.at("effect_added").at("knob").at("pointer") == "/floor/static_friction");
+  CHECK(floor.at("cost").at("runs") == 100);  // 10 predictions, 4 knobs x 2 levels x 10, 10 confirmations
 
   const json clean = synth_and_loop(temp, "clean", json::object());
   CHECK(clean.at("beyond_noise") == false);
   for (const json& t : clean.at("tests")) CHECK(t.at("p_holm").get<double>() >= 0.05);
+  CHECK(clean.at("comparison").at("named").is_null());
+  CHECK_THAT(clean.at("comparison").at("verdict").get<std::string>(), Catch::Contains("no missing effect"));
+  CHECK(clean.at("effect_added").is_null());
 }
 
 TEST_CASE("loop and synth refuse bad input by name", "[loop]") {

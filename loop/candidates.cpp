@@ -1,0 +1,85 @@
+#include "loop/candidates.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "stats/errors.hpp"
+
+namespace ballast::loop {
+
+using nlohmann::json;
+
+std::vector<Knob> repose_catalogue() {
+  // Declared values are the repose schema's defaults; ranges are what a laboratory floor, tube or elevator
+  // plausibly gives (a steel or painted floor 0.2-0.8, a dusty PVC tube up to 0.6, an elevator off by half
+  // or twice its setting).
+  return {
+      {"floor friction", "/floor/static_friction", false, 0.52, "", 0.15, 0.9,
+       "the heap's foot: H down and L up together"},
+      {"tube wall friction", "/cylinder/static_friction", false, 0.0, "", 0.0, 0.6,
+       "how the lift drags the pile: a flatter angle against lift speed"},
+      {"floor restitution", "/floor/restitution", false, 0.72, "/parameters/restitution", 0.2, 0.95,
+       "bouncing at the foot: small at 10 mm/s"},
+      {"lift speed factor", "/cylinder/lift_speed", true, 0.01, "", 0.5, 2.0,
+       "the actual lift over the declared one: grows with the declared speed"},
+  };
+}
+
+Knob parse_knob(const std::string& text) {
+  const auto equals = text.find('=');
+  if (equals == std::string::npos || equals == 0 || text[0] != '/')
+    throw stats::InputError("knob '" + text + "': give POINTER=LOW:HIGH[:DECLARED] (POINTER*= for a factor)");
+  Knob k;
+  k.pointer = text.substr(0, equals);
+  if (k.pointer.back() == '*') {
+    k.scale = true;
+    k.pointer.pop_back();
+  }
+  k.name = k.pointer.substr(1);
+  std::vector<double> numbers;
+  std::stringstream rest(text.substr(equals + 1));
+  for (std::string part; std::getline(rest, part, ':');) {
+    std::size_t used = 0;
+    double v = 0.0;
+    try {
+      v = std::stod(part, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != part.size() || !std::isfinite(v))
+      throw stats::InputError("knob '" + text + "': '" + part + "' is not a number");
+    numbers.push_back(v);
+  }
+  if (numbers.size() < 2 || numbers.size() > 3 || !(numbers[0] < numbers[1]))
+    throw stats::InputError("knob '" + text + "': give LOW:HIGH with LOW < HIGH, and optionally :DECLARED");
+  k.low = numbers[0];
+  k.high = numbers[1];
+  k.declared = k.scale ? 1.0 : numbers.size() == 3 ? numbers[2] : 0.5 * (k.low + k.high);
+  k.moves = "a user's knob";
+  if (k.scale && k.low <= 0.0) throw stats::InputError("knob '" + text + "': a factor's range must be > 0");
+  return k;
+}
+
+double declared_value(const Knob& knob, const json& config) {
+  if (knob.scale) return 1.0;
+  for (const std::string& pointer : {knob.pointer, knob.declared_from}) {
+    if (pointer.empty()) continue;
+    const json::json_pointer at(pointer);
+    if (config.contains(at) && config.at(at).is_number()) return config.at(at).get<double>();
+  }
+  return knob.declared;
+}
+
+json with_knob(const json& config, const Knob& knob, double value) {
+  json out = config;
+  const json::json_pointer at(knob.pointer);
+  if (knob.scale) {
+    const double base = out.contains(at) && out.at(at).is_number() ? out.at(at).get<double>() : knob.declared;
+    out[at] = base * value;
+  } else {
+    out[at] = value;
+  }
+  return out;
+}
+
+}  // namespace ballast::loop
