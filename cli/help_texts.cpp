@@ -124,6 +124,10 @@ effect these data detect (alpha over the family, power 0.8).
   --alpha A           family-wise level (default 0.05)
   --knob SPEC         a candidate of your own: POINTER=LOW:HIGH[:DECLARED], or POINTER*=LOW:HIGH for a factor
                       on the declared value ("/cylinder/static_friction=0:0.6:0")
+  --free SPEC         one of the model's own (calibrated) parameters, free to move with every candidate so
+                      that a bias the calibration absorbed is not named as an effect, such as
+                      /parameters/rolling_friction=0:0.4:0.27 (same syntax; give :DECLARED, the model's
+                      value, unless MODEL sets the field)
   --no-catalogue      only the --knob candidates (default: also the floor friction, tube wall friction,
                       floor restitution and lift speed factor)
   --json OUT.json     the whole report: conditions, residuals, tests, candidates, the effect added, cost

@@ -131,6 +131,14 @@ int loop_command(const std::vector<std::string>& args) {
       } catch (const stats::InputError& error) {
         throw UsageError(std::string("loop: --knob: ") + error.what());
       }
+    } else if (a == "--free") {
+      try {
+        knobs.push_back(loop::parse_knob(value()));
+      } catch (const stats::InputError& error) {
+        throw UsageError(std::string("loop: --free: ") + error.what());
+      }
+      knobs.back().free = true;
+      knobs.back().moves = "a model parameter free to move with each candidate";
     } else if (a == "--no-catalogue") {
       catalogue = false;
     } else if (!a.empty() && a[0] == '-') {
@@ -186,7 +194,7 @@ int loop_command(const std::vector<std::string>& args) {
     } catch (const stats::InputError& error) {
       throw SceneInputError(std::string("loop: ") + error.what());
     }
-    std::cerr << "loop: " << plan.knobs.size() << " candidate(s), " << plan.runs.size()
+    std::cerr << "loop: " << plan.knobs.size() << " knob(s), free parameters included, " << plan.runs.size()
               << " sensitivity runs\n";
     std::vector<json> sensitivity_configs;
     std::vector<std::size_t> sensitivity_condition;

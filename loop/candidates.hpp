@@ -21,6 +21,9 @@ struct Knob {
   std::string declared_from;
   double low = 0.0, high = 0.0;  ///< the plausible range (a factor's range for a scale)
   std::string moves;             ///< what it moves, for reports
+  /// Not a candidate but one of the model's own (calibrated) parameters, free to move with every candidate,
+  /// so that a bias the calibration absorbed is not mistaken for a missing effect.
+  bool free = false;
 };
 
 /// The repose test's knobs: the ballast-floor friction, the tube wall's friction, the floor's restitution

@@ -75,43 +75,80 @@ std::array<double, 3> lagrange_weights(const std::array<double, 3>& x, double at
   return w;
 }
 
-// One knob's fitting problem: each condition's measured mean and its noise, the model's means at the three
-// levels and theirs. The model's curve is a combination of three noisy means, so its noise at a value of the
-// knob is that combination's (the levels taken as independent, which common seeds make conservative); the
-// deviance carries the log-determinant so that a value is not preferred for its wider noise.
-struct KnobFit {
+// A knob's curve: the model's mean (H, mean L) in each condition at its three levels, and their noise. The
+// curve between levels is Lagrange's quadratic; its noise at a value is that combination's (the levels
+// taken as independent, which common seeds make conservative).
+struct Curve {
   std::array<double, 3> levels{};
-  std::vector<Eigen::Vector2d> measured;
-  std::vector<Eigen::Matrix2d> lab_noise;                   // covariance of the measured mean
-  std::vector<std::array<Eigen::Matrix2d, 3>> model_noise;  // covariance of each level's mean
+  std::size_t declared_level = 1;
   std::vector<std::array<Eigen::Vector2d, 3>> model;
+  std::vector<std::array<Eigen::Matrix2d, 3>> model_noise;
 
+  Eigen::Vector2d at(std::size_t c, double theta) const {
+    const std::array<double, 3> w = lagrange_weights(levels, theta);
+    return w[0] * model[c][0] + w[1] * model[c][1] + w[2] * model[c][2];
+  }
   Eigen::Matrix2d noise(std::size_t c, double theta) const {
     const std::array<double, 3> w = lagrange_weights(levels, theta);
-    Eigen::Matrix2d v = lab_noise[c];
-    for (int l = 0; l < 3; ++l) v += w[l] * w[l] * model_noise[c][l];
-    return v;
+    return w[0] * w[0] * model_noise[c][0] + w[1] * w[1] * model_noise[c][1] +
+           w[2] * w[2] * model_noise[c][2];
   }
-  // The residual's chi-square in condition c.
-  double term(double theta, std::size_t c) const {
-    const Eigen::Vector2d r = measured[c] - quadratic(levels, model[c], theta);
-    return r.dot(noise(c, theta).inverse() * r);
+  // The sensitivity per unit of the knob: the secant through the two levels other than the declared one, so
+  // that its noise is independent of the declared level's runs.
+  Eigen::Vector2d secant(std::size_t c) const {
+    const std::size_t lo = declared_level == 0 ? 1 : 0, hi = declared_level == 2 ? 1 : 2;
+    return (model[c][hi] - model[c][lo]) / (levels[hi] - levels[lo]);
   }
-  // -2 log likelihood up to a constant, over the conditions but `skip`.
-  double chi2(double theta, std::size_t skip = std::numeric_limits<std::size_t>::max()) const {
-    double sum = 0.0;
-    for (std::size_t c = 0; c < measured.size(); ++c) {
-      if (c != skip) sum += term(theta, c) + std::log(noise(c, theta).determinant());
+};
+
+// Everything one comparison shares: the measured means and their noise, and the free parameters'
+// sensitivities (the model's own parameters allowed to move with a candidate), stacked over the conditions as
+// (H, mean L) pairs.
+struct Problem {
+  std::vector<Eigen::Vector2d> measured;
+  std::vector<Eigen::Matrix2d> lab_noise;
+  Eigen::MatrixXd free;  // 2C x F: each free parameter's secant sensitivity
+
+  std::size_t conditions() const { return measured.size(); }
+
+  // -2 log likelihood, up to a constant, of the curve at theta over the conditions in `use`, with the free
+  // parameters at their best (a weighted least-squares shift along their sensitivities), and that shift.
+  double deviance(const Curve& curve, double theta, const std::vector<bool>& use,
+                  Eigen::VectorXd* shift = nullptr) const {
+    std::vector<std::size_t> rows;
+    for (std::size_t c = 0; c < conditions(); ++c) {
+      if (use[c]) rows.push_back(c);
     }
-    return sum;
+    const Eigen::Index n = static_cast<Eigen::Index>(2 * rows.size());
+    Eigen::VectorXd e(n);
+    Eigen::MatrixXd w = Eigen::MatrixXd::Zero(n, n), f(n, free.cols());
+    double log_det = 0.0;
+    for (std::size_t k = 0; k < rows.size(); ++k) {
+      const std::size_t c = rows[k];
+      const Eigen::Index r = static_cast<Eigen::Index>(2 * k);
+      const Eigen::Matrix2d v = lab_noise[c] + curve.noise(c, theta);
+      e.segment<2>(r) = measured[c] - curve.at(c, theta);
+      w.block<2, 2>(r, r) = v.inverse();
+      f.middleRows(r, 2) = free.middleRows(static_cast<Eigen::Index>(2 * c), 2);
+      log_det += std::log(v.determinant());
+    }
+    double chi2 = e.dot(w * e);
+    if (free.cols() > 0) {
+      const Eigen::MatrixXd normal = f.transpose() * w * f;
+      const Eigen::VectorXd best = normal.ldlt().solve(f.transpose() * w * e);
+      chi2 -= best.dot(normal * best);
+      if (shift) *shift = best;
+    }
+    return chi2 + log_det;
   }
+
   // The minimum over the range: a grid, then golden-section search in the best grid cell's neighbours.
-  double best(std::size_t skip = std::numeric_limits<std::size_t>::max()) const {
-    const double low = levels[0], high = levels[2], step = (high - low) / kGrid;
+  double best(const Curve& curve, const std::vector<bool>& use) const {
+    const double low = curve.levels[0], high = curve.levels[2], step = (high - low) / kGrid;
     int argmin = 0;
     double least = std::numeric_limits<double>::max();
     for (int k = 0; k <= kGrid; ++k) {
-      const double v = chi2(low + k * step, skip);
+      const double v = deviance(curve, low + k * step, use);
       if (v < least) {
         least = v;
         argmin = k;
@@ -121,14 +158,35 @@ struct KnobFit {
     const double golden = 0.5 * (std::sqrt(5.0) - 1.0);
     for (int it = 0; it < 60; ++it) {
       const double c = b - golden * (b - a), d = a + golden * (b - a);
-      if (chi2(c, skip) < chi2(d, skip)) {
+      if (deviance(curve, c, use) < deviance(curve, d, use)) {
         b = d;
       } else {
         a = c;
       }
     }
     const double refined = 0.5 * (a + b);
-    return chi2(refined, skip) < least ? refined : low + argmin * step;
+    return deviance(curve, refined, use) < least ? refined : low + argmin * step;
+  }
+
+  // The score of the residuals at the declared values along a curve's sensitivity, with the free
+  // parameters' directions projected out (the efficient score), and its information.
+  void score(const Curve& curve, double& score, double& information) const {
+    const Eigen::Index n = static_cast<Eigen::Index>(2 * conditions());
+    Eigen::VectorXd e(n), g(n);
+    Eigen::MatrixXd w = Eigen::MatrixXd::Zero(n, n);
+    for (std::size_t c = 0; c < conditions(); ++c) {
+      const Eigen::Index r = static_cast<Eigen::Index>(2 * c);
+      e.segment<2>(r) = measured[c] - curve.model[c][curve.declared_level];
+      g.segment<2>(r) = curve.secant(c);
+      w.block<2, 2>(r, r) = (lab_noise[c] + curve.model_noise[c][curve.declared_level]).inverse();
+    }
+    Eigen::MatrixXd projected = w;
+    if (free.cols() > 0) {
+      const Eigen::MatrixXd wf = w * free;
+      projected -= wf * (free.transpose() * wf).ldlt().solve(wf.transpose());
+    }
+    score = g.dot(projected * e);
+    information = g.dot(projected * g);
   }
 };
 
@@ -192,22 +250,16 @@ Comparison compare_candidates(
   double lab_df = 0.0, model_df = 0.0;
   const Eigen::Matrix2d lab_covariance = pooled_covariance(lab, lab_df);
   const Eigen::Matrix2d model_covariance = pooled_covariance(model, model_df);
-  // The score's noise is estimated from both scatters: Student's t with the smaller of their degrees of
-  // freedom (conservative) stands in for the normal reference.
-  const double score_df = std::min(lab_df, model_df);
-  const std::size_t candidates = plan.knobs.size();
-  if (predicted.size() != candidates) throw stats::InputError("the sensitivities do not match the plan");
-  const double z_alpha =
-      stats::t_quantile(1.0 - 0.5 * alpha / std::max<std::size_t>(1, candidates), kNormalDf);
-  const double z_power = stats::t_quantile(power, kNormalDf);
+  if (predicted.size() != plan.knobs.size())
+    throw stats::InputError("the sensitivities do not match the plan");
 
-  for (std::size_t k = 0; k < candidates; ++k) {
-    KnobFit fit;
-    fit.levels = plan.levels[k];
+  // Every knob's curve; the free ones (the model's own parameters) become the problem's free directions.
+  std::vector<Curve> curves;
+  for (std::size_t k = 0; k < plan.knobs.size(); ++k) {
+    Curve curve;
+    curve.levels = plan.levels[k];
+    curve.declared_level = plan.declared_level[k];
     for (std::size_t c = 0; c < conditions.size(); ++c) {
-      const double n_lab = static_cast<double>(conditions[c].measured.size());
-      fit.measured.push_back(mean_pair(conditions[c].measured));
-      fit.lab_noise.push_back(lab_covariance / n_lab);
       std::array<Eigen::Vector2d, 3> means;
       std::array<Eigen::Matrix2d, 3> noise;
       for (std::size_t l = 0; l < 3; ++l) {
@@ -215,69 +267,96 @@ Comparison compare_candidates(
             l == plan.declared_level[k] ? conditions[c].predicted : predicted[k].at(c)[l];
         if (heaps.empty()) {
           throw stats::InputError("condition '" + conditions[c].name + "': no heap with " +
-                                  plan.knobs[k].name + " = " + std::to_string(fit.levels[l]));
+                                  plan.knobs[k].name + " = " + std::to_string(curve.levels[l]));
         }
         means[l] = mean_pair(heaps);
         noise[l] = model_covariance / static_cast<double>(heaps.size());
       }
-      fit.model.push_back(means);
-      fit.model_noise.push_back(noise);
+      curve.model.push_back(means);
+      curve.model_noise.push_back(noise);
     }
+    curves.push_back(std::move(curve));
+  }
+  Problem problem;
+  std::vector<std::size_t> free_knobs, candidate_knobs;
+  for (std::size_t k = 0; k < plan.knobs.size(); ++k)
+    (plan.knobs[k].free ? free_knobs : candidate_knobs).push_back(k);
+  problem.free.resize(static_cast<Eigen::Index>(2 * conditions.size()),
+                      static_cast<Eigen::Index>(free_knobs.size()));
+  for (std::size_t c = 0; c < conditions.size(); ++c) {
+    problem.measured.push_back(mean_pair(conditions[c].measured));
+    problem.lab_noise.push_back(lab_covariance / static_cast<double>(conditions[c].measured.size()));
+    for (std::size_t j = 0; j < free_knobs.size(); ++j) {
+      problem.free.block<2, 1>(static_cast<Eigen::Index>(2 * c), static_cast<Eigen::Index>(j)) =
+          curves[free_knobs[j]].secant(c);
+    }
+  }
+  // The score's noise is estimated from both scatters: Student's t with the smaller of their degrees of
+  // freedom, less one per free parameter (conservative), stands in for the normal reference.
+  const double score_df = std::max(1.0, std::min(lab_df, model_df) - static_cast<double>(free_knobs.size()));
+  const double z_alpha =
+      stats::t_quantile(1.0 - 0.5 * alpha / std::max<std::size_t>(1, candidate_knobs.size()), kNormalDf);
+  const double z_power = stats::t_quantile(power, kNormalDf);
+  const std::vector<bool> all(conditions.size(), true);
+
+  for (std::size_t k : candidate_knobs) {
+    const Curve& curve = curves[k];
     CandidateResult r;
     r.knob = plan.knobs[k];
-    r.levels = fit.levels;
-    r.declared = fit.levels[plan.declared_level[k]];
-    r.at_boundary = plan.declared_level[k] != 1;
-    r.best = fit.best();
-    r.chi2_declared = fit.chi2(r.declared);
-    r.chi2_best = std::min(fit.chi2(r.best), r.chi2_declared);
+    r.levels = curve.levels;
+    r.declared = curve.levels[curve.declared_level];
+    r.at_boundary = curve.declared_level != 1;
+    r.best = problem.best(curve, all);
+    r.chi2_declared = problem.deviance(curve, r.declared, all);
+    Eigen::VectorXd shift;
+    r.chi2_best = std::min(problem.deviance(curve, r.best, all, &shift), r.chi2_declared);
+    for (Eigen::Index j = 0; j < shift.size(); ++j) r.free_shift.push_back(shift[j]);
     r.interval_low = r.interval_high = r.best;
-    const double step = (fit.levels[2] - fit.levels[0]) / kGrid;
+    const double step = (curve.levels[2] - curve.levels[0]) / kGrid;
     for (int g = 0; g <= kGrid; ++g) {
-      const double theta = fit.levels[0] + g * step;
-      if (fit.chi2(theta) - r.chi2_best <= 3.841) {
+      const double theta = curve.levels[0] + g * step;
+      if (problem.deviance(curve, theta, all) - r.chi2_best <= 3.841) {
         r.interval_low = std::min(r.interval_low, theta);
         r.interval_high = std::max(r.interval_high, theta);
       }
     }
-    // The evidence is a score test: the residuals at the declared value projected on the knob's sensitivity,
-    // the secant through the two other levels. The secant is independent of the declared level's runs, so
-    // under the null the score is standard normal whatever the noise of the sensitivity (a fitted curve
-    // through three noisy means would find a value that fits their noise). At an end of the range the knob
-    // moves one way only and the test is one-sided (the 50:50 mixture of Self & Liang 1987).
-    const std::size_t d = plan.declared_level[k];
-    const std::size_t lo = d == 0 ? 1 : 0, hi = d == 2 ? 1 : 2;
+    // The evidence is a score test: the residuals at the declared values projected on the knob's
+    // sensitivity (the free parameters' directions taken out first). The secant is independent of the
+    // declared level's runs, so under the null the score is standard normal whatever the sensitivity's noise
+    // (a curve fitted through three noisy means would find a value that fits their noise). At an end of the
+    // range the knob moves one way only and the test is one-sided (the 50:50 mixture of Self & Liang 1987).
     double score = 0.0, information = 0.0;
-    for (std::size_t c = 0; c < conditions.size(); ++c) {
-      const Eigen::Vector2d g = (fit.model[c][hi] - fit.model[c][lo]) / (fit.levels[hi] - fit.levels[lo]);
-      const Eigen::Matrix2d inverse = (fit.lab_noise[c] + fit.model_noise[c][d]).inverse();
-      score += g.dot(inverse * (fit.measured[c] - fit.model[c][d]));
-      information += g.dot(inverse * g);
-    }
+    problem.score(curve, score, information);
     const double z = information > 0.0 ? score / std::sqrt(information) : 0.0;
     r.evidence = z * z;
     const double upper = stats::t_upper_tail(z, score_df);  // P(T > z)
+    const std::size_t d = curve.declared_level;
     r.p = d == 0 ? upper : d == 2 ? 1.0 - upper : stats::t_two_sided_p(z, score_df);
     r.detectable_change = information > 0.0 ? (z_alpha + z_power) / std::sqrt(information)
                                             : std::numeric_limits<double>::infinity();
-    // Leave one condition out: the knob fitted to the others predicts it.
+    // Leave one condition out: the knob (and the free parameters) fitted to the others predict it.
     for (std::size_t c = 0; c < conditions.size(); ++c) {
-      r.held_out_before += fit.term(r.declared, c);
-      r.held_out_after += fit.term(conditions.size() > 1 ? fit.best(c) : r.best, c);
+      std::vector<bool> one(conditions.size(), false), others(conditions.size(), true);
+      one[c] = true;
+      others[c] = false;
+      r.held_out_before += problem.deviance(curve, r.declared, one);
+      r.held_out_after +=
+          problem.deviance(curve, conditions.size() > 1 ? problem.best(curve, others) : r.best, one);
     }
     out.candidates.push_back(r);
   }
+  for (std::size_t j : free_knobs) out.free.push_back(plan.knobs[j]);
 
+  const std::size_t candidates = out.candidates.size();
   std::vector<double> p;
   for (const CandidateResult& r : out.candidates) p.push_back(r.p);
   const std::vector<double> adjusted = stats::holm_adjusted(p);
   for (std::size_t k = 0; k < candidates; ++k) {
     CandidateResult& r = out.candidates[k];
     r.p_holm = adjusted[k];
-    r.significant = r.p_holm < alpha;
     // Among the candidates that show an effect, the one whose fit within its range explains most: a knob
     // whose noisy sensitivity happens to point along the residual cannot reach it within its range.
-    r.significant = r.significant && r.chi2_best < r.chi2_declared;
+    r.significant = r.p_holm < alpha && r.chi2_best < r.chi2_declared;
     if (r.significant && (!out.named || r.chi2_best < out.candidates[*out.named].chi2_best)) out.named = k;
   }
   std::ostringstream verdict;
@@ -328,22 +407,28 @@ json comparison_json(const Comparison& comparison) {
          {"detectable_change", std::isfinite(r.detectable_change) ? json(r.detectable_change) : json()},
          {"held_out_chi2_before", r.held_out_before},
          {"held_out_chi2_after", r.held_out_after},
+         {"free_shift", r.free_shift},
          {"moves", r.knob.moves}});
   }
   json named = comparison.named ? json(comparison.candidates[*comparison.named].knob.name) : json(nullptr);
   json tied = json::array();
   for (std::size_t k : comparison.indistinguishable) tied.push_back(comparison.candidates[k].knob.name);
+  json free = json::array();
+  for (const Knob& k : comparison.free) {
+    free.push_back({{"name", k.name}, {"pointer", k.pointer}, {"range", {k.low, k.high}}});
+  }
   return {{"candidates", candidates},
+          {"free", free},
           {"named", named},
           {"indistinguishable", tied},
           {"verdict", comparison.verdict},
           {"notes", comparison.notes},
           {"method",
            "each knob at three values (declared and two more), the same seeds; H and mean L of every "
-           "condition at once, their covariance from both scatters; a score test of the residuals "
-           "along the knob's sensitivity (one-sided at an end of the range), Holm over the "
-           "candidates; the value and its interval from the likelihood of the curve through the "
-           "three levels"}};
+           "condition at once, their covariance from both scatters; a score test of the residuals along the "
+           "knob's sensitivity with the free parameters' directions projected out (one-sided at an end of "
+           "the range), Holm over the candidates; the value and its interval from the likelihood of the "
+           "curve through the three levels, the free parameters at their best"}};
 }
 
 }  // namespace ballast::loop

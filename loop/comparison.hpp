@@ -58,12 +58,15 @@ struct CandidateResult {
   /// The smallest change of the knob from its declared value these data detect (at alpha over the
   /// candidates, power 0.8), from the sensitivity at the declared value.
   double detectable_change = 0.0;
-  double held_out_before = 0.0, held_out_after = 0.0;  ///< leave-one-condition-out chi-square
+  double held_out_before = 0.0, held_out_after = 0.0;  ///< leave-one-condition-out deviance
+  /// How far the free parameters moved with the knob at its fitted value (in their units), in plan order.
+  std::vector<double> free_shift;
 };
 
 /// The comparison's verdict.
 struct Comparison {
-  std::vector<CandidateResult> candidates;  ///< in catalogue order
+  std::vector<CandidateResult> candidates;  ///< in catalogue order, the free knobs left out
+  std::vector<Knob> free;                   ///< the model's parameters allowed to move with each candidate
   std::optional<std::size_t> named;         ///< the candidate with the best evidence, if significant
   std::vector<std::size_t>
       indistinguishable;  ///< other significant candidates fitting within 2 of its deviance

@@ -122,3 +122,34 @@ TEST_CASE("under the null the comparison names a knob at most alpha of the time"
   CHECK(r.candidates[0].detectable_change < 0.3);
   CHECK_THAT(r.verdict, Catch::Contains("no missing effect"));
 }
+
+TEST_CASE("a bias along a free parameter's sensitivity is not taken for a missing effect", "[loop]") {
+  // The lab's heaps are 0.006 m higher than the model's, as a calibrated parameter 0.3 units off would make
+  // them (its sensitivity: H +0.02 per unit, L unchanged); knob A moves H -0.02 and L +0.01 per unit. With
+  // the parameter fixed, knob A takes the bias for itself; with it free, A's own direction (L) shows nothing.
+  stats::RandomStream noise(5);
+  Constructed c = constructed(0.5, noise);
+  for (ConditionData& d : c.conditions) {
+    for (HeapObservables& h : d.measured) h.value[static_cast<std::size_t>(Observable::Height)] += 0.006;
+  }
+  const Comparison fixed = compare_candidates(c.conditions, c.plan, c.predicted);
+  REQUIRE(fixed.named);
+  CHECK(*fixed.named == 0);
+
+  // Knob B becomes the free parameter: its runs now carry the H sensitivity.
+  Constructed f = c;
+  f.plan.knobs[1].free = true;
+  for (std::size_t index = 0; index < 2; ++index) {
+    for (std::size_t level : {std::size_t{0}, std::size_t{2}}) {
+      for (HeapObservables& h : f.predicted[1][index][level])
+        h.value[static_cast<std::size_t>(Observable::Height)] += 0.02 * (f.plan.levels[1][level] - 0.5);
+    }
+  }
+  const Comparison free = compare_candidates(f.conditions, f.plan, f.predicted);
+  REQUIRE(free.candidates.size() == 1);
+  REQUIRE(free.free.size() == 1);
+  INFO(comparison_json(free).dump(1));
+  CHECK_FALSE(free.named);
+  REQUIRE(free.candidates[0].free_shift.size() == 1);
+  CHECK(free.candidates[0].free_shift[0] == Approx(0.3).margin(0.1));  // the parameter's offset, recovered
+}
