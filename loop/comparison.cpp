@@ -49,20 +49,6 @@ Eigen::Matrix2d pooled_covariance(const std::vector<const std::vector<HeapObserv
   return sum / df;
 }
 
-// Lagrange's quadratic through three points, evaluated at x.
-Eigen::Vector2d quadratic(const std::array<double, 3>& x, const std::array<Eigen::Vector2d, 3>& y,
-                          double at) {
-  Eigen::Vector2d value = Eigen::Vector2d::Zero();
-  for (int i = 0; i < 3; ++i) {
-    double weight = 1.0;
-    for (int j = 0; j < 3; ++j) {
-      if (j != i) weight *= (at - x[j]) / (x[i] - x[j]);
-    }
-    value += weight * y[i];
-  }
-  return value;
-}
-
 // Lagrange's weights of the three levels at x.
 std::array<double, 3> lagrange_weights(const std::array<double, 3>& x, double at) {
   std::array<double, 3> w{};
