@@ -165,17 +165,24 @@ The job service: a REST API under /api/v1 and the web page at /.
                          300; -1 none): a run cut off by a stop, a crash or a lost machine resumes there
                          when the service starts again, and gives the result it would have given
   --web DIR              the page's folder (default the source tree's web/)
+  --token-file FILE      writes (POST) need 'Authorization: Bearer TOKEN', TOKEN the file's first line (at
+                         least 16 characters); required with a --host other than loopback. Put TLS in
+                         front (a reverse proxy) when the service leaves the machine: the token travels
+                         in clear over HTTP
+  --token-reads          the API's reads need the token too (the page asks for it once)
 )"},
     {"submit", R"(usage: ballast submit REQUEST.json [--wait] [--server URL] [--poll SECONDS]
 
 Submits a job (schemas/job_request.schema.json) and prints its id; --wait follows its progress to the end.
-  --server URL    default $BALLAST_SERVER or http://127.0.0.1:8080
-  --poll SECONDS  default 1
+  --server URL       default $BALLAST_SERVER or http://127.0.0.1:8080
+  --poll SECONDS     default 1
+  --token-file FILE  the server's token (serve --token-file), default $BALLAST_TOKEN_FILE
 )"},
     {"status", R"(usage: ballast status ID [--server URL]
 
 Prints a job of the service (state, progress, result).
-  --server URL    default $BALLAST_SERVER or http://127.0.0.1:8080
+  --server URL       default $BALLAST_SERVER or http://127.0.0.1:8080
+  --token-file FILE  the server's token, for a server whose reads need it; default $BALLAST_TOKEN_FILE
 )"},
     {"version", R"(usage: ballast version
 

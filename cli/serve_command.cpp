@@ -4,6 +4,7 @@
 #include <signal.h>
 
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <thread>
 
@@ -30,6 +31,26 @@ int whole(const std::string& option, const std::string& text, int low, int high)
   return value;
 }
 
+bool is_loopback(const std::string& host) {
+  return host == "localhost" || host == "::1" || host.rfind("127.", 0) == 0;
+}
+
+// The token: the file's first line without surrounding white space; at least 16 characters, so that it is
+// not a word one could guess.
+std::string read_token(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw UsageError("serve: --token-file: cannot read " + path);
+  std::string token;
+  std::getline(in, token);
+  const auto first = token.find_first_not_of(" \t\r"), last = token.find_last_not_of(" \t\r");
+  token = first == std::string::npos ? "" : token.substr(first, last - first + 1);
+  if (token.size() < 16) {
+    throw UsageError("serve: --token-file: " + path + " must hold a token of at least 16 characters on its first "
+                     "line (for example: head -c 24 /dev/urandom | base64 > " + path + ")");
+  }
+  return token;
+}
+
 }  // namespace
 
 int serve_command(const std::vector<std::string>& args) {
@@ -38,9 +59,14 @@ int serve_command(const std::vector<std::string>& args) {
   api_options.web_dir = BALLAST_WEB_DIR;  // the source tree's web/, where scripts/setup put plotly
   bool web_given = false;
   std::string host = "127.0.0.1";
+  std::string token_file;
   int port = 8080;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
+    if (a == "--token-reads") {
+      api_options.token_for_reads = true;
+      continue;
+    }
     if (i + 1 == args.size()) throw UsageError("serve: " + a + " needs a value (or is not an option)");
     const std::string& v = args[++i];
     if (a == "--db") {
@@ -58,6 +84,8 @@ int serve_command(const std::vector<std::string>& args) {
       options.workers = whole("--workers", v, 0, 256);
     } else if (a == "--threads-per-run") {
       options.threads_per_run = whole("--threads-per-run", v, 0, 256);
+    } else if (a == "--token-file") {
+      token_file = v;
     } else if (a == "--checkpoint-interval") {
       options.checkpoint_interval = parse_number("--checkpoint-interval", v);
     } else if (a == "--max-queued-jobs") {
@@ -66,6 +94,14 @@ int serve_command(const std::vector<std::string>& args) {
       throw UsageError("serve: unknown option '" + a + "'");
     }
   }
+  if (!token_file.empty()) api_options.token = read_token(token_file);
+  // Off the machine, anyone who can reach the port could queue hours of DEM runs: writes need a token there.
+  if (!is_loopback(host) && api_options.token.empty()) {
+    throw UsageError("serve: --host " + host + " reaches beyond this machine: give --token-file FILE, whose token "
+                     "every write must then carry (and put TLS in front: the token travels in clear)");
+  }
+  if (api_options.token_for_reads && api_options.token.empty())
+    throw UsageError("serve: --token-reads needs --token-file");
   sigset_t signals;
   sigemptyset(&signals);
   sigaddset(&signals, SIGINT);

@@ -21,6 +21,7 @@ using nlohmann::json;
 
 struct ClientOptions {
   std::string server;
+  std::string token;  ///< sent as "Authorization: Bearer" when the server asks for one
   std::vector<std::string> positional;
   bool wait = false;
   double poll_seconds = 1.0;
@@ -30,8 +31,13 @@ ClientOptions parse_client(const std::string& command, const std::vector<std::st
   ClientOptions o;
   const char* env = std::getenv("BALLAST_SERVER");
   o.server = env && *env ? env : "http://127.0.0.1:8080";
+  std::string token_file;
+  if (const char* t = std::getenv("BALLAST_TOKEN_FILE"); t && *t) token_file = t;
   for (std::size_t i = 0; i < args.size(); ++i) {
-    if (args[i] == "--server" || args[i] == "--poll") {
+    if (args[i] == "--token-file") {
+      if (i + 1 == args.size()) throw UsageError(command + ": --token-file needs a file");
+      token_file = args[++i];
+    } else if (args[i] == "--server" || args[i] == "--poll") {
       if (i + 1 == args.size()) throw UsageError(command + ": " + args[i] + " needs a value");
       if (args[i] == "--server") {
         o.server = args[++i];
@@ -53,6 +59,14 @@ ClientOptions parse_client(const std::string& command, const std::vector<std::st
     }
   }
   if (o.positional.size() != 1) throw UsageError(command + (allow_wait ? ": give one REQUEST.json" : ": give one job id"));
+  // The token from a file (never on the command line, where other users' `ps` would see it).
+  if (!token_file.empty()) {
+    std::ifstream in(token_file);
+    if (!in) throw UsageError(command + ": --token-file: cannot read " + token_file);
+    std::getline(in, o.token);
+    const auto first = o.token.find_first_not_of(" \t\r"), last = o.token.find_last_not_of(" \t\r");
+    o.token = first == std::string::npos ? "" : o.token.substr(first, last - first + 1);
+  }
   return o;
 }
 
@@ -108,6 +122,7 @@ int submit_command(const std::vector<std::string>& args) {
   if (!in) throw UsageError("submit: cannot open " + o.positional[0]);
   const std::string body((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   httplib::Client client(o.server);
+  if (!o.token.empty()) client.set_bearer_token_auth(o.token.c_str());
   client.set_read_timeout(60, 0);
   const auto [status, job] = call(client, o.server, "POST", "/api/v1/jobs", body);
   if (status != 201) return report_problem(status, job);
@@ -148,6 +163,7 @@ int status_command(const std::vector<std::string>& args) {
   if (id.empty() || id.find_first_not_of("0123456789") != std::string::npos)
     throw UsageError("status: '" + id + "' is not a job id");
   httplib::Client client(o.server);
+  if (!o.token.empty()) client.set_bearer_token_auth(o.token.c_str());
   const auto [status, job] = call(client, o.server, "GET", "/api/v1/jobs/" + id);
   if (status != 200) return report_problem(status, job);
   std::cout << job.dump(2) << "\n";

@@ -15,8 +15,10 @@ RUN scripts/setup --runtime && cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -D
 VOLUME /var/lib/ballast
 EXPOSE 8080
 ENTRYPOINT ["ballast"]
-# All interfaces inside the container; publish the port to the host as you see fit (compose.yaml binds it
-# to the host's loopback only). `ballast serve` takes SIGTERM (docker stop) and queues its running runs
-# again before it exits.
+# All interfaces inside the container, so writes need a token (ballast serve refuses otherwise): the file
+# /run/secrets/ballast_token, a Docker secret (compose.yaml) or a file mounted there (docker run -v
+# $PWD/token:/run/secrets/ballast_token:ro); its first line is the token, 16 characters or more. Publish the
+# port as you see fit (compose.yaml binds it to the host's loopback only) and put TLS in front when it leaves
+# the machine. `ballast serve` takes SIGTERM (docker stop) and queues its running runs again before it exits.
 CMD ["serve", "--host", "0.0.0.0", "--port", "8080", "--db", "/var/lib/ballast/ballast.db", \
-     "--data", "/var/lib/ballast/data", "--workers", "2"]
+     "--data", "/var/lib/ballast/data", "--workers", "2", "--token-file", "/run/secrets/ballast_token"]

@@ -367,6 +367,36 @@ bool answer_bodyless_post(Context& context, const httplib::Request& req, httplib
 
 }  // namespace
 
+bool bearer_matches(const std::string& authorization, const std::string& token) {
+  static const std::string scheme = "Bearer ";
+  if (token.empty() || authorization.size() != scheme.size() + token.size()) return false;
+  unsigned char difference = 0;
+  for (std::size_t k = 0; k < scheme.size(); ++k) difference |= static_cast<unsigned char>(authorization[k] ^ scheme[k]);
+  for (std::size_t k = 0; k < token.size(); ++k) {
+    difference |= static_cast<unsigned char>(authorization[scheme.size() + k] ^ token[k]);
+  }
+  return difference == 0;
+}
+
+namespace {
+
+// A request the token guards but that does not carry it: answered 401 here, before any handler reads it.
+bool refuse_without_token(const ApiOptions& options, const httplib::Request& req, httplib::Response& res) {
+  if (options.token.empty()) return false;
+  const bool api = req.path.rfind("/api/", 0) == 0;
+  const bool guarded = req.method == "POST" || (options.token_for_reads && api);
+  if (!guarded || bearer_matches(req.get_header_value("Authorization"), options.token)) return false;
+  res.set_header("WWW-Authenticate", "Bearer realm=\"ballast\"");
+  send_problem(res, {401, "Unauthorized",
+                     req.has_header("Authorization") ? "the token is not the server's"
+                                                     : "this server needs 'Authorization: Bearer TOKEN' for " +
+                                                           std::string(req.method == "POST" ? "writes" : "reads"),
+                     json::array()});
+  return true;
+}
+
+}  // namespace
+
 ApiServer::ApiServer(jobs::Service& service, ApiOptions options)
     : impl_(std::make_unique<Impl>(service, options.data_dir)) {
   httplib::Server& http = impl_->http;
@@ -383,9 +413,9 @@ ApiServer::ApiServer(jobs::Service& service, ApiOptions options)
       http.Post(route.pattern, handler);
     }
   }
-  http.set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
-    return answer_bodyless_post(impl_->context, req, res) ? httplib::Server::HandlerResponse::Handled
-                                                          : httplib::Server::HandlerResponse::Unhandled;
+  http.set_pre_routing_handler([this, options](const httplib::Request& req, httplib::Response& res) {
+    const bool handled = refuse_without_token(options, req, res) || answer_bodyless_post(impl_->context, req, res);
+    return handled ? httplib::Server::HandlerResponse::Handled : httplib::Server::HandlerResponse::Unhandled;
   });
   // Statuses the router makes by itself (no route, a method the path does not allow, body too large) get a
   // problem document too; responses a handler already filled are left as they are.

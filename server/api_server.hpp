@@ -22,7 +22,15 @@ struct ApiOptions {
   std::size_t max_body_bytes = 8u << 20;  ///< larger request bodies get 413
   std::string data_dir = "ballast-data";  ///< the service's data folder (run folders and their snapshots)
   std::string web_dir;                    ///< static files served at / (the web page); empty: none
+  /// With a token, every write (POST) must carry "Authorization: Bearer TOKEN" or gets 401; empty: none.
+  std::string token;
+  /// With a token, the API's reads need it too (the web page's files stay open so it can ask for it).
+  bool token_for_reads = false;
 };
+
+/// Whether "Authorization: Bearer ..." names `token`, compared in time that does not depend on where the
+/// two differ (so the answer's timing does not leak the token a byte at a time).
+bool bearer_matches(const std::string& authorization, const std::string& token);
 
 /// The server over one service.
 class ApiServer {

@@ -1,7 +1,7 @@
 // One job: its runs and their angles against the lab band, the fitted equation, the ANOVA (Tables 4 and 5),
 // the response surface and its contours (Fig. 8), the verification with its t test, and the heap pictures.
 // Polls while the job runs.
-import { ApiError, FINAL_STATES, getJson, postJson, snapshotUrl } from './api.js';
+import { ApiError, FINAL_STATES, fetchWithToken, getJson, postJson, snapshotUrl } from './api.js';
 import { deg, duration, el, num, parameterLabel, progressBar, pValue, stateBadge, term, when } from './format.js';
 import { drawAngles, drawContour, drawSurface, havePlotly, haveWebGl, plotMessage, settingText } from './plots.js';
 import { gridValues, verifiedPredictor } from './surface-model.js';
@@ -352,7 +352,7 @@ async function loadHeap(node, runId, view, t) {
   const caption = el('figcaption', {}, `${view} view · loading…`);
   node.replaceChildren(el('figure', {}, img, caption));
   try {
-    const response = await fetch(url);
+    const response = await fetchWithToken(url);
     if (!response.ok) {
       const problem = await response.json().catch(() => null);
       throw new ApiError(response.status, problem, `HTTP ${response.status}`);
