@@ -364,7 +364,7 @@ Comparison compare_candidates(
   } else {
     verdict << "no missing effect detectable with these data; the smallest changes they could show:";
     for (const CandidateResult& r : out.candidates) {
-      verdict << " " << r.knob.name << " " << (r.knob.scale ? "x" : "+-") << r.detectable_change << ";";
+      verdict << " " << r.knob.name << " +-" << r.detectable_change << (r.knob.scale ? " (on the factor 1)" : "") << ";";
     }
   }
   out.verdict = verdict.str();

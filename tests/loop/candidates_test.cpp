@@ -113,7 +113,8 @@ TEST_CASE("under the null the comparison names a knob at most alpha of the time"
                  .named.has_value();
   // The data sets above mix three independent draws (lab, plan and sensitivities): still the null.
   // Binomial sd of 300 draws at 5% is 1.3%: 9% is beyond chance.
-  CHECK(named < 27);
+  INFO("named under the null: " << named << " of 300");
+  CHECK(named < 27);  // 12 of 300 (4%) with these seeds
   // A knob that moves nothing: its detectable change is far beyond its range.
   stats::RandomStream again(3);
   const Constructed c = constructed(0.5, again);
