@@ -2,6 +2,7 @@
 # pipeline (design -> DEM repose runs -> fit with term selection -> optimum -> verification -> t test/TOST),
 # and pictures of the runs' stored snapshots (render/).
 add_library(ballast_jobs
+  fault_points.cpp
   data_folder.cpp
   job_request.cpp
   job_types.cpp

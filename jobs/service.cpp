@@ -14,6 +14,7 @@
 #include "engine/simulation.hpp"
 #include "jobs/data_folder.hpp"
 #include "jobs/errors.hpp"
+#include "jobs/fault_points.hpp"
 #include "jobs/pipeline.hpp"
 #include "stats/errors.hpp"
 
@@ -204,12 +205,15 @@ void Service::execute(const RunRow& run) {
   // The run, its measurements and what it completes commit together. advance() turns the pipeline's own
   // errors into a failed job, so what fails here is the database (busy, full): try again a little later, and
   // if it still fails leave the run marked running, which the next start queues again.
+  fault_point("run-commit-before");
   for (int attempt = 1;; ++attempt) {
     try {
       store_.transaction([&] {
         store_.record_run(run.id, outcome);
+        fault_point("run-commit-inside");
         advance(run.job_id);
       });
+      fault_point("run-commit-after");
       break;
     } catch (const std::exception& error) {
       std::cerr << "ballast serve: cannot record run " << run.id << " (attempt " << attempt

@@ -2,6 +2,7 @@
 // grid for plotting, and the replicates' spread beside the lack of fit.
 #include <cmath>
 
+#include "jobs/fault_points.hpp"
 #include "jobs/pipeline.hpp"
 #include "stats/errors.hpp"
 #include "stats/hypothesis_tests.hpp"
@@ -82,6 +83,7 @@ json replicate_spread(const st::ResponseData& data) {
 
 CalibrationAnalysis analyse_design(const JobRequest& r, const std::vector<RunRow>& runs,
                                    const std::string& engine_version) {
+  fault_point("surface-fit");
   std::vector<st::Factor> factors;
   for (const FactorSpec& f : r.factors) factors.push_back({f.letter, f.parameter, "", f.low, f.high});
   std::vector<const RunRow*> used;

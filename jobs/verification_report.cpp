@@ -1,6 +1,7 @@
 // The verification report: the runs' angles against the lab, by a t test named in the report and by TOST.
 #include <cmath>
 
+#include "jobs/fault_points.hpp"
 #include "jobs/pipeline.hpp"
 #include "stats/errors.hpp"
 #include "stats/hypothesis_tests.hpp"
@@ -14,6 +15,7 @@ json number(double value) { return std::isfinite(value) ? json(value) : json(nul
 }  // namespace
 
 json verification_report(const JobRequest& r, const std::vector<RunRow>& runs) {
+  fault_point("verification-report");
   std::vector<double> angles;
   json per_run = json::array();
   json warnings = json::array();
