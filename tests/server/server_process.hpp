@@ -54,6 +54,8 @@ class ServerProcess {
   ServerProcess(const ServerProcess&) = delete;
   ServerProcess& operator=(const ServerProcess&) = delete;
 
+  /// Its process id.
+  pid_t pid() const { return pid_; }
   /// The port it listens on.
   int port() const { return port_; }
   /// "http://127.0.0.1:PORT".

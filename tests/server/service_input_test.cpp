@@ -1,6 +1,8 @@
 // The real `ballast serve` (no workers: nothing runs) against hostile and careless input: bodies that are
 // not what a client should send, and query parameters out of range. Each gets a 4xx naming the field and
-// the reason, never a 500, and the server stays up. Also the `lab` form of a request over HTTP.
+// the reason, never a 500, and the server stays up; a catalogue of bad requests of every kind (methods,
+// ids, sizes, content types, limits), each with its status; nothing partial stored, memory bounded. Also the
+// `lab` form of a request over HTTP.
 #include <catch2/catch.hpp>
 #include <fstream>
 
@@ -143,4 +145,103 @@ TEST_CASE("over HTTP a request gives raw lab data instead of a target, and gets 
   request["target"] = {{"mean_deg", 40}};
   const json both = problem_of(c.Post("/api/v1/jobs", request.dump(), "application/json"), 400);
   CHECK(both.at("errors").at(0).at("pointer") == "/target");
+}
+
+TEST_CASE("a catalogue of bad requests: each gets its status and names its field; nothing partial is stored",
+          "[server][input]") {
+  test::ServiceDir dir("input-catalogue");
+  test::ServerProcess server(dir.db(), dir.data(), (dir.path / "serve.log").string(), 0);
+  httplib::Client c("127.0.0.1", server.port());
+  c.set_read_timeout(30, 0);
+  // One job that is accepted (no worker takes it), for the requests about a job that exists.
+  const auto created =
+      c.Post("/api/v1/jobs", test::job_data("tiny_repose_job.json").dump(), "application/json");
+  REQUIRE(created);
+  REQUIRE(created->status == 201);
+  const auto rss_kb = [&] {
+    std::ifstream status("/proc/" + std::to_string(server.pid()) + "/status");
+    for (std::string line; std::getline(status, line);) {
+      if (line.rfind("VmRSS:", 0) == 0) return std::stol(line.substr(6));
+    }
+    return 0L;
+  };
+  const long rss_before = rss_kb();
+
+  struct Bad {
+    std::string method, path, body, media_type;
+    int status;
+    std::string names;  // in the first error's pointer, or else in the detail
+  };
+  const std::string big(9u << 20, ' ');
+  const std::vector<Bad> cases = {
+      {"POST", "/api/v1/jobs", R"({"kind": "repose",)", "application/json", 400, ""},
+      {"POST", "/api/v1/jobs", R"({"kind": "rep)", "application/json", 400, ""},
+      {"POST", "/api/v1/jobs", R"({"kind": "repose"})", "text/plain", 415, "application/json"},
+      {"POST", "/api/v1/jobs", R"({"kind": "repose", "priority": NaN})", "application/json", 400, ""},
+      {"POST", "/api/v1/jobs", "{\"kind\": \"repose\", \"name\": \"" + big + "\"}", "application/json", 413,
+       "bytes"},
+      {"POST", "/api/v1/jobs", R"({"kind": "repose", "colour": "red"})", "application/json", 400, "colour"},
+      {"POST", "/api/v1/jobs", R"({"kind": "lateral"})", "application/json", 400, "/kind"},
+      {"POST", "/api/v1/jobs", R"({"kind": "repose", "parameters": {"restitution": 1.5}})",
+       "application/json", 400, "/parameters/restitution"},
+      {"POST", "/api/v1/jobs",
+       R"({"kind": "calibration", "factors": [{"parameter": "restitution", "low": 0.9, "high": 0.5},
+           {"parameter": "static_friction", "low": 0.5, "high": 1}, {"parameter": "rolling_friction", "low": 0, "high": 0.3}]})",
+       "application/json", 400, "/factors/0"},
+      {"POST", "/api/v1/jobs", R"({"kind": "repose", "repose": {"cylinder": {"diameter": 0.03}}})",
+       "application/json", 400, "/repose/cylinder"},
+      {"POST", "/api/v1/jobs",
+       R"({"kind": "repose", "repose": {"cylinder": {"diameter": 20, "height": 50}}})", "application/json",
+       400, "/repose"},
+      {"POST", "/api/v1/jobs",
+       R"({"kind": "repose", "repose": {"shape": "sphere", "grading": {"sieve_sizes": [0.0001, 0.0002],
+           "passing_pct": [0, 100], "source": "too fine"}}})",
+       "application/json", 400, "/repose"},
+      {"POST", "/api/v1/jobs", R"({"kind": "repose", "repose": {"cylinder": {"lift_speed": -0.01}}})",
+       "application/json", 400, "/repose/cylinder/lift_speed"},
+      {"POST", "/api/v1/jobs", R"({"kind": "repose", "repose": {"shape": {"stl": "../../etc/passwd"}}})",
+       "application/json", 400, "/repose/shape/stl"},
+      {"POST", "/api/v1/jobs", R"([1, 2, 3])", "application/json", 400, ""},
+      {"POST", "/api/v1/jobs", R"({"kind": "verification", "repeats": 1})", "application/json", 400,
+       "/repeats"},
+      {"GET", "/api/v1/jobs/999", "", "", 404, "999"},
+      {"GET", "/api/v1/jobs/-1", "", "", 404, ""},
+      {"GET", "/api/v1/runs/999", "", "", 404, "999"},
+      {"POST", "/api/v1/jobs/999/cancel", "", "application/json", 404, "999"},
+      {"GET", "/api/v1/jobs/1/surface", "", "", 409, ""},
+      {"GET", "/api/v1/jobs?limit=-1", "", "", 400, "limit"},
+      {"GET", "/api/v1/jobs/1/runs.csv?stage=bogus", "", "", 400, "stage"},
+      {"GET", "/api/v1/jobs/../../../etc/passwd", "", "", 404, ""},
+      {"DELETE", "/api/v1/jobs/1", "", "", 405, ""},
+      {"PUT", "/api/v1/jobs", "{}", "application/json", 405, ""},
+  };
+  for (const Bad& bad : cases) {
+    INFO(bad.method << " " << bad.path << " " << bad.body.substr(0, 120));
+    httplib::Result r = bad.method == "GET"      ? c.Get(bad.path.c_str())
+                        : bad.method == "DELETE" ? c.Delete(bad.path.c_str())
+                        : bad.method == "PUT"    ? c.Put(bad.path.c_str(), bad.body, bad.media_type.c_str())
+                                                 : c.Post(bad.path.c_str(), bad.body, bad.media_type.c_str());
+    REQUIRE(r);
+    INFO(r->body.substr(0, 400));
+    CHECK(r->status == bad.status);
+    CHECK(r->get_header_value("Content-Type") == "application/problem+json");
+    if (r->status == 405) CHECK_FALSE(r->get_header_value("Allow").empty());
+    const json p = json::parse(r->body, nullptr, false);
+    REQUIRE_FALSE(p.is_discarded());
+    const std::string pointer = p.contains("errors") && !p["errors"].empty()
+                                    ? p["errors"][0].value("pointer", p["errors"][0].value("parameter", ""))
+                                    : "";
+    const std::string detail = p.value("detail", "");
+    CHECK_THAT(pointer + " | " + detail, Catch::Contains(bad.names));
+    REQUIRE(server.alive());
+  }
+  // Cancelling twice: 200, then 409.
+  CHECK(c.Post("/api/v1/jobs/1/cancel", "", "application/json")->status == 200);
+  CHECK(c.Post("/api/v1/jobs/1/cancel", "", "application/json")->status == 409);
+  // The accepted job and nothing else; the server answers and its memory has not grown with the refusals.
+  CHECK(json::parse(c.Get("/api/v1/jobs")->body).at("total") == 1);
+  CHECK(c.Get("/api/v1/health")->status == 200);
+  const long rss_after = rss_kb();
+  INFO("resident memory " << rss_before << " kB before, " << rss_after << " kB after");
+  CHECK(rss_after < rss_before + 64 * 1024);  // a 9 MB body was among them
 }
