@@ -12,3 +12,9 @@ target_link_libraries(ballast_bench_lift PRIVATE ballast_scene)
 # The same repose case in ballast and in LIGGGHTS (docs/peer.md); needs `liggghts` (scripts/setup --peer).
 add_executable(ballast_bench_peer peer.cpp liggghts_deck.cpp peer_summary.cpp)
 target_link_libraries(ballast_bench_peer PRIVATE ballast_scene ballast_stats)
+# Request latency of `ballast serve` idle and with its workers on DEM (issue 20's load figures).
+add_executable(ballast_bench_load load.cpp)
+target_link_libraries(ballast_bench_load PRIVATE nlohmann_json::nlohmann_json PkgConfig::HTTPLIB Threads::Threads)
+target_compile_definitions(ballast_bench_load PRIVATE BALLAST_EXE="$<TARGET_FILE:ballast>"
+                                                      BALLAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(ballast_bench_load ballast)

@@ -161,6 +161,7 @@ The job service: a REST API under /api/v1 and the web page at /.
   --workers N            runs at once (default 2)
   --threads-per-run N    engine threads per run (default: the usable cores divided among the workers)
   --max-queued-jobs N    jobs queued or running at most; POST /jobs answers 429 beyond (default 100)
+  --worker-nice N        nice value of the DEM threads (0-19, default 10), so requests are answered first
   --checkpoint-interval S  s of wall time between a run's checkpoints in DIR/runs/ID/checkpoint.bin (default
                          300; -1 none): a run cut off by a stop, a crash or a lost machine resumes there
                          when the service starts again, and gives the result it would have given

@@ -84,6 +84,8 @@ int serve_command(const std::vector<std::string>& args) {
       options.workers = whole("--workers", v, 0, 256);
     } else if (a == "--threads-per-run") {
       options.threads_per_run = whole("--threads-per-run", v, 0, 256);
+    } else if (a == "--worker-nice") {
+      options.worker_nice = whole("--worker-nice", v, 0, 19);
     } else if (a == "--token-file") {
       token_file = v;
     } else if (a == "--checkpoint-interval") {

@@ -1,6 +1,8 @@
 #include "jobs/service.hpp"
 
 #include <sched.h>
+#include <sys/resource.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -125,6 +127,10 @@ std::vector<RunningRun> Service::running_runs(std::int64_t job_id) const {
 }
 
 void Service::work() {
+  // This thread only: setpriority on a thread id changes that thread's nice value (Linux).
+  if (options_.worker_nice > 0 && ::setpriority(PRIO_PROCESS, static_cast<id_t>(::gettid()), options_.worker_nice) != 0) {
+    std::cerr << "ballast serve: cannot lower the workers' priority; runs compete with requests\n";
+  }
   while (!stopping_) {
     std::optional<RunRow> run;
     try {

@@ -30,6 +30,10 @@ struct ServiceOptions {
   int max_unfinished_jobs = 100;
   /// s of wall time between a run's checkpoints (ReposeRunSettings); < 0 writes none.
   double checkpoint_interval = 300.0;
+  /// The nice value of the worker threads and the engine threads they start (0-19): the HTTP threads keep
+  /// theirs, so reads stay quick while every core runs DEM. Linux's nice is per thread, and threads inherit
+  /// their creator's.
+  int worker_nice = 10;
 };
 
 /// The cores this process may run on: those of its CPU affinity (taskset, docker --cpuset-cpus), and no
