@@ -11,11 +11,26 @@ endif()
 # -fno-math-errno lets std::sqrt be the bare instruction, without a test and a libm call to set errno for a
 # negative argument that the contact code never passes; results are unchanged (same bits, measured).
 add_compile_options(-Wall -Wextra -ffp-contract=off -fno-math-errno)
+# A separate build of what the fuzz targets need (tests/fuzz, scripts/fuzz): clang, every library
+# instrumented for libFuzzer with AddressSanitizer and UndefinedBehaviorSanitizer.
+option(BALLAST_FUZZ "build only the libFuzzer targets and the libraries they read with" OFF)
+if(BALLAST_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(valijson REQUIRED)
 find_package(Threads REQUIRED)
+if(BALLAST_FUZZ)
+  add_subdirectory(engine)
+  add_subdirectory(scene)
+  add_subdirectory(stats)
+  add_subdirectory(loop)
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
 # The job service: SQLite for its store, Debian's compiled cpp-httplib (through pkg-config, so that the
 # header's feature macros match the library) for its HTTP.
 find_package(SQLite3 REQUIRED)

@@ -89,3 +89,6 @@ add_test(NAME "web:job page, surface, heap pictures and form errors in headless 
                  --artifacts ${CMAKE_CURRENT_BINARY_DIR}/web-artifacts)
 set_tests_properties("web:job page, surface, heap pictures and form errors in headless Chromium" PROPERTIES
                      FIXTURES_REQUIRED tiny_calibration TIMEOUT 300)
+
+# The fuzz targets' corpora, replayed (tests/fuzz; the fuzzing itself is scripts/fuzz).
+add_subdirectory(fuzz)
