@@ -108,6 +108,9 @@ int serve_command(const std::vector<std::string>& args) {
   sigemptyset(&signals);
   sigaddset(&signals, SIGINT);
   sigaddset(&signals, SIGTERM);
+  // A file-size limit (ulimit -f, a quota) must fail the write that crosses it, with a reason the request
+  // or run reports, not kill the server: SIGXFSZ's default action is to end the process.
+  ::signal(SIGXFSZ, SIG_IGN);
   pthread_sigmask(SIG_BLOCK, &signals, nullptr);
 
   jobs::Service service(options);

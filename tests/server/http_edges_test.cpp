@@ -98,3 +98,42 @@ TEST_CASE("a full queue answers 429 with Retry-After, and takes jobs again once 
   REQUIRE(again);
   CHECK(again->status == 201);
 }
+
+TEST_CASE("a full disk fails the write with 503 and its reason; reads go on, and writes once there is room",
+          "[e2e][http][disk]") {
+  test::ServiceDir dir("http-disk");
+  test::ServerProcess server(dir.db(), dir.data(), (dir.path / "serve.log").string(), 0);
+  httplib::Client c("127.0.0.1", server.port());
+  const std::string job = test::job_data("tiny_repose_job.json").dump();
+  REQUIRE(c.Post("/api/v1/jobs", job, "application/json")->status == 201);
+  // The disk is full from here on: no file of the server may grow (prlimit sets RLIMIT_FSIZE of the running
+  // process; the server ignores SIGXFSZ, so the write fails with EFBIG instead of killing it).
+  std::uintmax_t largest = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir.path)) {
+    if (entry.is_regular_file()) largest = std::max(largest, entry.file_size());
+  }
+  const std::string limit = "prlimit --pid " + std::to_string(server.pid()) + " --fsize=";
+  REQUIRE(std::system((limit + std::to_string(largest) + ":unlimited").c_str()) == 0);  // soft:hard
+  int full = 0;
+  for (int k = 0; k < 200 && full == 0; ++k) {
+    const auto r = c.Post("/api/v1/jobs", job, "application/json");
+    REQUIRE(r);
+    if (r->status == 503) {
+      ++full;
+      INFO(r->body);
+      CHECK_THAT(json::parse(r->body).at("detail").get<std::string>(),
+                 Catch::Contains("full") || Catch::Contains("I/O"));
+    } else {
+      CHECK(r->status == 201);
+    }
+  }
+  CHECK(full == 1);
+  REQUIRE(server.alive());
+  const auto read = c.Get("/api/v1/jobs/1");
+  REQUIRE(read);
+  CHECK(read->status == 200);
+  REQUIRE(std::system((limit + "unlimited:unlimited").c_str()) == 0);
+  const auto again = c.Post("/api/v1/jobs", job, "application/json");
+  REQUIRE(again);
+  CHECK(again->status == 201);
+}
