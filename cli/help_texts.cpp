@@ -131,10 +131,11 @@ effect these data detect (alpha over the family, power 0.8).
   --no-catalogue      only the --knob candidates (default: also the floor friction, tube wall friction,
                       floor restitution and lift speed factor)
   --json OUT.json     the whole report: conditions, residuals, tests, candidates, the effect added, cost
-Then the candidates: each knob run at two more values in every condition (the same seeds), fitted to H and
-mean L of all conditions at once; the likelihood ratio against its declared value (Holm over the candidates)
-names the missing effect, with its value, interval and held-out error, or says none is detectable and the
-change each knob would need. A named effect is run again with fresh seeds: the residuals before and after.
+Then the candidates: each knob run at two more values in every condition (the same seeds); a score test of
+the residuals of H and mean L of all conditions along the knob's sensitivity (Holm over the candidates)
+says which show an effect, and the one whose fit within its range explains most is named, with its value,
+interval and held-out error; else none is detectable, with the change each knob would need to be. A named
+effect is run again with fresh seeds: the residuals before and after.
 Cost: conditions x seeds x (2 x knobs + 2) runs.
 )"},
     {"synth", R"(usage: ballast synth --out DATA.json [--declared J] [--condition J].. [--actual J] [--model J]
