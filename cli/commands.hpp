@@ -32,6 +32,11 @@ scene::SceneFile load_scene(const std::string& path);
 
 /// The whole of `text` as a finite number, or a UsageError "NAME: 'TEXT' is not a number".
 double parse_number(const std::string& name, const std::string& text);
+/// The whole of `text` as a whole number in [low, high], or a UsageError naming NAME and the range.
+int parse_whole(const std::string& name, const std::string& text, int low, int high);
+/// A service token: the file's first line without surrounding white space, at least 16 characters (so that
+/// it is not a word one could guess); a UsageError for `command` otherwise.
+std::string read_token_file(const std::string& path, const std::string& command);
 
 /// What `ballast COMMAND --help` prints (usage, options, defaults; cli/help_texts.cpp), or empty for a
 /// command that answers --help itself.

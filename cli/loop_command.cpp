@@ -29,13 +29,6 @@ using nlohmann::json;
 
 namespace {
 
-int whole_number(const std::string& option, const std::string& text, int low) {
-  const double v = parse_number(option, text);
-  if (v != std::floor(v) || v < low || v > 1e6)
-    throw UsageError(option + ": a whole number >= " + std::to_string(low));
-  return static_cast<int>(v);
-}
-
 int default_jobs() { return static_cast<int>(std::max(1u, std::thread::hardware_concurrency())); }
 
 void write_json(const std::string& path, const json& doc) {
@@ -116,11 +109,11 @@ int loop_command(const std::vector<std::string>& args) {
     if (a == "--model") {
       model_text = value();
     } else if (a == "--seeds") {
-      seeds = whole_number("--seeds", value(), 2);
+      seeds = parse_whole("--seeds", value(), 2, 1000000);
     } else if (a == "--first-seed") {
-      first_seed = whole_number("--first-seed", value(), 0);
+      first_seed = parse_whole("--first-seed", value(), 0, 1000000);
     } else if (a == "--jobs") {
-      jobs = whole_number("--jobs", value(), 1);
+      jobs = parse_whole("--jobs", value(), 1, 1000000);
     } else if (a == "--alpha") {
       alpha = parse_number("--alpha", value());
     } else if (a == "--json") {
@@ -299,9 +292,9 @@ int synth_command(const std::vector<std::string>& args) {
     } else if (a == "--model") {
       model = json_argument(value(), "--model");
     } else if (a == "--replicates") {
-      replicates = whole_number("--replicates", value(), 1);
+      replicates = parse_whole("--replicates", value(), 1, 1000000);
     } else if (a == "--first-seed") {
-      first_seed = whole_number("--first-seed", value(), 0);
+      first_seed = parse_whole("--first-seed", value(), 0, 1000000);
     } else if (a == "--units") {
       units = value();
       if (units != "m" && units != "cm" && units != "mm") throw UsageError("synth: --units is m, cm or mm");
@@ -309,7 +302,7 @@ int synth_command(const std::vector<std::string>& args) {
       rounding = parse_number("--round", value());
       if (rounding < 0.0) throw UsageError("synth: --round must be >= 0");
     } else if (a == "--jobs") {
-      jobs = whole_number("--jobs", value(), 1);
+      jobs = parse_whole("--jobs", value(), 1, 1000000);
     } else if (a == "--out") {
       out_path = value();
     } else {

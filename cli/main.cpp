@@ -1,6 +1,7 @@
 // `ballast`: a table of subcommands, and the one place that turns exceptions into messages and exit codes.
 #include <cmath>
 #include <exception>
+#include <fstream>
 #include <iostream>
 #include <ostream>
 #include <string_view>
@@ -22,6 +23,34 @@ scene::SceneFile load_scene(const std::string& path) {
   } catch (const scene::SceneFileError& error) {
     throw SceneInputError("scene " + path + ": " + error.what());
   }
+}
+
+int parse_whole(const std::string& name, const std::string& text, int low, int high) {
+  std::size_t used = 0;
+  int value = 0;
+  try {
+    value = std::stoi(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != text.size() || value < low || value > high)
+    throw UsageError(name + ": '" + text + "' must be a whole number from " + std::to_string(low) + " to " +
+                     std::to_string(high));
+  return value;
+}
+
+std::string read_token_file(const std::string& path, const std::string& command) {
+  std::ifstream in(path);
+  if (!in) throw UsageError(command + ": --token-file: cannot read " + path);
+  std::string token;
+  std::getline(in, token);
+  const auto first = token.find_first_not_of(" \t\r"), last = token.find_last_not_of(" \t\r");
+  token = first == std::string::npos ? "" : token.substr(first, last - first + 1);
+  if (token.size() < 16) {
+    throw UsageError(command + ": --token-file: " + path + " must hold a token of at least 16 characters on its " +
+                     "first line (for example: head -c 24 /dev/urandom | base64 > " + path + ")");
+  }
+  return token;
 }
 
 double parse_number(const std::string& name, const std::string& text) {

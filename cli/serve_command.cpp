@@ -17,38 +17,8 @@ namespace ballast::cli {
 
 namespace {
 
-int whole(const std::string& option, const std::string& text, int low, int high) {
-  std::size_t used = 0;
-  int value = 0;
-  try {
-    value = std::stoi(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != text.size() || value < low || value > high)
-    throw UsageError(option + ": '" + text + "' must be a whole number from " + std::to_string(low) + " to " +
-                     std::to_string(high));
-  return value;
-}
-
 bool is_loopback(const std::string& host) {
   return host == "localhost" || host == "::1" || host.rfind("127.", 0) == 0;
-}
-
-// The token: the file's first line without surrounding white space; at least 16 characters, so that it is
-// not a word one could guess.
-std::string read_token(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw UsageError("serve: --token-file: cannot read " + path);
-  std::string token;
-  std::getline(in, token);
-  const auto first = token.find_first_not_of(" \t\r"), last = token.find_last_not_of(" \t\r");
-  token = first == std::string::npos ? "" : token.substr(first, last - first + 1);
-  if (token.size() < 16) {
-    throw UsageError("serve: --token-file: " + path + " must hold a token of at least 16 characters on its first "
-                     "line (for example: head -c 24 /dev/urandom | base64 > " + path + ")");
-  }
-  return token;
 }
 
 }  // namespace
@@ -79,24 +49,24 @@ int serve_command(const std::vector<std::string>& args) {
     } else if (a == "--host") {
       host = v;
     } else if (a == "--port") {
-      port = whole("--port", v, 0, 65535);
+      port = parse_whole("--port", v, 0, 65535);
     } else if (a == "--workers") {
-      options.workers = whole("--workers", v, 0, 256);
+      options.workers = parse_whole("--workers", v, 0, 256);
     } else if (a == "--threads-per-run") {
-      options.threads_per_run = whole("--threads-per-run", v, 0, 256);
+      options.threads_per_run = parse_whole("--threads-per-run", v, 0, 256);
     } else if (a == "--worker-nice") {
-      options.worker_nice = whole("--worker-nice", v, 0, 19);
+      options.worker_nice = parse_whole("--worker-nice", v, 0, 19);
     } else if (a == "--token-file") {
       token_file = v;
     } else if (a == "--checkpoint-interval") {
       options.checkpoint_interval = parse_number("--checkpoint-interval", v);
     } else if (a == "--max-queued-jobs") {
-      options.max_unfinished_jobs = whole("--max-queued-jobs", v, 1, 1000000);
+      options.max_unfinished_jobs = parse_whole("--max-queued-jobs", v, 1, 1000000);
     } else {
       throw UsageError("serve: unknown option '" + a + "'");
     }
   }
-  if (!token_file.empty()) api_options.token = read_token(token_file);
+  if (!token_file.empty()) api_options.token = read_token_file(token_file, "serve");
   // Off the machine, anyone who can reach the port could queue hours of DEM runs: writes need a token there.
   if (!is_loopback(host) && api_options.token.empty()) {
     throw UsageError("serve: --host " + host + " reaches beyond this machine: give --token-file FILE, whose token "

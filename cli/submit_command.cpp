@@ -60,13 +60,7 @@ ClientOptions parse_client(const std::string& command, const std::vector<std::st
   }
   if (o.positional.size() != 1) throw UsageError(command + (allow_wait ? ": give one REQUEST.json" : ": give one job id"));
   // The token from a file (never on the command line, where other users' `ps` would see it).
-  if (!token_file.empty()) {
-    std::ifstream in(token_file);
-    if (!in) throw UsageError(command + ": --token-file: cannot read " + token_file);
-    std::getline(in, o.token);
-    const auto first = o.token.find_first_not_of(" \t\r"), last = o.token.find_last_not_of(" \t\r");
-    o.token = first == std::string::npos ? "" : o.token.substr(first, last - first + 1);
-  }
+  if (!token_file.empty()) o.token = read_token_file(token_file, command);
   return o;
 }
 

@@ -1,9 +1,9 @@
 #include "loop/observables.hpp"
 
 #include <cmath>
-#include <numbers>
 
 #include "stats/errors.hpp"
+#include "stats/lab_repose.hpp"
 
 namespace ballast::loop {
 
@@ -29,8 +29,7 @@ HeapObservables observe_heap(double height_m, const std::vector<double>& radii_m
   }
   const double n = static_cast<double>(radii_m.size());
   HeapObservables h;
-  h.value[static_cast<std::size_t>(Observable::Angle)] =
-      std::atan(n * height_m / sum) * 180.0 / std::numbers::pi;
+  h.value[static_cast<std::size_t>(Observable::Angle)] = stats::repose_angle_deg(height_m, radii_m);
   h.value[static_cast<std::size_t>(Observable::Height)] = height_m;
   h.value[static_cast<std::size_t>(Observable::MeanRadius)] = sum / n;
   return h;

@@ -17,6 +17,12 @@ void check_length(double value, const std::string& what) {
 
 }  // namespace
 
+double repose_angle_deg(double height_m, const std::vector<double>& radii_m) {
+  double sum = 0.0;
+  for (double l : radii_m) sum += l;
+  return std::atan(static_cast<double>(radii_m.size()) * height_m / sum) * 180.0 / std::numbers::pi;  // Eq. (2)
+}
+
 ReposeSummary summarise_repose_tests(const std::vector<ReposeHeap>& tests, double printed_tolerance_m,
                                      const LengthUnit& unit) {
   if (tests.size() < 2) throw InputError("tests: at least 2 tests are needed for a standard deviation");
@@ -32,7 +38,7 @@ ReposeSummary summarise_repose_tests(const std::vector<ReposeHeap>& tests, doubl
       sum += heap.radii_m[i];
     }
     const double n = static_cast<double>(heap.radii_m.size());
-    summary.alpha_deg.push_back(std::atan(n * heap.height_m / sum) * 180.0 / std::numbers::pi);  // Eq. (2)
+    summary.alpha_deg.push_back(repose_angle_deg(heap.height_m, heap.radii_m));
     summary.mean_radius_m.push_back(sum / n);
     if (heap.printed_mean_radius_m) {
       check_length(*heap.printed_mean_radius_m, name + "/L_bar");
