@@ -34,6 +34,8 @@ endif()
 # The job service: SQLite for its store, Debian's compiled cpp-httplib (through pkg-config, so that the
 # header's feature macros match the library) for its HTTP.
 find_package(SQLite3 REQUIRED)
+# zlib: a job moved between machines carries its runs' checkpoints gzipped (jobs/job_restore.cpp).
+find_package(ZLIB REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 # The renderer: OSMesa (Mesa's offscreen OpenGL on the CPU) and libpng.

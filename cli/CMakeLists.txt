@@ -7,6 +7,7 @@ add_executable(ballast
   measure_heap_command.cpp
   render_command.cpp
   repose_command.cpp
+  restore_command.cpp
   run_command.cpp
   serve_command.cpp
   shapes_command.cpp

@@ -186,6 +186,17 @@ Prints a job of the service (state, progress, result).
   --server URL       default $BALLAST_SERVER or http://127.0.0.1:8080
   --token-file FILE  the server's token, for a server whose reads need it; default $BALLAST_TOKEN_FILE
 )"},
+    {"restore", R"(usage: ballast restore EXPORT_DIR [--db FILE] [--data DIR]
+
+Puts a job that scripts/export-job copied out of another service (EXPORT_DIR/job.json, runs.json,
+surface.json, checkpoints/run-ID.bin.gz) back into a database, with its job and run ids: its finished runs
+as they were, its unfinished runs queued, each with its checkpoint when the export has one. Then
+`ballast serve --db FILE --data DIR` goes on with the job where the other machine stopped. Serve it with a
+build of the job's engine version (printed when this build differs), so that its runs do not mix engines.
+  --db FILE    the database to restore into (default ballast.db; created if missing); the job's and its
+               runs' ids must be free in it
+  --data DIR   the service's data folder, where checkpoints go (default ballast-data)
+)"},
     {"version", R"(usage: ballast version
 
 Prints the engine version and the commit it was built from (0.1.0+COMMIT, -dirty for uncommitted changes).

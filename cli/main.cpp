@@ -109,6 +109,8 @@ constexpr Command kCommands[] = {
      "the job service (HTTP API under /api/v1, web page at /)", serve_command},
     {"submit", "REQUEST.json [--wait] [--server URL]", "submit a job to the service; --wait follows it", submit_command},
     {"status", "ID [--server URL]", "print a job of the service", status_command},
+    {"restore", "EXPORT_DIR [--db FILE] [--data DIR]", "a job exported from another machine, to serve again",
+     restore_command},
     {"version", "", "print the engine version", version_command},
     {"help", "", "print this help", help_command},
 };

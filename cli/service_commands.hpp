@@ -9,6 +9,8 @@ namespace ballast::cli {
 int serve_command(const std::vector<std::string>& args);
 /// `ballast submit REQUEST.json [--wait] [--server URL]`: posts a job; with --wait follows it to the end.
 int submit_command(const std::vector<std::string>& args);
+/// `ballast restore EXPORT_DIR [--db FILE] [--data DIR]`: a job exported by scripts/export-job put back.
+int restore_command(const std::vector<std::string>& args);
 /// `ballast status ID [--server URL]`: prints a job.
 int status_command(const std::vector<std::string>& args);
 

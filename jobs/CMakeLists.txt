@@ -5,6 +5,7 @@ add_library(ballast_jobs
   fault_points.cpp
   data_folder.cpp
   job_request.cpp
+  job_restore.cpp
   job_types.cpp
   pipeline_plan.cpp
   repose_runner.cpp
@@ -18,4 +19,4 @@ add_library(ballast_jobs
 )
 target_include_directories(ballast_jobs PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(ballast_jobs PUBLIC ballast_engine ballast_stats ballast_scene ballast_render nlohmann_json::nlohmann_json
-                      SQLite::SQLite3 Threads::Threads)
+                      SQLite::SQLite3 ZLIB::ZLIB Threads::Threads)

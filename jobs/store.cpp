@@ -192,6 +192,66 @@ std::int64_t Store::create_job(JobKind kind, const std::string& name, std::int64
   return id;
 }
 
+namespace {
+void refuse_taken_id(Database& db, const std::string& table, std::int64_t id, const std::string& what) {
+  Statement s(db, "SELECT count(*) FROM " + table + " WHERE id = ?");
+  s.bind(1, id).step();
+  if (s.integer(0) > 0) {
+    throw Conflict(what + " " + std::to_string(id) + " is already in this database: restore into a new database");
+  }
+}
+
+std::optional<std::string> text_or_null(const std::string& text) {
+  return text.empty() ? std::nullopt : std::optional<std::string>(text);
+}
+}  // namespace
+
+void Store::restore_job(const RestoredJob& restored) {
+  const JobRow& j = restored.job;
+  transaction([&] {
+    refuse_taken_id(db_, "jobs", j.id, "job");
+    Statement s(db_,
+                "INSERT INTO jobs (id, kind, name, priority, state, stage, request, planned_runs, created_at, "
+                "started_at, finished_at, error, result, engine_version) "
+                "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+    s.bind(1, j.id).bind(2, std::string(kind_name(j.kind))).bind(3, j.name).bind(4, j.priority);
+    s.bind(5, std::string(state_name(j.state))).bind(6, j.stage).bind(7, j.request).bind(8, j.planned_runs);
+    s.bind(9, j.created_at).bind(10, text_or_null(j.started_at)).bind(11, text_or_null(j.finished_at));
+    s.bind(12, text_or_null(j.error)).bind(13, text_or_null(j.result)).bind(14, j.engine_version).run();
+    for (const RestoredJob::Run& run : restored.runs) {
+      const RunRow& r = run.row;
+      refuse_taken_id(db_, "runs", r.id, "run");
+      // Nothing runs it here yet: a run that was running there waits in the queue (and resumes from its
+      // checkpoint, when one came with it).
+      const bool finished = run.outcome.has_value();
+      Statement insert(db_,
+                       "INSERT INTO runs (id, job_id, stage, idx, state, parameters, seed, input, point, "
+                       "engine_version, started_at, attempts) VALUES (?, ?, ?, ?, 'queued', ?, ?, ?, ?, ?, ?, ?)");
+      insert.bind(1, r.id).bind(2, j.id).bind(3, r.stage).bind(4, r.index).bind(5, r.parameters).bind(6, r.seed);
+      insert.bind(7, r.input).bind(8, r.point).bind(9, text_or_null(finished ? r.engine_version : ""));
+      insert.bind(10, text_or_null(finished ? r.started_at : "")).bind(11, r.attempts).run();
+      if (finished) {
+        record_run(r.id, *run.outcome);
+        // record_run stamps the time of recording; the restored run keeps the time it finished.
+        Statement(db_, "UPDATE runs SET finished_at = ? WHERE id = ?").bind(1, r.finished_at).bind(2, r.id).run();
+      }
+    }
+    if (restored.surface) {
+      SurfaceRow surface = *restored.surface;
+      surface.job_id = j.id;
+      save_surface(surface);
+      Statement(db_, "UPDATE surfaces SET created_at = ? WHERE job_id = ?")
+          .bind(1, surface.created_at)
+          .bind(2, j.id)
+          .run();
+    }
+    if (restored.lab_set) {
+      const LabSetRow& lab = *restored.lab_set;
+      save_lab_set(j.id, lab.data, static_cast<std::size_t>(lab.n), lab.mean_deg, lab.sd_deg, lab.se_deg);
+    }
+  });
+}
+
 void Store::add_stage(std::int64_t job_id, const std::string& stage, const std::vector<RunPlan>& runs) {
   transaction([&] {
     Statement(db_, "UPDATE jobs SET stage = ? WHERE id = ?").bind(1, stage).bind(2, job_id).run();

@@ -56,6 +56,18 @@ struct LabSetRow {
   std::string created_at;
 };
 
+/// A job as another database held it, for Store::restore_job: the rows verbatim, ids included.
+struct RestoredJob {
+  JobRow job;
+  struct Run {
+    RunRow row;
+    std::optional<RunOutcome> outcome;  ///< for a finished run (succeeded, failed, cancelled)
+  };
+  std::vector<Run> runs;
+  std::optional<SurfaceRow> surface;
+  std::optional<LabSetRow> lab_set;
+};
+
 /// The database of the service.
 class Store {
  public:
@@ -72,6 +84,9 @@ class Store {
   std::int64_t create_job(JobKind kind, const std::string& name, std::int64_t priority,
                           const std::string& request, const std::string& stage, std::int64_t planned_runs,
                           const std::vector<RunPlan>& runs, const std::string& engine_version);
+  /// Inserts a job exported from another database with its own job and run ids, in one transaction; a run
+  /// that was running there is queued here. Throws Conflict when one of the ids is already taken.
+  void restore_job(const RestoredJob& restored);
   /// Adds runs of a new stage to a job and moves the job to that stage.
   void add_stage(std::int64_t job_id, const std::string& stage, const std::vector<RunPlan>& runs);
   /// The job, or nullopt.

@@ -65,6 +65,7 @@ target_include_directories(ballast_server_tests PRIVATE ${CMAKE_CURRENT_SOURCE_D
 # are left in BALLAST_FIXTURE_DIR for the web-page test.
 target_compile_definitions(ballast_server_tests PRIVATE BALLAST_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
                                                         BALLAST_EXE="$<TARGET_FILE:ballast>"
+                                                        BALLAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                         BALLAST_FIXTURE_DIR="${CMAKE_CURRENT_BINARY_DIR}/fixtures")
 add_dependencies(ballast_server_tests ballast)
 # Every case but the tiny calibration ([fixture]), which is registered once below as the set-up of the
