@@ -155,7 +155,9 @@ TEST_CASE("cancel over HTTP stops a running job within a second", "[e2e][cancel]
   CHECK(job.at("state") == "cancelled");
   CHECK(job.at("progress").at("running").empty());
   CHECK(job.at("error") == "cancelled by request");
-  for (const json& run : get(c, url + "/runs").at("runs")) CHECK(run.at("state") == "cancelled");
+  const json runs = get(c, url + "/runs");  // named: a loop over a temporary's member would dangle
+  REQUIRE_FALSE(runs.at("runs").empty());
+  for (const json& run : runs.at("runs")) CHECK(run.at("state") == "cancelled");
   const auto again = c.Post((url + "/cancel").c_str());
   REQUIRE(again);
   CHECK(again->status == 409);
