@@ -226,7 +226,7 @@ void write_fill(std::ostream& d, const engine::ReposeTest& t, const engine::Scen
     << "\" then \"jump SELF fill_settled\"\n"
     << "if \"$(step*dt) > " << number(t.max_fill_time)
     << "\" then \"print 'PEER error fill: the pack did not "
-    << "settle within " << number(t.max_fill_time) << " s'\" \"jump SELF end\"\n"
+    << "settle within " << number(t.max_fill_time) << " s (kinetic energy ${ke_per_kg} J/kg)'\" \"jump SELF end\"\n"
     << "run " << check_steps << " pre no post no\n"
     << "jump SELF fill_settle\n"
     << "label fill_settled\n";
