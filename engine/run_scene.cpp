@@ -30,6 +30,7 @@ RunResult run_scene(const Scene& scene_file, const ProgressCallback& progress) {
       result.wall_loads[w].time.push_back(sim.time());
       result.wall_loads[w].force.push_back(sim.wall_loads()[w].force);
       result.wall_loads[w].torque.push_back(sim.wall_loads()[w].torque);
+      result.wall_loads[w].displacement.push_back(sim.wall_displacement(w));
     }
     if (progress) progress(sim);
   };

@@ -1,5 +1,6 @@
 #pragma once
 /// The plain description of a simulation: what the scene file says, already validated and in SI units.
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -31,6 +32,9 @@ struct ParticleSpec {
   Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  ///< clumps: template frame to world
   Vec3 velocity = Vec3::Zero();
   Vec3 angular_velocity = Vec3::Zero();  ///< rad/s
+  /// Held in place (a support, a mould): it neither moves nor turns whatever acts on it, and counts as
+  /// infinitely heavy in its contacts, as a wall does. Its velocities must be zero.
+  bool fixed = false;
 };
 
 /// An infinite plane; particles touch the side the normal points to.
@@ -53,12 +57,22 @@ struct MeshShape {
   std::string source;  ///< the STL path it was read from
 };
 
-/// A wall: a shape, a material, and a prescribed translation velocity.
+/// A wall that is a rigid body: along each free axis it moves under gravity, the particles' contact forces
+/// and its external load (m a = F_contacts + m g + load); along the others it keeps its prescribed velocity.
+/// It translates only: its rotations stay prescribed (none).
+struct WallBody {
+  double mass = 0.0;                ///< kg
+  std::array<bool, 3> free_axes{};  ///< world x, y, z: integrated (true) or prescribed (false)
+  Vec3 load = Vec3::Zero();         ///< N, an external force (a weight on it, a jack); a driver may change it
+};
+
+/// A wall: a shape, a material, and a prescribed translation velocity, or a rigid body's motion.
 struct WallSpec {
   std::uint32_t material = 0;
   Vec3 velocity = Vec3::Zero();      ///< m/s; constant unless a test driver changes it between steps
   Vec3 torque_point = Vec3::Zero();  ///< point (at t = 0, moving with the wall) about which torque is reported
   std::variant<PlaneShape, CylinderShape, MeshShape> shape;
+  std::optional<WallBody> body;  ///< a wall that moves under its loads along its free axes
 };
 
 /// The box outside which particles are removed as lost.

@@ -54,6 +54,17 @@ void Simulation::Impl::setup(const Scene& scene) {
                                       scene.thread_sharing);
   walls = scene.walls;
   wall_offsets.assign(walls.size(), Vec3::Zero());
+  wall_acceleration.assign(walls.size(), Vec3::Zero());
+  for (std::size_t w = 0; w < walls.size(); ++w) {
+    if (!walls[w].body) continue;
+    const WallBody& body = *walls[w].body;
+    const std::string where = "walls/" + std::to_string(w) + "/body";
+    if (!body.load.allFinite()) throw SceneError(where + "/load: must be finite");
+    if (std::none_of(body.free_axes.begin(), body.free_axes.end(), [](bool free) { return free; })) continue;
+    if (!(body.mass > 0.0) || !std::isfinite(body.mass))
+      throw SceneError(where + "/mass: a wall free to move needs a positive, finite mass");
+    free_walls = true;
+  }
   material_count = scene.materials.size();
   if (material_count == 0) throw SceneError("materials: at least one material is needed");
 
@@ -118,6 +129,7 @@ void Simulation::Impl::setup(const Scene& scene) {
   wall_loads.assign(walls.size(), WallLoad{});
   rebuild_neighbors();
   compute_forces(false);
+  if (free_walls) accelerate_free_walls();
 }
 
 // Every pair of materials that can touch needs its own contact parameters; refuse the particles otherwise.
@@ -239,6 +251,16 @@ void Simulation::Impl::append_bodies(const std::vector<ParticleSpec>& added) {
     inverse_mass[i] = 1.0 / b.mass[i];
     inverse_smallest_inertia[i] = 1.0 / smallest_inertia[i];
     inverse_inertia[i] = b.inertia[i].cwiseInverse();
+    if (s.fixed) {
+      // Infinitely heavy: no force moves it, no torque turns it, and its contacts see the other body alone
+      // (the rolling inertia's harmonic sum drops its term, m* is the other's mass).
+      if (!s.velocity.isZero(0.0) || !s.angular_velocity.isZero(0.0))
+        throw SceneError("particles/" + std::to_string(i) + ": a fixed particle cannot have a velocity");
+      inverse_mass[i] = 0.0;
+      inverse_smallest_inertia[i] = 0.0;
+      inverse_inertia[i] = Vec3::Zero();
+      smallest_inertia[i] = std::numeric_limits<double>::infinity();
+    }
     b.position[i] = s.position;
     b.velocity[i] = s.velocity;
     b.angular_velocity[i] = s.angular_velocity;
@@ -339,7 +361,14 @@ void Simulation::Impl::rebuild_neighbors() {
     const std::uint32_t i = pairs.first[p], j = pairs.second[p];
     const std::uint32_t bi = spheres.body[i], bj = spheres.body[j];
     pair_effective_radius[p] = spheres.radius[i] * spheres.radius[j] / (spheres.radius[i] + spheres.radius[j]);
-    pair_effective_mass[p] = bodies.mass[bi] * bodies.mass[bj] / (bodies.mass[bi] + bodies.mass[bj]);
+    // Eq. (15); a fixed body counts as infinitely heavy, as a wall does.
+    if (inverse_mass[bi] == 0.0 && inverse_mass[bj] != 0.0) {
+      pair_effective_mass[p] = bodies.mass[bj];
+    } else if (inverse_mass[bj] == 0.0 && inverse_mass[bi] != 0.0) {
+      pair_effective_mass[p] = bodies.mass[bi];
+    } else {
+      pair_effective_mass[p] = bodies.mass[bi] * bodies.mass[bj] / (bodies.mass[bi] + bodies.mass[bj]);
+    }
   }
 
   // Walls and mesh triangles within reach of each sphere until the next rebuild, in wall order.
@@ -665,6 +694,11 @@ void Simulation::Impl::sum_wall_loads() const {
 // for bit. A cancelled run stops at a step's end, where step() throws.
 template <class More>
 void Simulation::Impl::run_steps(More more) {
+  // A free wall's kick needs the whole force pass's load on it, which a pipelined step does not wait for.
+  if (free_walls) {
+    while (more()) step_once();
+    return;
+  }
   const auto continues = [&] { return more() && !(stop && stop->load(std::memory_order_relaxed)); };
   if (continues()) {
     kick_and_drift();
@@ -688,6 +722,36 @@ void Simulation::Impl::step_once() {
   kick_and_drift();
   ++steps;
   compute_forces(true);
+  if (free_walls) {
+    accelerate_free_walls();
+    kick_free_walls();
+  }
+}
+
+// Velocity Verlet on the free axes of rigid-body walls, as drift_body does for the particles.
+void Simulation::Impl::kick_free_walls() {
+  for (std::size_t w = 0; w < walls.size(); ++w) {
+    if (!walls[w].body) continue;
+    for (int axis = 0; axis < 3; ++axis) {
+      if (walls[w].body->free_axes[static_cast<std::size_t>(axis)])
+        walls[w].velocity[axis] += 0.5 * dt * wall_acceleration[w][axis];
+    }
+  }
+}
+
+// m a = F_contacts + m g + load on each free axis, from the force pass just made.
+void Simulation::Impl::accelerate_free_walls() {
+  sum_wall_loads();
+  for (std::size_t w = 0; w < walls.size(); ++w) {
+    if (!walls[w].body) continue;
+    const WallBody& body = *walls[w].body;
+    for (int axis = 0; axis < 3; ++axis) {
+      wall_acceleration[w][axis] =
+          body.free_axes[static_cast<std::size_t>(axis)]
+              ? (wall_loads[w].force[axis] + body.load[axis]) / body.mass + gravity[axis]
+              : 0.0;
+    }
+  }
 }
 
 void Simulation::Impl::check_guard(const OverlapRecord& worst) const {
@@ -796,6 +860,7 @@ void Simulation::Impl::note_drift(double max_move_sq, std::uint8_t flag) {
 void Simulation::Impl::kick_and_drift() {
   const std::size_t n = bodies.size();
   const std::size_t chunks = (n + kBodyChunk - 1) / kBodyChunk;
+  if (free_walls) kick_free_walls();
   start_drift();
   pool->for_each_chunk(chunks, spheres.size(), [&](std::size_t chunk) {  // a clump moves all its spheres
     const DriftKit kit = drift_kit();
@@ -938,6 +1003,12 @@ void Simulation::set_wall_velocity(std::size_t wall, const Vec3& velocity) {
   if (wall >= impl_->walls.size()) throw SceneError("set_wall_velocity: no wall " + std::to_string(wall));
   if (!velocity.allFinite()) throw SceneError("set_wall_velocity: velocity must be finite");
   impl_->walls[wall].velocity = velocity;
+}
+void Simulation::set_wall_load(std::size_t wall, const Vec3& load) {
+  if (wall >= impl_->walls.size()) throw SceneError("set_wall_load: no wall " + std::to_string(wall));
+  if (!impl_->walls[wall].body) throw SceneError("set_wall_load: wall " + std::to_string(wall) + " is not a rigid body");
+  if (!load.allFinite()) throw SceneError("set_wall_load: the load must be finite");
+  impl_->walls[wall].body->load = load;
 }
 const std::vector<LostParticle>& Simulation::lost_particles() const { return impl_->lost; }
 std::size_t Simulation::contact_count() const {

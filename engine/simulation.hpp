@@ -87,6 +87,10 @@ class Simulation {
   /// Changes a wall's velocity from the next step on (a test's motion schedule: lift the cylinder once it
   /// is filled). Throws SceneError for an unknown wall or a non-finite velocity.
   void set_wall_velocity(std::size_t wall, const Vec3& velocity);
+  /// Changes the external load on a wall that is a rigid body (WallSpec::body) from the next step on: a push
+  /// under force control, load steps held a while. Throws SceneError for a wall without a body or a
+  /// non-finite load.
+  void set_wall_load(std::size_t wall, const Vec3& load);
   const std::vector<LostParticle>& lost_particles() const;
   /// Translational plus rotational kinetic energy of active bodies, J.
   double kinetic_energy() const;
@@ -120,6 +124,7 @@ ParticleSnapshot take_snapshot(const Simulation& sim, std::string label);
 struct WallLoadSeries {
   std::vector<double> time;
   std::vector<Vec3> force, torque;
+  std::vector<Vec3> displacement;  ///< m, from the scene position (a rigid-body wall's motion)
 };
 
 /// What a whole run produced.

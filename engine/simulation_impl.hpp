@@ -165,6 +165,12 @@ struct Simulation::Impl {
   // test driver may change between steps (a cylinder lifted after the fill), so the offset is integrated.
   std::vector<Vec3> wall_offsets;
   Vec3 wall_offset(std::size_t w) const { return wall_offsets[w]; }
+  // Walls that are rigid bodies move by velocity Verlet on their free axes: half a kick with the last
+  // force pass's acceleration before the drift, half a kick with the new one after the force pass.
+  bool free_walls = false;                 // some wall has a free axis (steps are then not pipelined)
+  std::vector<Vec3> wall_acceleration;     // per wall, m/s^2, on its free axes (zero on the others)
+  void kick_free_walls();
+  void accelerate_free_walls();
   /// Closest point of analytic wall w to `x` (planes and cylinders only).
   WallPoint analytic_wall_point(std::size_t w, const Vec3& x) const {
     if (const auto* plane = std::get_if<PlaneShape>(&walls[w].shape))

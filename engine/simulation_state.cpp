@@ -31,7 +31,7 @@ void state_fields(Io& io, ChunkTally& t) {
 namespace {
 
 constexpr char kMagic[] = "ballast simulation state";
-constexpr std::uint32_t kFormat = 1;
+constexpr std::uint32_t kFormat = 2;  // 2: rigid-body walls' accelerations and loads
 
 // What must match between the saving and the restoring simulation: the scene's settings that the state
 // does not carry. A checkpoint of another scene is refused by name.
@@ -62,8 +62,11 @@ void state(Io& io, Inside& s) {
   io(s.pair_chunk_start), io(s.position_at_build), io(s.wall_offset_at_build), io(s.wall_candidate_start);
   io(s.wall_candidates), io(s.wall_history);
   io(s.scratch.pair_tally), io(s.scratch.body_tally), io(s.scratch.wall_loads), io(s.scratch.wall_stride);
-  io(s.rebuild_move), io(s.wall_offsets);
-  for (WallSpec& wall : s.walls) io(wall.velocity);
+  io(s.rebuild_move), io(s.wall_offsets), io(s.wall_acceleration);
+  for (WallSpec& wall : s.walls) {
+    io(wall.velocity);
+    if (wall.body) io(wall.body->load);
+  }
 }
 
 }  // namespace
@@ -88,7 +91,8 @@ void Simulation::load_state(std::istream& in, std::uint64_t bytes) {
   state(io, s);
   const std::size_t bodies = s.bodies.size(), spheres = s.spheres.size();
   if (s.body_slot.size() != bodies || s.inverse_mass.size() != bodies || s.wall_history.size() != spheres ||
-      s.position_at_build.size() != spheres || s.wall_offsets.size() != s.walls.size()) {
+      s.position_at_build.size() != spheres || s.wall_offsets.size() != s.walls.size() ||
+      s.wall_acceleration.size() != s.walls.size()) {
     throw SceneError("checkpoint: damaged (its arrays disagree in length)");
   }
   ++s.changes;  // the scene-order copies are stale

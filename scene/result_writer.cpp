@@ -149,7 +149,8 @@ json result_to_json(const engine::RunResult& result, const std::string& scene_sh
     wall_forces.push_back({{"wall", wall},
                            {"time", series.time},
                            {"force", vec3_list(series.force)},
-                           {"torque", vec3_list(series.torque)}});
+                           {"torque", vec3_list(series.torque)},
+                           {"displacement", vec3_list(series.displacement)}});
   }
 
   json out = {{"engine_version", engine::engine_version()},

@@ -73,6 +73,13 @@ std::vector<engine::ParticleSpec> read_particles(const json& particles, const Ma
     particle.position = vec3(item.at("position"));
     read_optional(item, "velocity", particle.velocity);
     read_optional(item, "angular_velocity", particle.angular_velocity);
+    particle.fixed = item.value("fixed", false);
+    if (particle.fixed) {
+      for (const char* motion : {"velocity", "angular_velocity"}) {
+        if (item.contains(motion) && !vec3(item.at(motion)).isZero(0.0))
+          throw SceneFileError(pointer + "/" + motion, "a fixed particle does not move: give it no velocity");
+      }
+    }
     out.push_back(particle);
   }
   return out;
@@ -103,6 +110,13 @@ std::vector<engine::WallSpec> read_walls(const json& walls, const MaterialTable&
     wall.material = materials.index_of(item.at("material"), pointer + "/material");
     read_optional(item, "velocity", wall.velocity);
     read_optional(item, "torque_point", wall.torque_point);
+    if (const auto it = item.find("body"); it != item.end()) {
+      engine::WallBody body;
+      body.mass = it->at("mass").get<double>();
+      for (const json& axis : it->at("free")) body.free_axes[static_cast<std::size_t>(axis.get<std::string>()[0] - 'x')] = true;
+      read_optional(*it, "load", body.load);
+      wall.body = body;
+    }
     const std::string type = item.at("type").get<std::string>();
     if (type == "plane") {
       engine::PlaneShape plane;

@@ -368,3 +368,30 @@ TEST_CASE("a document nested absurdly deep is refused, not a stack overflow", "[
   // 64 levels are fine.
   CHECK_NOTHROW(open_schema.validate(json::parse(std::string(64, '[') + std::string(64, ']'))));
 }
+
+TEST_CASE("a fixed particle and a rigid-body wall load from the scene file, and their misuse is refused",
+          "[scene][rigid-wall]") {
+  json doc = example_without_mesh();
+  doc["particles"][0]["fixed"] = true;
+  doc["particles"][0].erase("velocity");
+  doc["particles"][0].erase("angular_velocity");
+  doc["walls"][0]["body"] = {{"mass", 340.0}, {"free", {"z", "x"}}, {"load", {1000.0, 0.0, 0.0}}};
+  const engine::Scene scene = parse_scene(doc, kData);
+  CHECK(scene.particles[0].fixed);
+  CHECK_FALSE(scene.particles[1].fixed);
+  REQUIRE(scene.walls[0].body.has_value());
+  CHECK(scene.walls[0].body->mass == 340.0);
+  CHECK(scene.walls[0].body->free_axes == std::array<bool, 3>{true, false, true});
+  CHECK(scene.walls[0].body->load == engine::Vec3(1000.0, 0.0, 0.0));
+  CHECK_FALSE(scene.walls[1].body.has_value());
+
+  json moving = doc;
+  moving["particles"][0]["velocity"] = {0.0, 0.0, -1.0};
+  require_refused(moving, "/particles/0/velocity", "a fixed particle does not move");
+  json bad_axis = doc;
+  bad_axis["walls"][0]["body"]["free"] = {"w"};
+  require_refused(bad_axis, "/walls/0/body/free/0", "");
+  json massless = doc;
+  massless["walls"][0]["body"]["mass"] = 0;
+  require_refused(massless, "/walls/0/body/mass", "");
+}
