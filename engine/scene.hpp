@@ -59,11 +59,14 @@ struct MeshShape {
 
 /// A wall that is a rigid body: along each free axis it moves under gravity, the particles' contact forces
 /// and its external load (m a = F_contacts + m g + load); along the others it keeps its prescribed velocity.
-/// It translates only: its rotations stay prescribed (none).
+/// A mesh wall may also turn freely about its centre of mass under the contacts' torque (dL/dt = T), with
+/// the centre of mass and inertia of the solid its closed mesh bounds at uniform density.
 struct WallBody {
   double mass = 0.0;                ///< kg
   std::array<bool, 3> free_axes{};  ///< world x, y, z: integrated (true) or prescribed (false)
   Vec3 load = Vec3::Zero();         ///< N, an external force (a weight on it, a jack); a driver may change it
+  bool free_rotation = false;       ///< turns under the contacts' torque (meshes only); else it does not turn
+  Vec3 angular_velocity = Vec3::Zero();  ///< rad/s at t = 0, world frame (free_rotation only)
 };
 
 /// A wall: a shape, a material, and a prescribed translation velocity, or a rigid body's motion.

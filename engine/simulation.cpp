@@ -2,6 +2,7 @@
 
 #include "engine/simulation_impl.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -60,10 +61,19 @@ void Simulation::Impl::setup(const Scene& scene) {
     const WallBody& body = *walls[w].body;
     const std::string where = "walls/" + std::to_string(w) + "/body";
     if (!body.load.allFinite()) throw SceneError(where + "/load: must be finite");
-    if (std::none_of(body.free_axes.begin(), body.free_axes.end(), [](bool free) { return free; })) continue;
+    if (!body.angular_velocity.allFinite()) throw SceneError(where + "/angular_velocity: must be finite");
+    if (body.free_rotation && !std::holds_alternative<MeshShape>(walls[w].shape))
+      throw SceneError(where + "/free_rotation: only a mesh wall can turn");
+    if (std::none_of(body.free_axes.begin(), body.free_axes.end(), [](bool free) { return free; }) &&
+        !body.free_rotation)
+      continue;
     if (!(body.mass > 0.0) || !std::isfinite(body.mass))
       throw SceneError(where + "/mass: a wall free to move needs a positive, finite mass");
     free_walls = true;
+  }
+  wall_turns.assign(walls.size(), WallTurn{});
+  for (std::size_t w = 0; w < walls.size(); ++w) {
+    if (turns(w)) setup_wall_turn(w);
   }
   material_count = scene.materials.size();
   if (material_count == 0) throw SceneError("materials: at least one material is needed");
@@ -387,7 +397,7 @@ void Simulation::Impl::rebuild_neighbors() {
         for (std::uint32_t w = 0; spheres.active[i] && w < walls.size(); ++w) {
           const Vec3& x = spheres.position[i];
           if (const auto* mesh = std::get_if<MeshShape>(&walls[w].shape)) {
-            const Vec3 local = x - wall_offset(w);
+            const Vec3 local = mesh_local(w, x);
             found.clear();
             mesh_index[w].candidates(local, reach, found);
             for (std::uint32_t t : found) {
@@ -412,7 +422,10 @@ void Simulation::Impl::rebuild_neighbors() {
 
   position_at_build = spheres.position;
   wall_offset_at_build.resize(walls.size());
-  for (std::size_t w = 0; w < walls.size(); ++w) wall_offset_at_build[w] = wall_offset(w);
+  for (std::size_t w = 0; w < walls.size(); ++w) {
+    wall_offset_at_build[w] = wall_offset(w);
+    wall_turns[w].at_build = wall_turns[w].orientation;
+  }
 }
 
 // Forces at the current positions. With `finish_step`, each body's second velocity-Verlet half kick is
@@ -596,14 +609,22 @@ void Simulation::Impl::compute_forces(bool finish_step, bool drift_next) {
           const Vec3 arm = normal * -reach;
           g.effective_radius = radius;  // a wall has infinite radius and mass
           g.effective_mass = B.mass[b];
-          g.relative_velocity = S.velocity[i] - wall.velocity + normal.cross(B.angular_velocity[b]) * reach;
+          const Vec3 contact_point = S.position[i] + arm;
+          // A wall that turns moves at its contact point with v + omega x (p - c), and its spin counts in the
+          // relative rolling.
+          const bool turning = turns(w);
+          const Vec3 wall_spin = turning ? wall_turns[w].angular_velocity : Vec3::Zero();
+          const Vec3 wall_centre = turning ? Vec3(wall_turns[w].centre0 + wall_offset(w)) : Vec3::Zero();
+          const Vec3 wall_velocity =
+              turning ? Vec3(wall.velocity + wall_spin.cross(contact_point - wall_centre)) : wall.velocity;
+          g.relative_velocity = S.velocity[i] - wall_velocity + normal.cross(B.angular_velocity[b]) * reach;
           const PairParameters& params = pair(S.material[i], wall.material);
           const ContactForce cf = hertz_mindlin(params, g, record.tangential, dt);
           Vec3 rolling_torque = Vec3::Zero();
           if (params.rolling_model != RollingModel::None) {
             RollingGeometry r;
             r.normal = normal;
-            r.relative_angular_velocity = B.angular_velocity[b];
+            r.relative_angular_velocity = turning ? Vec3(B.angular_velocity[b] - wall_spin) : B.angular_velocity[b];
             r.lever_i = lone ? reach : (S.arm[i] + arm).norm();  // Eq. (18), as for pairs
             r.inverse_inertia_i = inverse_smallest_inertia[b];
             r.effective_radius = radius;
@@ -614,8 +635,10 @@ void Simulation::Impl::compute_forces(bool finish_step, bool drift_next) {
           force += cf.force;
           torque += normal.cross(cf.force) * -reach + rolling_torque;
           // The wall receives the opposite force, and the opposite rolling couple.
-          const Vec3 contact_point = S.position[i] + arm;
-          const Vec3 lever = contact_point - (wall.torque_point + wall_offset(w));
+          const Vec3 torque_point =
+              turning ? Vec3(wall_centre + wall_turns[w].turn * (wall.torque_point - wall_turns[w].centre0))
+                      : Vec3(wall.torque_point + wall_offset(w));
+          const Vec3 lever = contact_point - torque_point;
           loads[w].force -= cf.force;
           loads[w].torque += lever.cross(-cf.force) - rolling_torque;
           new_history.push_back(record);
@@ -634,9 +657,12 @@ void Simulation::Impl::compute_forces(bool finish_step, bool drift_next) {
           for (; k < candidates_end && wall_candidates[k].wall == w; ++k)
             triangles.push_back(wall_candidates[k].triangle);
           mesh_contacts.clear();
-          sphere_mesh_contacts(std::get<MeshShape>(walls[w].shape).mesh, S.position[i] - wall_offset(w), S.radius[i],
+          sphere_mesh_contacts(std::get<MeshShape>(walls[w].shape).mesh, mesh_local(w, S.position[i]), S.radius[i],
                                triangles, mesh_contacts);
-          for (const MeshContact& c : mesh_contacts) wall_contact(w, c.triangle, c.normal, S.radius[i] - c.distance);
+          for (const MeshContact& c : mesh_contacts) {
+            const Vec3 normal = turns(w) ? Vec3(wall_turns[w].turn * c.normal) : c.normal;
+            wall_contact(w, c.triangle, normal, S.radius[i] - c.distance);
+          }
         }
         wall_history[i].assign(new_history.begin(), new_history.end());
         spheres.force[i] = force;
@@ -728,7 +754,8 @@ void Simulation::Impl::step_once() {
   }
 }
 
-// Velocity Verlet on the free axes of rigid-body walls, as drift_body does for the particles.
+// Velocity Verlet on the free axes of rigid-body walls, as drift_body does for the particles: half a kick
+// of the velocity and, for a wall that turns, of its angular momentum.
 void Simulation::Impl::kick_free_walls() {
   for (std::size_t w = 0; w < walls.size(); ++w) {
     if (!walls[w].body) continue;
@@ -736,7 +763,52 @@ void Simulation::Impl::kick_free_walls() {
       if (walls[w].body->free_axes[static_cast<std::size_t>(axis)])
         walls[w].velocity[axis] += 0.5 * dt * wall_acceleration[w][axis];
     }
+    if (!turns(w)) continue;
+    WallTurn& t = wall_turns[w];
+    t.angular_momentum += t.torque * (0.5 * dt);
+    t.angular_velocity = angular_velocity_of(t.orientation, t.inverse_moments, t.angular_momentum);
   }
+}
+
+// The orientation of the walls that turn, over the step, by the midpoint rule the clumps use.
+void Simulation::Impl::turn_free_walls() {
+  for (std::size_t w = 0; w < walls.size(); ++w) {
+    if (!turns(w)) continue;
+    WallTurn& t = wall_turns[w];
+    const Vec3 start = angular_velocity_of(t.orientation, t.inverse_moments, t.angular_momentum);
+    const Vec3 middle = angular_velocity_of(rotated(t.orientation, start, 0.5 * dt), t.inverse_moments, t.angular_momentum);
+    t.orientation = rotated(t.orientation, middle, dt);
+    t.angular_velocity = angular_velocity_of(t.orientation, t.inverse_moments, t.angular_momentum);
+    t.turn = (t.orientation * t.principal_frame.conjugate()).toRotationMatrix();
+  }
+}
+
+// A closed mesh's solid at uniform density: its centre of mass is what it turns about, its principal frame
+// what the angular momentum is resolved in.
+void Simulation::Impl::setup_wall_turn(std::size_t w) {
+  const TriangleMesh& mesh = std::get<MeshShape>(walls[w].shape).mesh;
+  const WallBody& body = *walls[w].body;
+  const MeshMassProperties mp = mesh_mass_properties(mesh, body.mass);
+  if (!(mp.volume > 0.0)) {
+    std::ostringstream s;
+    s << "walls/" << w << "/body/free_rotation: a wall that turns needs a closed, outward-facing mesh (its "
+      << "volume comes out as " << mp.volume << " m^3)";
+    throw SceneError(s.str());
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(mp.inertia);
+  if (!(eigen.eigenvalues().minCoeff() > 0.0))
+    throw SceneError("walls/" + std::to_string(w) + "/body/free_rotation: the mesh's solid has no inertia");
+  Eigen::Matrix3d axes = eigen.eigenvectors();
+  if (axes.determinant() < 0.0) axes.col(2) *= -1.0;
+  WallTurn& t = wall_turns[w];
+  t.principal_frame = Eigen::Quaterniond(axes).normalized();
+  t.orientation = t.at_build = t.principal_frame;
+  t.inverse_moments = eigen.eigenvalues().cwiseInverse();
+  t.centre0 = mp.centre_of_mass;
+  for (const Vec3& v : mesh.vertices) t.reach = std::max(t.reach, (v - t.centre0).norm());
+  const Eigen::Matrix3d r = t.orientation.toRotationMatrix();
+  t.angular_momentum = r * (r.transpose() * body.angular_velocity).cwiseQuotient(t.inverse_moments);
+  t.angular_velocity = body.angular_velocity;
 }
 
 // m a = F_contacts + m g + load on each free axis, from the force pass just made.
@@ -751,6 +823,12 @@ void Simulation::Impl::accelerate_free_walls() {
               ? (wall_loads[w].force[axis] + body.load[axis]) / body.mass + gravity[axis]
               : 0.0;
     }
+    if (!turns(w)) continue;
+    // The torque was taken about the (turning) torque point; about the centre of mass it gains (p - c) x F.
+    WallTurn& t = wall_turns[w];
+    const Vec3 centre = t.centre0 + wall_offset(w);
+    const Vec3 torque_point = centre + t.turn * (walls[w].torque_point - t.centre0);
+    t.torque = wall_loads[w].torque + (torque_point - centre).cross(wall_loads[w].force);
   }
 }
 
@@ -845,7 +923,10 @@ void Simulation::Impl::start_drift() {
   rebuild_move = 0.0;
   for (std::size_t w = 0; w < walls.size(); ++w) {
     const Vec3 offset = wall_offsets[w] + walls[w].velocity * dt;
-    rebuild_move = std::max(rebuild_move, (offset - wall_offset_at_build[w]).norm());
+    double move = (offset - wall_offset_at_build[w]).norm();
+    // A turn by angle theta moves no point of the mesh farther than theta times its reach.
+    if (turns(w)) move += wall_turns[w].orientation.angularDistance(wall_turns[w].at_build) * wall_turns[w].reach;
+    rebuild_move = std::max(rebuild_move, move);
   }
 }
 
@@ -860,7 +941,10 @@ void Simulation::Impl::note_drift(double max_move_sq, std::uint8_t flag) {
 void Simulation::Impl::kick_and_drift() {
   const std::size_t n = bodies.size();
   const std::size_t chunks = (n + kBodyChunk - 1) / kBodyChunk;
-  if (free_walls) kick_free_walls();
+  if (free_walls) {
+    kick_free_walls();
+    turn_free_walls();
+  }
   start_drift();
   pool->for_each_chunk(chunks, spheres.size(), [&](std::size_t chunk) {  // a clump moves all its spheres
     const DriftKit kit = drift_kit();
@@ -997,6 +1081,14 @@ const std::vector<WallLoad>& Simulation::wall_loads() const {
   return impl_->wall_loads;
 }
 Vec3 Simulation::wall_displacement(std::size_t wall) const { return impl_->wall_offset(wall); }
+Eigen::Quaterniond Simulation::wall_turn(std::size_t wall) const {
+  const Impl& s = *impl_;
+  if (!s.turns(wall)) return Eigen::Quaterniond::Identity();
+  return (s.wall_turns[wall].orientation * s.wall_turns[wall].principal_frame.conjugate()).normalized();
+}
+Vec3 Simulation::wall_angular_velocity(std::size_t wall) const {
+  return impl_->turns(wall) ? impl_->wall_turns[wall].angular_velocity : Vec3::Zero();
+}
 void Simulation::set_stop_flag(const std::atomic<bool>* stop) { impl_->stop = stop; }
 Vec3 Simulation::wall_velocity(std::size_t wall) const { return impl_->walls.at(wall).velocity; }
 void Simulation::set_wall_velocity(std::size_t wall, const Vec3& velocity) {

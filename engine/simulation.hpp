@@ -82,6 +82,11 @@ class Simulation {
   const std::vector<WallLoad>& wall_loads() const;
   /// Current position offset of a wall from its scene position (its velocity integrated over time), m.
   Vec3 wall_displacement(std::size_t wall) const;
+  /// The rotation of a wall that turns (WallBody::free_rotation) since t = 0, about its centre of mass at
+  /// t = 0 (identity for the others).
+  Eigen::Quaterniond wall_turn(std::size_t wall) const;
+  /// A turning wall's angular velocity, rad/s, world frame (zero for the others).
+  Vec3 wall_angular_velocity(std::size_t wall) const;
   /// A wall's current velocity, m/s.
   Vec3 wall_velocity(std::size_t wall) const;
   /// Changes a wall's velocity from the next step on (a test's motion schedule: lift the cylinder once it

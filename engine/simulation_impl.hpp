@@ -169,7 +169,30 @@ struct Simulation::Impl {
   // force pass's acceleration before the drift, half a kick with the new one after the force pass.
   bool free_walls = false;                 // some wall has a free axis (steps are then not pipelined)
   std::vector<Vec3> wall_acceleration;     // per wall, m/s^2, on its free axes (zero on the others)
+  // A mesh wall that turns (WallBody::free_rotation): x_world = c0 + offset + turn (x_mesh - c0), c0 its
+  // centre of mass at t = 0, integrated as a clump is (angular momentum, midpoint orientation update).
+  struct WallTurn {
+    Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();      // principal frame -> world
+    Eigen::Quaterniond principal_frame = Eigen::Quaterniond::Identity();  // the same at t = 0
+    Eigen::Quaterniond at_build = Eigen::Quaterniond::Identity();         // orientation at the last rebuild
+    Vec3 inverse_moments = Vec3::Zero();  // 1 / principal moments, 1/(kg m^2)
+    Vec3 angular_momentum = Vec3::Zero(), angular_velocity = Vec3::Zero();
+    Vec3 torque = Vec3::Zero();      // about the centre of mass, from the last force pass, N m
+    Vec3 centre0 = Vec3::Zero();     // centre of mass at t = 0, m
+    double reach = 0.0;              // farthest vertex from centre0, m
+    Eigen::Matrix3d turn = Eigen::Matrix3d::Identity();  // rotation since t = 0: orientation principal_frame^-1
+  };
+  std::vector<WallTurn> wall_turns;  // per wall; used where turns(w)
+  bool turns(std::size_t w) const { return walls[w].body && walls[w].body->free_rotation; }
+  // A point in a mesh wall's own coordinates (those of its STL at t = 0).
+  Vec3 mesh_local(std::size_t w, const Vec3& x) const {
+    if (!turns(w)) return x - wall_offset(w);
+    const WallTurn& t = wall_turns[w];
+    return t.centre0 + t.turn.transpose() * (x - t.centre0 - wall_offset(w));
+  }
+  void setup_wall_turn(std::size_t w);
   void kick_free_walls();
+  void turn_free_walls();
   void accelerate_free_walls();
   /// Closest point of analytic wall w to `x` (planes and cylinders only).
   WallPoint analytic_wall_point(std::size_t w, const Vec3& x) const {

@@ -31,7 +31,7 @@ void state_fields(Io& io, ChunkTally& t) {
 namespace {
 
 constexpr char kMagic[] = "ballast simulation state";
-constexpr std::uint32_t kFormat = 2;  // 2: rigid-body walls' accelerations and loads
+constexpr std::uint32_t kFormat = 2;  // 2: rigid-body walls' accelerations, loads and turns
 
 // What must match between the saving and the restoring simulation: the scene's settings that the state
 // does not carry. A checkpoint of another scene is refused by name.
@@ -63,9 +63,13 @@ void state(Io& io, Inside& s) {
   io(s.wall_candidates), io(s.wall_history);
   io(s.scratch.pair_tally), io(s.scratch.body_tally), io(s.scratch.wall_loads), io(s.scratch.wall_stride);
   io(s.rebuild_move), io(s.wall_offsets), io(s.wall_acceleration);
-  for (WallSpec& wall : s.walls) {
-    io(wall.velocity);
-    if (wall.body) io(wall.body->load);
+  for (std::size_t w = 0; w < s.walls.size(); ++w) {
+    io(s.walls[w].velocity);
+    if (!s.walls[w].body) continue;
+    io(s.walls[w].body->load);
+    if (!s.turns(w)) continue;
+    auto& t = s.wall_turns[w];
+    io(t.orientation), io(t.at_build), io(t.angular_momentum), io(t.angular_velocity), io(t.torque);
   }
 }
 
@@ -94,6 +98,11 @@ void Simulation::load_state(std::istream& in, std::uint64_t bytes) {
       s.position_at_build.size() != spheres || s.wall_offsets.size() != s.walls.size() ||
       s.wall_acceleration.size() != s.walls.size()) {
     throw SceneError("checkpoint: damaged (its arrays disagree in length)");
+  }
+  for (std::size_t w = 0; w < s.walls.size(); ++w) {
+    if (!s.turns(w)) continue;
+    auto& t = s.wall_turns[w];
+    t.turn = (t.orientation * t.principal_frame.conjugate()).toRotationMatrix();  // as turn_free_walls makes it
   }
   ++s.changes;  // the scene-order copies are stale
   s.wall_loads_summed = false;

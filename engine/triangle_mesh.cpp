@@ -314,4 +314,32 @@ void sphere_mesh_contacts(const TriangleMesh& mesh, const Vec3& centre, double r
   out.resize(kept);
 }
 
+MeshMassProperties mesh_mass_properties(const TriangleMesh& mesh, double mass) {
+  // Each face and the origin span a tetrahedron of signed volume det[a b c] / 6; its integrals of x_i x_j
+  // over the volume are det/120 (2 sum_k a_i a_j ... ) with the corner sums below (Tonon 2004).
+  double volume = 0.0;
+  Vec3 first = Vec3::Zero();
+  Eigen::Matrix3d second = Eigen::Matrix3d::Zero();  // integral of x x^T over the solid
+  for (const auto& t : mesh.triangles) {
+    const Vec3& a = mesh.vertices[t[0]];
+    const Vec3& b = mesh.vertices[t[1]];
+    const Vec3& c = mesh.vertices[t[2]];
+    const double det = a.dot(b.cross(c));
+    volume += det / 6.0;
+    first += det / 24.0 * (a + b + c);
+    const Vec3 s = a + b + c;
+    // integral over the tetrahedron (0, a, b, c) of x x^T = det/120 (a a^T + b b^T + c c^T + s s^T)
+    second += det / 120.0 * (a * a.transpose() + b * b.transpose() + c * c.transpose() + s * s.transpose());
+  }
+  MeshMassProperties out;
+  out.volume = volume;
+  if (volume == 0.0) return out;
+  const double density = mass / volume;
+  out.centre_of_mass = first / volume;
+  // About the centre of mass: the second moment less the parallel-axis part, then I = tr(S) 1 - S.
+  const Eigen::Matrix3d central = density * second - mass * out.centre_of_mass * out.centre_of_mass.transpose();
+  out.inertia = central.trace() * Eigen::Matrix3d::Identity() - central;
+  return out;
+}
+
 }  // namespace ballast::engine

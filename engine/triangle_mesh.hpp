@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Core>
+
 #include "engine/vec.hpp"
 
 namespace ballast::engine {
@@ -60,5 +62,16 @@ Vec3 closest_point_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, cons
 /// once. Appends to `out` in ascending triangle order. `centre` is in the mesh's own coordinates.
 void sphere_mesh_contacts(const TriangleMesh& mesh, const Vec3& centre, double radius,
                           const std::vector<std::uint32_t>& candidates, std::vector<MeshContact>& out);
+
+/// Volume, centre of mass and inertia tensor of the solid a closed, outward-facing mesh bounds, at uniform
+/// density. `volume` is negative for an inward-facing mesh and meaningless for an open one.
+struct MeshMassProperties {
+  double volume = 0.0;                            ///< m^3
+  Vec3 centre_of_mass = Vec3::Zero();             ///< m
+  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();  ///< kg m^2 about the centre of mass, for `mass`
+};
+/// The solid's properties for a body of `mass` kg, from signed tetrahedra on the origin (divergence theorem;
+/// Tonon, J. Math. Stat. 1 (2004) 8-11, Eqs. 2-3 for the second moments of a tetrahedron).
+MeshMassProperties mesh_mass_properties(const TriangleMesh& mesh, double mass);
 
 }  // namespace ballast::engine

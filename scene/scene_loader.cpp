@@ -110,14 +110,18 @@ std::vector<engine::WallSpec> read_walls(const json& walls, const MaterialTable&
     wall.material = materials.index_of(item.at("material"), pointer + "/material");
     read_optional(item, "velocity", wall.velocity);
     read_optional(item, "torque_point", wall.torque_point);
+    const std::string type = item.at("type").get<std::string>();
     if (const auto it = item.find("body"); it != item.end()) {
       engine::WallBody body;
       body.mass = it->at("mass").get<double>();
       for (const json& axis : it->at("free")) body.free_axes[static_cast<std::size_t>(axis.get<std::string>()[0] - 'x')] = true;
       read_optional(*it, "load", body.load);
+      body.free_rotation = it->value("free_rotation", false);
+      read_optional(*it, "angular_velocity", body.angular_velocity);
+      if (body.free_rotation && type != "mesh")
+        throw SceneFileError(pointer + "/body/free_rotation", "only a mesh wall can turn");
       wall.body = body;
     }
-    const std::string type = item.at("type").get<std::string>();
     if (type == "plane") {
       engine::PlaneShape plane;
       plane.point = vec3(item.at("point"));

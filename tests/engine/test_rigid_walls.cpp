@@ -136,10 +136,12 @@ TEST_CASE("a box dropped on a bed of free spheres comes to rest with its weight 
   CHECK(-sim.wall_loads()[1].force.z() == Approx(box_weight + bed_weight).epsilon(2e-3));
 }
 
-TEST_CASE("a run with a free wall resumes from a saved state to the same bits", "[engine][rigid-wall]") {
+TEST_CASE("a run with a free, turning wall resumes from a saved state to the same bits", "[engine][rigid-wall]") {
   engine::Scene s = scene_with_box({true, false, true}, 2.0 * kRadius + 0.005);
   add_supports(s, true);
   s.walls[0].body->load = {0.3, 0.0, 0.0};
+  s.walls[0].body->free_rotation = true;
+  s.walls[0].body->angular_velocity = {0.2, 0.1, 0.0};
   engine::Simulation straight(s);
   straight.advance_steps(3000);
   std::stringstream saved;
@@ -153,6 +155,84 @@ TEST_CASE("a run with a free wall resumes from a saved state to the same bits", 
   CHECK(resumed.wall_displacement(0) == straight.wall_displacement(0));
   CHECK(resumed.wall_velocity(0) == straight.wall_velocity(0));
   CHECK(resumed.wall_loads()[0].force == straight.wall_loads()[0].force);
+  CHECK(resumed.wall_turn(0).coeffs() == straight.wall_turn(0).coeffs());
+  CHECK(resumed.wall_angular_velocity(0) == straight.wall_angular_velocity(0));
+}
+
+TEST_CASE("a closed mesh's solid has the volume, centre of mass and inertia of the box it bounds",
+          "[engine][rigid-wall]") {
+  engine::TriangleMesh box = box_mesh();
+  const Vec3 shift(0.3, -0.2, 0.1);
+  for (Vec3& v : box.vertices) v += shift;
+  const engine::MeshMassProperties mp = engine::mesh_mass_properties(box, kBoxMass);
+  const double a = 2 * kBoxHalf[0], b = 2 * kBoxHalf[1], c = 2 * kBoxHalf[2];
+  CHECK(mp.volume == Approx(a * b * c).epsilon(1e-12));
+  CHECK((mp.centre_of_mass - shift).norm() < 1e-14);
+  // A solid cuboid: I_xx = m (b^2 + c^2) / 12 and the like, no products of inertia.
+  CHECK(mp.inertia(0, 0) == Approx(kBoxMass * (b * b + c * c) / 12).epsilon(1e-10));
+  CHECK(mp.inertia(1, 1) == Approx(kBoxMass * (a * a + c * c) / 12).epsilon(1e-10));
+  CHECK(mp.inertia(2, 2) == Approx(kBoxMass * (a * a + b * b) / 12).epsilon(1e-10));
+  CHECK(std::abs(mp.inertia(0, 1)) + std::abs(mp.inertia(0, 2)) + std::abs(mp.inertia(1, 2)) < 1e-15);
+  for (auto& t : box.triangles) std::swap(t[1], t[2]);  // inward-facing
+  CHECK(engine::mesh_mass_properties(box, kBoxMass).volume < 0.0);
+}
+
+TEST_CASE("a turning wall in free flight keeps its angular momentum and spins at its rate", "[engine][rigid-wall]") {
+  engine::Scene s = scene_with_box({false, false, false}, 0.5);
+  s.gravity = Vec3::Zero();
+  s.particles.push_back(test::sphere({0.5, 0.5, -0.5}, kRadius));  // far away: sets the time step
+  s.walls[0].body->free_rotation = true;
+  SECTION("about a principal axis: the angle is omega t") {
+    s.walls[0].body->angular_velocity = {0.0, 0.0, 2.0};
+    engine::Simulation sim(s);
+    sim.advance_to(1.0);
+    const Eigen::AngleAxisd turned(sim.wall_turn(0));
+    CHECK(turned.angle() == Approx(2.0 * sim.time()).epsilon(1e-9));
+    CHECK(std::abs(std::abs(turned.axis().z()) - 1.0) < 1e-12);
+  }
+  SECTION("about no principal axis: angular momentum is kept exactly, energy to the scheme's accuracy") {
+    s.walls[0].body->angular_velocity = {1.0, 0.5, 2.0};
+    engine::Simulation sim(s);
+    const auto energy_and_momentum = [&] {
+      // L from omega: L = R I R^T omega, I the cuboid's moments along its (initially world) axes.
+      const Eigen::Matrix3d r = sim.wall_turn(0).toRotationMatrix();
+      const double a = 2 * kBoxHalf[0], b = 2 * kBoxHalf[1], c = 2 * kBoxHalf[2];
+      const Vec3 moments(kBoxMass * (b * b + c * c) / 12, kBoxMass * (a * a + c * c) / 12, kBoxMass * (a * a + b * b) / 12);
+      const Vec3 omega = sim.wall_angular_velocity(0);
+      const Vec3 momentum = r * moments.cwiseProduct(r.transpose() * omega);
+      return std::make_pair(0.5 * omega.dot(momentum), momentum);
+    };
+    const auto [energy0, momentum0] = energy_and_momentum();
+    sim.advance_to(1.0);
+    const auto [energy1, momentum1] = energy_and_momentum();
+    CHECK((momentum1 - momentum0).norm() < 1e-12 * momentum0.norm());
+    CHECK(energy1 == Approx(energy0).epsilon(1e-6));
+    CHECK(Eigen::AngleAxisd(sim.wall_turn(0)).angle() > 1.0);  // it did turn
+  }
+}
+
+TEST_CASE("a tilted box dropped on fixed supports turns flat and rests with its weight carried",
+          "[engine][rigid-wall]") {
+  // Tilted by 3 degrees about x about its centre: its low edge 1.6 mm lower than the bottom's centre, 2.4 mm
+  // above the supports; that edge lands first.
+  const double bottom = 2.0 * kRadius + 0.004;
+  engine::Scene s = scene_with_box({false, false, true}, bottom);
+  add_supports(s, true);
+  auto& mesh = std::get<engine::MeshShape>(s.walls[0].shape).mesh;
+  const Vec3 centre(0.0, 0.0, bottom + kBoxHalf[2]);
+  const Eigen::Matrix3d tilt = Eigen::AngleAxisd(3.0 * M_PI / 180.0, Vec3::UnitX()).toRotationMatrix();
+  for (Vec3& v : mesh.vertices) v = centre + tilt * (v - centre);
+  s.walls[0].body->free_rotation = true;
+  s.walls[0].torque_point = centre;  // its centre of mass: torque reported about it
+  engine::Simulation sim(s);
+  sim.advance_to(0.8);
+  // The box's own up direction, turned since t = 0, is the world's again.
+  const Vec3 up = sim.wall_turn(0).toRotationMatrix() * tilt * Vec3::UnitZ();
+  CHECK(std::acos(std::min(1.0, up.z())) < 1e-3);
+  CHECK(sim.wall_angular_velocity(0).norm() < 1e-3);
+  CHECK(sim.wall_loads()[0].force.z() == Approx(kBoxMass * kGravity).epsilon(2e-3));
+  // At rest the supports' pushes have no moment about the centre of mass (the box does not turn: dL/dt = 0).
+  CHECK(sim.wall_loads()[0].torque.norm() < 1e-3);
 }
 
 TEST_CASE("a free wall without a mass and a fixed particle with a velocity are refused", "[engine][rigid-wall]") {

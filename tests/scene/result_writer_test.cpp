@@ -49,6 +49,7 @@ engine::RunResult sample_result() {
   loads.time = {0.0, 1e-3};
   loads.force = {engine::Vec3(0, 0, 1), engine::Vec3(0, 0, 2)};
   loads.torque = {engine::Vec3::Zero(), engine::Vec3(1, 0, 0)};
+  loads.displacement = {engine::Vec3::Zero(), engine::Vec3(0, 0, -1e-4)};
   result.wall_loads.push_back(loads);
   result.kinetic_energy_time = {0.0, 1e-3};
   result.kinetic_energy = {0.5, 0.25};
@@ -77,7 +78,8 @@ TEST_CASE("write_result stores every field of the run in DIR/result.json", "[sce
                                                 "angular_velocity": [7, 8, 9], "radius": 0.01}])"));
   CHECK(result["wall_forces"] ==
         json::parse(R"([{"wall": 0, "time": [0, 1e-3], "force": [[0, 0, 1], [0, 0, 2]],
-                                                  "torque": [[0, 0, 0], [1, 0, 0]]}])"));
+                                                  "torque": [[0, 0, 0], [1, 0, 0]],
+                                                  "displacement": [[0, 0, 0], [0, 0, -1e-4]]}])"));
   CHECK(result["kinetic_energy"] == json::parse(R"({"time": [0, 1e-3], "value": [0.5, 0.25]})"));
   CHECK(result["warnings"] == json::array({"time step above 0.3 Rayleigh times"}));
 

@@ -394,4 +394,7 @@ TEST_CASE("a fixed particle and a rigid-body wall load from the scene file, and 
   json massless = doc;
   massless["walls"][0]["body"]["mass"] = 0;
   require_refused(massless, "/walls/0/body/mass", "");
+  json turning_plane = doc;  // walls/0 is a plane
+  turning_plane["walls"][0]["body"]["free_rotation"] = true;
+  require_refused(turning_plane, "/walls/0/body/free_rotation", "only a mesh wall can turn");
 }
