@@ -53,7 +53,10 @@ catch_discover_tests(ballast_cli_tests TEST_PREFIX "cli: ")
 file(GLOB JOBS_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/jobs/*.cpp)
 add_executable(ballast_jobs_tests ${JOBS_TESTS})
 target_link_libraries(ballast_jobs_tests PRIVATE ballast_test_main ballast_jobs)
-target_compile_definitions(ballast_jobs_tests PRIVATE BALLAST_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+target_compile_definitions(ballast_jobs_tests PRIVATE BALLAST_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+                                                      BALLAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                                      BALLAST_EXE="$<TARGET_FILE:ballast>")
+add_dependencies(ballast_jobs_tests ballast)
 catch_discover_tests(ballast_jobs_tests TEST_PREFIX "jobs: ")
 
 # The HTTP edge in process: request validation, problem mapping, and agreement with schemas/openapi.json.
