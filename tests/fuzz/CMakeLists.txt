@@ -1,8 +1,8 @@
 # Fuzz targets (libFuzzer) for the readers of untrusted input: scene files, repose configs, measured data
-# sets and STL files. In the ordinary build each target replays its committed corpus under CTest; with
+# sets, STL files and simulation states (checkpoints). In the ordinary build each target replays its committed corpus under CTest; with
 # -DBALLAST_FUZZ=ON (clang, scripts/fuzz) the same files build as libFuzzer binaries with AddressSanitizer
 # and UndefinedBehaviorSanitizer.
-set(BALLAST_FUZZ_TARGETS scene repose_config measured_data stl)
+set(BALLAST_FUZZ_TARGETS scene repose_config measured_data stl state)
 foreach(target ${BALLAST_FUZZ_TARGETS})
   if(BALLAST_FUZZ)
     add_executable(fuzz_${target} fuzz_${target}.cpp)
