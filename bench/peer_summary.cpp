@@ -9,6 +9,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "stats/distributions.hpp"
 #include "stats/hypothesis_tests.hpp"
 
 namespace ballast::bench {
@@ -141,19 +142,65 @@ std::vector<PeerRow> read_peer_csv(const std::string& path) {
   return rows;
 }
 
+namespace {
+
+// The conditions' differences taken together: their inverse-variance weighted mean (w = 1 / se^2 of each
+// condition's Welch difference), its standard error 1 / sqrt(sum w), and t with the sum of the conditions'
+// Welch degrees of freedom; the TOST at `margin` on the same. A difference common to every condition shows
+// here before it shows in any one of them.
+void print_pooled(const char* what, const char* unit, const std::vector<stats::TTestResult>& per_condition,
+                  double margin) {
+  double weights = 0.0, weighted = 0.0, df = 0.0;
+  for (const stats::TTestResult& t : per_condition) {
+    if (!(t.std_error > 0.0)) return;
+    const double w = 1.0 / (t.std_error * t.std_error);
+    weights += w;
+    weighted += w * t.difference;
+    df += t.df;
+  }
+  if (per_condition.size() < 2) return;
+  stats::TTestResult pooled;
+  pooled.difference = weighted / weights;
+  pooled.std_error = 1.0 / std::sqrt(weights);
+  pooled.t = pooled.difference / pooled.std_error;
+  pooled.df = df;
+  pooled.p = stats::t_two_sided_p(pooled.t, df);
+  const double half = stats::t_quantile(0.975, df) * pooled.std_error;
+  pooled.ci_low = pooled.difference - half;
+  pooled.ci_high = pooled.difference + half;
+  std::printf("%-10s ballast - liggghts %.3g %s over %zu conditions (inverse-variance weights), se %.3g, t %.3f, "
+              "df %.1f, p %.3g, 95%% CI [%.3g, %.3g]\n",
+              what, pooled.difference, unit, per_condition.size(), pooled.std_error, pooled.t, df, pooled.p,
+              pooled.ci_low, pooled.ci_high);
+  const stats::EquivalenceResult e = stats::equivalence_test(pooled, margin);
+  std::printf("%-10s TOST margin %.3g %s: p %.3g, 90%% CI [%.3g, %.3g], %s\n", "", margin, unit, e.p, e.ci_low,
+              e.ci_high, e.equivalent ? "equivalent" : "equivalence not shown");
+}
+
+}  // namespace
+
 void print_study_summary(const std::vector<PeerRow>& rows, double size_margin) {
   std::vector<std::string> conditions;
   for (const PeerRow& r : rows) {
     if (std::find(conditions.begin(), conditions.end(), r.condition) == conditions.end())
       conditions.push_back(r.condition);
   }
+  std::vector<stats::TTestResult> angles, heights;
   for (const std::string& condition : conditions) {
     std::vector<PeerRow> of;
     std::copy_if(rows.begin(), rows.end(), std::back_inserter(of),
                  [&](const PeerRow& r) { return r.condition == condition; });
     std::printf("\n%s\n", condition.c_str());
     print_peer_comparison(of, size_margin);
+    const auto b_angle = values_of(of, "ballast", &PeerRow::angle_deg), l_angle = values_of(of, "liggghts", &PeerRow::angle_deg);
+    const auto b_h = values_of(of, "ballast", &PeerRow::apex_height), l_h = values_of(of, "liggghts", &PeerRow::apex_height);
+    if (b_angle.size() >= 2 && l_angle.size() >= 2) angles.push_back(stats::welch_t_test(b_angle, l_angle));
+    if (b_h.size() >= 2 && l_h.size() >= 2) heights.push_back(stats::welch_t_test(b_h, l_h));
   }
+  if (conditions.size() < 2) return;
+  std::printf("\nall conditions\n");
+  print_pooled("angle", "deg", angles, kAngleMarginDeg);
+  print_pooled("H", "m", heights, size_margin);
 }
 
 }  // namespace ballast::bench
