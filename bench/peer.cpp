@@ -52,6 +52,8 @@ the angles, one mean particle size on H) and the per-core speed ratio.
   --seeds LIST           comma-separated seeds (default 1,2)
   --lift-speed V         m/s (default the config's)
   --parameters E,MS,MR   restitution, static and rolling friction of ballast-ballast (default the config's)
+  --tangential-spring rotate|project   ballast's tangential spring when the contact plane turns: turned
+                         keeping its length (default, ballast's) or projected (LIGGGHTS's); docs/peer.md
   --mode together|turns  together (default): both codes at once, each pinned to its own core, the cores
                          swapped every seed; turns: one after the other on the same core
   --work DIR             where decks, logs, dumps and ballast's results go (default peer-work)
@@ -87,6 +89,7 @@ struct Options {
   bool run_ballast = true, run_liggghts = true;
   std::optional<std::string> csv;
   std::optional<std::string> summary;  ///< only summarise this CSV of runs, per condition
+  std::string tangential_spring = "rotate";  ///< ballast's; "project" is LIGGGHTS's
 };
 
 struct UsageError : std::runtime_error {
@@ -126,6 +129,10 @@ Options parse_options(int argc, char** argv) {
     } else if (name == "--lift-speed") {
       o.lift_speed = number_list(name, value()).at(0);
       if (!(*o.lift_speed > 0.0)) throw UsageError("--lift-speed must be > 0 (m/s)");
+    } else if (name == "--tangential-spring") {
+      o.tangential_spring = value();
+      if (!engine::tangential_spring_from_name(o.tangential_spring))
+        throw UsageError("--tangential-spring: rotate or project, not '" + o.tangential_spring + "'");
     } else if (name == "--parameters") {
       o.parameters = number_list(name, value());
       if (o.parameters->size() != 3) throw UsageError("--parameters takes e,mu_s,mu_r");
@@ -202,6 +209,14 @@ PeerCase make_case(const Options& o, long seed) {
   use_liggghts_conventions(c.doc["parameters"]);
   if (c.doc.contains("interactions")) {
     for (json& pair : c.doc["interactions"]) use_liggghts_conventions(pair);
+  }
+  // The tangential spring's convention is not set to LIGGGHTS's by default: the study of docs/peer.md ran
+  // with ballast's own, and the option is the experiment on the gap it found.
+  if (o.tangential_spring != "rotate") {
+    c.doc["parameters"]["tangential_spring"] = o.tangential_spring;
+    if (c.doc.contains("interactions")) {
+      for (json& pair : c.doc["interactions"]) pair["tangential_spring"] = o.tangential_spring;
+    }
   }
   const std::string base = c.base_dir.empty() ? "." : c.base_dir;
   c.config = scene::parse_repose_config(c.doc, base);
@@ -511,8 +526,9 @@ void print_header(const Options& o) {
     std::printf(" %.2f mm (%.3f)", t.grading.bands[k].smallest * 1000, t.grading.bands[k].mass_fraction);
   }
   std::printf(
-      "\nballast: rolling_lever effective, rolling_torque_cap false (LIGGGHTS's conventions); time step "
-      "%.4g s; LIGGGHTS batch solid fraction %.3f (ballast's rain-fill rule)\n",
+      "\nballast: rolling_lever effective, rolling_torque_cap false (LIGGGHTS's conventions), tangential spring "
+      "%s; time step %.4g s; LIGGGHTS batch solid fraction %.3f (ballast's rain-fill rule)\n",
+      engine::tangential_spring_name(p.tangential_spring),
       *engine::repose_scene(t).time.time_step, bench::ballast_batch_solid_fraction(t));
   std::fflush(stdout);
 }

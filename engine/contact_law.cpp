@@ -27,6 +27,7 @@ PairParameters pair_parameters(const Material& a, const Material& b, const Inter
   p.rolling_stiffness_override = interaction.rolling_stiffness.value_or(0.0);
   p.rolling_damping_ratio = interaction.rolling_damping_ratio;
   p.rolling_lever = interaction.rolling_lever;
+  p.tangential_spring = interaction.tangential_spring;
   p.rolling_torque_cap = interaction.rolling_torque_cap;
   p.rolling_stiffness_basis = interaction.rolling_stiffness_basis;
   p.rolling_stiffness_factor = interaction.rolling_model == RollingModel::ElasticPlasticScaled

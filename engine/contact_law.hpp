@@ -30,6 +30,7 @@ struct PairParameters {
   RollingStiffnessBasis rolling_stiffness_basis = RollingStiffnessBasis::Tangent;
   double rolling_stiffness_factor = 2.25;
   RollingLimitForce rolling_limit_force = RollingLimitForce::Compressive;
+  TangentialSpring tangential_spring = TangentialSpring::Rotate;
   /// No rolling model or the constant torque (either lever, capped or not), which the batched pair law
   /// computes; the spring models take the per-contact law.
   bool batched_rolling() const {
@@ -148,8 +149,10 @@ inline Vec3 rotate_into_plane(const Vec3& v, const Vec3& normal) {
   const double normal_force = elastic_normal - normal_damping * normal_speed;
 
   // Eq. (11): F_t = -S_t delta_t, the elongation accumulated in the current contact plane.
-  history.displacement =
-      contact_detail::rotate_into_plane(history.displacement, g.normal) + tangential_velocity * dt;
+  const Vec3 kept = p.tangential_spring == TangentialSpring::Rotate
+                        ? contact_detail::rotate_into_plane(history.displacement, g.normal)
+                        : Vec3(history.displacement - g.normal * g.normal.dot(history.displacement));
+  history.displacement = kept + tangential_velocity * dt;
   Vec3 tangential = -tangential_stiffness * history.displacement - tangential_damping * tangential_velocity;
   const double coulomb_limit = p.static_friction * std::max(normal_force, 0.0);
   const double tangential_sq = tangential.squaredNorm();

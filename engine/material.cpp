@@ -30,6 +30,8 @@ constexpr NamedValue<RollingStiffnessBasis> kBases[] = {{"tangent", RollingStiff
                                                         {"secant", RollingStiffnessBasis::Secant}};
 constexpr NamedValue<RollingLimitForce> kLimitForces[] = {{"compressive", RollingLimitForce::Compressive},
                                                           {"absolute", RollingLimitForce::Absolute}};
+constexpr NamedValue<TangentialSpring> kSprings[] = {{"rotate", TangentialSpring::Rotate},
+                                                     {"project", TangentialSpring::Project}};
 
 template <typename E, std::size_t N>
 const char* name_of(const NamedValue<E> (&table)[N], E value) {
@@ -56,6 +58,10 @@ std::optional<RollingStiffnessBasis> rolling_stiffness_basis_from_name(std::stri
   return value_of(kBases, name);
 }
 const char* rolling_limit_force_name(RollingLimitForce force) { return name_of(kLimitForces, force); }
+const char* tangential_spring_name(TangentialSpring spring) { return name_of(kSprings, spring); }
+std::optional<TangentialSpring> tangential_spring_from_name(std::string_view name) {
+  return value_of(kSprings, name);
+}
 std::optional<RollingLimitForce> rolling_limit_force_from_name(std::string_view name) {
   return value_of(kLimitForces, name);
 }

@@ -46,6 +46,12 @@ enum class RollingLever : std::uint8_t {
   Effective,
 };
 
+/// What becomes of a contact's tangential spring when the contact plane turns between steps: turned into
+/// the new plane keeping its length (ballast's default), or projected onto it, which shortens it by the
+/// cosine of the turn (LIGGGHTS-PUBLIC's tangential_model_history.h). The two differ most in slow, creeping
+/// flow, where contacts keep their springs for many steps while they roll.
+enum class TangentialSpring : std::uint8_t { Rotate, Project };
+
 /// Which normal stiffness scales the spring of epsd and epsd3: the tangent S_n = dF_n/d delta =
 /// 2 E* sqrt(R* delta) (Eq. 17; Ai et al.'s k_n), or the secant k_n = F_n/delta = 4/3 E* sqrt(R* delta)
 /// that LIGGGHTS passes to its rolling models (2/3 of the tangent).
@@ -80,6 +86,9 @@ const char* rolling_stiffness_basis_name(RollingStiffnessBasis basis);
 std::optional<RollingStiffnessBasis> rolling_stiffness_basis_from_name(std::string_view name);
 const char* rolling_limit_force_name(RollingLimitForce force);
 std::optional<RollingLimitForce> rolling_limit_force_from_name(std::string_view name);
+/// "rotate" | "project".
+const char* tangential_spring_name(TangentialSpring spring);
+std::optional<TangentialSpring> tangential_spring_from_name(std::string_view name);
 
 /// Contact parameters of one pair of materials (order of the two does not matter).
 struct Interaction {
@@ -97,6 +106,7 @@ struct Interaction {
   double rolling_stiffness_factor =
       2.25;  ///< epsd3: k_r = factor k mu_r^2 R*^2 (epsd: 2.25, Ai et al. Eq. 13)
   RollingLimitForce rolling_limit_force = RollingLimitForce::Compressive;  ///< epsd, epsd2, epsd3
+  TangentialSpring tangential_spring = TangentialSpring::Rotate;
 };
 
 }  // namespace ballast::engine

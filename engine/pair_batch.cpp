@@ -41,6 +41,7 @@ void set_parameters(Lanes& in, const PairParameters& params, std::size_t begin, 
   const double rolling = params.rolling_model == RollingModel::ConstantTorque ? 1.0 : 0.0;
   const double effective = params.rolling_lever == RollingLever::Effective ? 1.0 : 0.0;
   const double cap = params.rolling_torque_cap ? 1.0 : 0.0;
+  const double keeps_length = params.tangential_spring == TangentialSpring::Rotate ? 1.0 : 0.0;
   for (std::size_t l = begin; l < end; ++l) {
     in.youngs[l] = params.effective_youngs_modulus;
     in.shear[l] = params.effective_shear_modulus;
@@ -51,6 +52,7 @@ void set_parameters(Lanes& in, const PairParameters& params, std::size_t begin, 
     in.rolling[l] = rolling;
     in.rolling_effective[l] = effective;
     in.rolling_cap[l] = cap;
+    in.spring_keeps_length[l] = keeps_length;
   }
 }
 

@@ -23,6 +23,7 @@ struct Lanes {
   double static_friction[kLanes], rolling_friction[kLanes], rolling[kLanes];  // rolling: 1 for CDT, 0 none
   // 1 or 0: the CDT's lever is R* (RollingLever::Effective), and its torque is capped (rolling_torque_cap).
   double rolling_effective[kLanes], rolling_cap[kLanes];
+  double spring_keeps_length[kLanes];  // 1: TangentialSpring::Rotate, 0: Project
   // In and out: the tangential spring.
   double hx[kLanes], hy[kLanes], hz[kLanes];
   // Out.

@@ -84,13 +84,14 @@ void BALLAST_PAIR_LAW_NAME(Lanes& in, double dt) {
     const V tvx = rx - nx * normal_speed, tvy = ry - ny * normal_speed, tvz = rz - nz * normal_speed;
     const V normal_force = elastic_normal - normal_damping * normal_speed;
 
-    // rotate_into_plane(h, n), then the step's elongation.
+    // rotate_into_plane(h, n) (or the projection alone), then the step's elongation.
     const V hx = load(in.hx + l), hy = load(in.hy + l), hz = load(in.hz + l);
     const V along = nx * hx + ny * hy + nz * hz;
     const V px = hx - nx * along, py = hy - ny * along, pz = hz - nz * along;
     const V in_plane_sq = px * px + py * py + pz * pz;
     const V u = along * along / in_plane_sq;
-    const V scale = u < 1e-6 ? 1.0 + u * (0.5 - 0.125 * u) : root(1.0 + u);
+    const M keeps_length = load(in.spring_keeps_length + l) != 0.0;
+    const V scale = keeps_length ? (u < 1e-6 ? 1.0 + u * (0.5 - 0.125 * u) : root(1.0 + u)) : one;
     const M in_plane = along == 0.0, folded = in_plane_sq == 0.0;
     const V ex = (in_plane ? hx : folded ? zero : px * scale) + tvx * dt;
     const V ey = (in_plane ? hy : folded ? zero : py * scale) + tvy * dt;

@@ -196,6 +196,7 @@ void read_rolling_conventions(const json& item, const std::string& pointer, engi
               out.rolling_stiffness_basis);
   read_choice(item, pointer, "rolling_limit_force", engine::rolling_limit_force_from_name,
               out.rolling_limit_force);
+  read_choice(item, pointer, "tangential_spring", engine::tangential_spring_from_name, out.tangential_spring);
   if (const auto it = item.find("rolling_torque_cap"); it != item.end())
     out.rolling_torque_cap = it->get<bool>();
   if (const auto it = item.find("rolling_stiffness"); it != item.end())
@@ -212,7 +213,8 @@ void read_rolling_conventions(const json& item, const std::string& pointer, engi
 }
 
 json rolling_conventions_json(const engine::Interaction& i) {
-  json out = {{"rolling_model", engine::rolling_model_name(i.rolling_model)}};
+  json out = {{"rolling_model", engine::rolling_model_name(i.rolling_model)},
+              {"tangential_spring", engine::tangential_spring_name(i.tangential_spring)}};
   if (i.rolling_model == engine::RollingModel::None) return out;
   out["rolling_lever"] = engine::rolling_lever_name(i.rolling_lever);
   if (i.rolling_model == engine::RollingModel::ConstantTorque) {

@@ -79,6 +79,7 @@ std::vector<engine::Interaction> read_pairs(const json& doc, const std::vector<e
   cylinder.static_friction = object_or_empty(doc, "cylinder").value("static_friction", 0.0);
   cylinder.rolling_friction = 0.0;
   cylinder.rolling_model = engine::RollingModel::None;
+  cylinder.tangential_spring = ballast.tangential_spring;
   std::vector<engine::Interaction> pairs = {ballast, floor, cylinder};
   if (const auto it = doc.find("interactions"); it != doc.end()) {
     for (const engine::Interaction& given : read_interactions(*it, MaterialTable(materials))) {

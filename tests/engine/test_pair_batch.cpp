@@ -4,6 +4,7 @@
 // analytic results elsewhere (Hertz contact time, restitution, sliding, rolling to rest); this test is what
 // lets those results stand for the batch.
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <cstring>
 #include <random>
 #include <vector>
@@ -34,7 +35,7 @@ struct Contacts {
   std::vector<PairParameters> table;
 
   // `lever` and `capped`: the constant torque's conventions for the pairs that roll.
-  Contacts(std::size_t pairs, RollingLever lever, bool capped) {
+  Contacts(std::size_t pairs, RollingLever lever, bool capped, TangentialSpring spring = TangentialSpring::Rotate) {
     std::mt19937_64 random(7);
     std::uniform_real_distribution<double> unit(-1.0, 1.0), share(0.0, 1.0);
     const auto vec = [&] { return Vec3(unit(random), unit(random), unit(random)); };
@@ -49,6 +50,7 @@ struct Contacts {
     without_rolling.restitution = 0.5;
     without_rolling.static_friction = 0.3;
     without_rolling.rolling_model = RollingModel::None;
+    with_rolling.tangential_spring = without_rolling.tangential_spring = spring;
     table = {pair_parameters(stone, stone, with_rolling), pair_parameters(stone, stone, without_rolling),
              pair_parameters(stone, stone, without_rolling), pair_parameters(stone, stone, with_rolling)};
     for (std::size_t p = 0; p < pairs; ++p) {
@@ -126,8 +128,10 @@ TEST_CASE("the batched pair law matches the per-contact law bit for bit", "[cont
   const std::size_t pairs = 203;
   const auto lever = GENERATE(RollingLever::Contact, RollingLever::Effective);
   const bool capped = GENERATE(true, false);
-  INFO("rolling lever " << rolling_lever_name(lever) << ", torque cap " << capped);
-  Contacts reference(pairs, lever, capped);
+  const auto spring = GENERATE(TangentialSpring::Rotate, TangentialSpring::Project);
+  INFO("rolling lever " << rolling_lever_name(lever) << ", torque cap " << capped << ", tangential spring "
+                        << tangential_spring_name(spring));
+  Contacts reference(pairs, lever, capped, spring);
   const PairBatchArrays ref = reference.arrays();
   std::vector<double> reference_overlap(pairs);
   std::size_t sliding = 0, pulling = 0;
@@ -148,7 +152,7 @@ TEST_CASE("the batched pair law matches the per-contact law bit for bit", "[cont
       continue;
     }
     for (std::size_t count : {std::size_t{1}, std::size_t{7}, std::size_t{8}, std::size_t{9}, pairs}) {
-      Contacts batch(pairs, lever, capped);
+      Contacts batch(pairs, lever, capped, spring);
       std::vector<std::uint32_t> list(count);
       for (std::size_t k = 0; k < count; ++k) list[k] = static_cast<std::uint32_t>(k * (pairs / count));
       std::vector<double> overlap(count);
@@ -163,5 +167,36 @@ TEST_CASE("the batched pair law matches the per-contact law bit for bit", "[cont
         CHECK(same_bits(batch.tangential[p].displacement, reference.tangential[p].displacement));
       }
     }
+  }
+}
+
+TEST_CASE("a tangential spring whose contact plane turns keeps its length, or loses the cosine when projected",
+          "[contact][tangential]") {
+  // A sticking spring d in the plane normal to z; the normal then turns by theta about x. With no relative
+  // motion, one step leaves |d| turned into the new plane (ballast's "rotate"), or d - n (n . d), of length
+  // sqrt(|d|^2 - (n . d)^2), projected (LIGGGHTS's tangential_model_history, "project").
+  const double theta = 0.3;
+  const Vec3 d(1e-6, 2e-6, 0.0);
+  const Vec3 n(0.0, -std::sin(theta), std::cos(theta));
+  Material stone{"stone", 2600.0, 5.45e8, 0.25};
+  Interaction sticky;
+  sticky.static_friction = 10.0;  // no sliding at this spring
+  sticky.rolling_model = RollingModel::None;
+  ContactGeometry g;
+  g.normal = n;
+  g.overlap = 1e-5;
+  g.effective_radius = 0.01;
+  g.effective_mass = 0.05;
+  g.relative_velocity = Vec3::Zero();
+  for (const TangentialSpring spring : {TangentialSpring::Rotate, TangentialSpring::Project}) {
+    sticky.tangential_spring = spring;
+    TangentialHistory h;
+    h.displacement = d;
+    hertz_mindlin(pair_parameters(stone, stone, sticky), g, h, 1e-5);
+    CHECK(std::abs(h.displacement.dot(n)) < 1e-20);  // in the new plane either way
+    const double expected = spring == TangentialSpring::Rotate
+                                ? d.norm()
+                                : std::sqrt(d.squaredNorm() - n.dot(d) * n.dot(d));  // 1.922e-6 m
+    CHECK(h.displacement.norm() == Approx(expected).epsilon(1e-12));
   }
 }
