@@ -42,8 +42,8 @@ namespace {
 
 constexpr const char* kUsage = R"(usage: ballast_bench_peer [options]
 
-Runs the repose test in ballast (one thread, LIGGGHTS's rolling conventions: rolling_lever effective,
-rolling_torque_cap false, secant stiffness, |F_n| limit) and in LIGGGHTS (one rank) from one config, measures
+Runs the repose test in ballast (one thread, LIGGGHTS's conventions: rolling_lever effective,
+rolling_torque_cap false, secant stiffness, |F_n| limit, tangential spring projected) and in LIGGGHTS (one rank) from one config, measures
 both heaps with ballast's rule and prints them per seed, then the means, Welch's t test, TOST (1.5 deg on
 the angles, one mean particle size on H) and the per-core speed ratio.
   --config FILE          a repose config (schemas/repose.schema.json); default: issue 16's LIGGGHTS case
@@ -52,8 +52,9 @@ the angles, one mean particle size on H) and the per-core speed ratio.
   --seeds LIST           comma-separated seeds (default 1,2)
   --lift-speed V         m/s (default the config's)
   --parameters E,MS,MR   restitution, static and rolling friction of ballast-ballast (default the config's)
-  --tangential-spring rotate|project   ballast's tangential spring when the contact plane turns: turned
-                         keeping its length (default, ballast's) or projected (LIGGGHTS's); docs/peer.md
+  --tangential-spring rotate|project   ballast's tangential spring when the contact plane turns:
+                         projected (default, LIGGGHTS's) or turned keeping its length (ballast's own
+                         default elsewhere, the study of docs/peer.md); docs/peer.md
   --mode together|turns  together (default): both codes at once, each pinned to its own core, the cores
                          swapped every seed; turns: one after the other on the same core
   --work DIR             where decks, logs, dumps and ballast's results go (default peer-work)
@@ -89,7 +90,7 @@ struct Options {
   bool run_ballast = true, run_liggghts = true;
   std::optional<std::string> csv;
   std::optional<std::string> summary;  ///< only summarise this CSV of runs, per condition
-  std::string tangential_spring = "rotate";  ///< ballast's; "project" is LIGGGHTS's
+  std::string tangential_spring = "project";  ///< LIGGGHTS's; "rotate" is ballast's default elsewhere
 };
 
 struct UsageError : std::runtime_error {
@@ -210,13 +211,12 @@ PeerCase make_case(const Options& o, long seed) {
   if (c.doc.contains("interactions")) {
     for (json& pair : c.doc["interactions"]) use_liggghts_conventions(pair);
   }
-  // The tangential spring's convention is not set to LIGGGHTS's by default: the study of docs/peer.md ran
-  // with ballast's own, and the option is the experiment on the gap it found.
-  if (o.tangential_spring != "rotate") {
-    c.doc["parameters"]["tangential_spring"] = o.tangential_spring;
-    if (c.doc.contains("interactions")) {
-      for (json& pair : c.doc["interactions"]) pair["tangential_spring"] = o.tangential_spring;
-    }
+  // LIGGGHTS projects the tangential spring onto the new contact plane; ballast's own default turns it
+  // keeping its length, which left its heaps a degree steeper (docs/peer.md). The study of docs/peer.md
+  // ran with "rotate" and says so.
+  c.doc["parameters"]["tangential_spring"] = o.tangential_spring;
+  if (c.doc.contains("interactions")) {
+    for (json& pair : c.doc["interactions"]) pair["tangential_spring"] = o.tangential_spring;
   }
   const std::string base = c.base_dir.empty() ? "." : c.base_dir;
   c.config = scene::parse_repose_config(c.doc, base);
