@@ -13,6 +13,7 @@ add_executable(ballast
   shapes_command.cpp
   stats_commands.cpp
   submit_command.cpp
+  task_command.cpp
 )
 target_link_libraries(ballast PRIVATE ballast_scene ballast_stats ballast_loop ballast_server ballast_render)
 # `ballast serve` serves the source tree's web page unless --web names another folder.

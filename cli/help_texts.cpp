@@ -172,6 +172,30 @@ The job service: a REST API under /api/v1 and the web page at /.
                          front (a reverse proxy) when the service leaves the machine: the token travels
                          in clear over HTTP
   --token-reads          the API's reads need the token too (the page asks for it once)
+
+Runs on a Slurm cluster (README, "On a cluster"): DIR must be on a file system the compute nodes share, at
+the same path, and the nodes must run this same ballast binary at the same path; the database stays here.
+  --executor local|slurm each stage's runs go out as one sbatch job array instead of to worker threads
+                         (default local); --workers N is then the array's limit of tasks at once, and
+                         --threads-per-run N each task's --cpus-per-task and engine threads (default 1)
+  --slurm-partition P    sbatch --partition (default the cluster's)
+  --slurm-time LIMIT     sbatch --time (default the partition's); a task that hits it resumes from its
+                         last checkpoint, or fails at once when it wrote none
+  --slurm-runs-per-task N  runs one task makes in turn (default 1): several short runs share a dispatch
+  --slurm-max-failures N task ends without a result (failed, node lost, killed) before the run is recorded
+                         as failed (default 3)
+  --sbatch-option OPT    a further sbatch option, --NAME=VALUE (repeatable: --account, --qos, --mem, ...)
+  --slurm-poll S         s between looks at squeue and the run folders (default 1)
+)"},
+    {"task", R"(usage: ballast task --data DIR --runs-file FILE [--index N] [--threads N] [--checkpoint-interval S]
+
+One array task of `ballast serve --executor slurm`, as the batch script the service writes in
+DIR/slurm/BATCH/task.sh starts it: the runs on line N+1 of FILE (N: --index, else $SLURM_ARRAY_TASK_ID),
+each made from DIR/runs/ID/input.json into DIR/runs/ID/ exactly as a worker thread of the service makes it,
+with its progress in progress.json and its outcome in outcome.json, which the service records. A run that
+already has an outcome is skipped. SIGTERM (scancel, the time limit) stops the run under way within a step;
+its checkpoint (every --checkpoint-interval s of wall time, default 300) stays for the next attempt.
+  --threads N            engine threads (default 1)
 )"},
     {"submit", R"(usage: ballast submit REQUEST.json [--wait] [--server URL] [--poll SECONDS]
 

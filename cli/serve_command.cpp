@@ -60,6 +60,24 @@ int serve_command(const std::vector<std::string>& args) {
       token_file = v;
     } else if (a == "--checkpoint-interval") {
       options.checkpoint_interval = parse_number("--checkpoint-interval", v);
+    } else if (a == "--executor") {
+      if (v != "local" && v != "slurm") throw UsageError("serve: --executor: '" + v + "' must be local or slurm");
+      options.executor = v;
+    } else if (a == "--slurm-partition") {
+      options.slurm.partition = v;
+    } else if (a == "--slurm-time") {
+      options.slurm.time_limit = v;
+    } else if (a == "--slurm-runs-per-task") {
+      options.slurm.runs_per_task = parse_whole("--slurm-runs-per-task", v, 1, 10000);
+    } else if (a == "--slurm-max-failures") {
+      options.slurm.max_failures = parse_whole("--slurm-max-failures", v, 1, 100);
+    } else if (a == "--sbatch-option") {
+      if (v.rfind("--", 0) != 0) throw UsageError("serve: --sbatch-option: '" + v + "' must be one sbatch option, --NAME=VALUE");
+      options.slurm.sbatch_options.push_back(v);
+    } else if (a == "--slurm-poll") {
+      options.slurm.poll_interval = parse_number("--slurm-poll", v);
+      if (options.slurm.poll_interval < 0.05 || options.slurm.poll_interval > 600)
+        throw UsageError("serve: --slurm-poll: '" + v + "' must be from 0.05 to 600 s");
     } else if (a == "--max-queued-jobs") {
       options.max_unfinished_jobs = parse_whole("--max-queued-jobs", v, 1, 1000000);
     } else {
@@ -74,6 +92,10 @@ int serve_command(const std::vector<std::string>& args) {
   }
   if (api_options.token_for_reads && api_options.token.empty())
     throw UsageError("serve: --token-reads needs --token-file");
+  const bool slurm_option_given = !options.slurm.partition.empty() || !options.slurm.time_limit.empty() ||
+                                  !options.slurm.sbatch_options.empty() || options.slurm.runs_per_task != 1;
+  if (slurm_option_given && options.executor != "slurm")
+    throw UsageError("serve: the --slurm-* and --sbatch-option options need --executor slurm");
   sigset_t signals;
   sigemptyset(&signals);
   sigaddset(&signals, SIGINT);
@@ -97,14 +119,19 @@ int serve_command(const std::vector<std::string>& args) {
     std::cerr << "error: serve: cannot listen on " << host << ":" << port << "\n";
     return kExitFailure;
   }
-  service.start();
+  try {
+    service.start();
+  } catch (const std::runtime_error& error) {
+    std::cerr << "error: serve: " << error.what() << "\n";
+    return kExitFailure;
+  }
   std::thread http([&] { api.listen(); });
   // Tests and scripts read this line for the port (with --port 0 the system picks a free one).
   std::cerr << "ballast serve: listening on http://" << host << ":" << bound << " (database " << options.database
             << ", data " << options.data_dir
             << ", web " << (api_options.web_dir.empty() ? "none" : api_options.web_dir) << ", " << options.workers
-            << " workers of " << service.threads_per_run() << " engine thread(s))"
-            << std::endl;
+            << (options.executor == "slurm" ? " Slurm tasks at once per array, each of " : " workers of ")
+            << service.threads_per_run() << " engine thread(s))" << std::endl;
   int received = 0;
   sigwait(&signals, &received);
   std::cerr << "ballast serve: signal " << received << ", stopping (running runs go back to the queue)" << std::endl;

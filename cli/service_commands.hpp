@@ -11,6 +11,8 @@ int serve_command(const std::vector<std::string>& args);
 int submit_command(const std::vector<std::string>& args);
 /// `ballast restore EXPORT_DIR [--db FILE] [--data DIR]`: a job exported by scripts/export-job put back.
 int restore_command(const std::vector<std::string>& args);
+/// `ballast task --data DIR --runs-file FILE [--index N]`: one array task of the Slurm executor.
+int task_command(const std::vector<std::string>& args);
 /// `ballast status ID [--server URL]`: prints a job.
 int status_command(const std::vector<std::string>& args);
 

@@ -9,8 +9,12 @@ add_library(ballast_jobs
   job_types.cpp
   pipeline_plan.cpp
   repose_runner.cpp
+  run_files.cpp
   run_table.cpp
+  run_task.cpp
   service.cpp
+  slurm.cpp
+  slurm_executor.cpp
   snapshot_pictures.cpp
   sqlite.cpp
   store.cpp

@@ -62,6 +62,10 @@ struct RunRow {
   bool heap = false;
   std::string heap_reason;    ///< why a finished run measured no heap ("" when it did, or has not finished)
   std::int64_t attempts = 0;  ///< times a worker took it (more than 1 after a restart)
+  /// The Slurm array task that runs or ran it ("JOBID_TASK"; "batch:TOKEN" while sbatch is answering), ""
+  /// for a worker thread of the service.
+  std::string executor_task;
+  std::int64_t task_failures = 0;  ///< Slurm tasks that ended without its result (failed, node lost, killed)
 };
 
 /// A run to create: what differs between the runs of a job.

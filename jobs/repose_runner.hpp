@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <functional>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 
 #include "jobs/store.hpp"
@@ -20,6 +21,21 @@ struct RunProgress {
   /// cylinder_height / lift_speed, and max_settle_time): rises steadily, and ends below 1 when the heap
   /// comes to rest early.
   double fraction = 0.0;
+};
+
+/// Where a run sent to Slurm is, as squeue last said.
+struct TaskPlacement {
+  std::string task;    ///< "JOBID_TASK"
+  std::string state;   ///< Slurm's: PENDING, RUNNING, COMPLETING, ...
+  std::string node;    ///< "" while pending
+  std::string reason;  ///< why it is pending ("Resources", "Priority", ...), "" when none
+};
+
+/// A running run's progress, for GET /jobs/{id}.
+struct RunningRun {
+  std::int64_t run_id = 0, job_id = 0;
+  RunProgress progress;
+  std::optional<TaskPlacement> slurm;  ///< for a run the Slurm executor holds
 };
 
 /// How the service runs a repose run, whatever its config says.

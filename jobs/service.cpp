@@ -55,6 +55,18 @@ Service::Service(ServiceOptions options)
     : options_(std::move(options)), threads_per_run_(engine_threads_per_run(options_)), store_(options_.database) {
   if (options_.workers < 0) throw std::invalid_argument("workers must be >= 0");
   if (options_.threads_per_run < 0) throw std::invalid_argument("threads_per_run must be >= 0 (0: share the cores)");
+  if (options_.executor == "slurm") {
+    // A compute node's cores are Slurm's to share out: a task gets the CPUs it asks for, one by default.
+    threads_per_run_ = options_.threads_per_run > 0 ? options_.threads_per_run : 1;
+    slurm_ = std::make_unique<SlurmExecutor>(
+        store_, SlurmTaskSettings{options_.data_dir, std::max(1, options_.workers), threads_per_run_,
+                                  options_.checkpoint_interval},
+        options_.slurm, engine::engine_version(), [this](const RunRow& run, const RunOutcome& outcome) {
+          record(run, outcome);
+        });
+  } else if (options_.executor != "local") {
+    throw std::invalid_argument("executor must be \"local\" or \"slurm\", not \"" + options_.executor + "\"");
+  }
 }
 
 Service::~Service() { stop(); }
@@ -62,11 +74,34 @@ Service::~Service() { stop(); }
 void Service::start() {
   std::filesystem::create_directories(options_.data_dir);
   std::filesystem::create_directories(stl_folder(options_.data_dir));
-  const std::int64_t requeued = store_.requeue_interrupted_runs();
+  if (slurm_) {
+    slurm_->check_cluster();
+  } else {
+    SlurmExecutor::cancel_leftover_tasks(store_);
+  }
+  // Runs in Slurm tasks outlive the service: the executor follows them again rather than queue them twice.
+  const std::int64_t requeued = store_.requeue_interrupted_runs(slurm_ != nullptr);
   if (requeued > 0) std::cerr << "ballast serve: " << requeued << " interrupted run(s) queued again\n";
   for (std::int64_t job : store_.stalled_jobs()) store_.transaction([&] { advance(job); });
   stopping_ = false;
+  if (slurm_) {
+    threads_.emplace_back([this] { follow_slurm(); });
+    return;
+  }
   for (int i = 0; i < options_.workers; ++i) threads_.emplace_back([this] { work(); });
+}
+
+void Service::follow_slurm() {
+  const auto interval = std::chrono::duration<double>(options_.slurm.poll_interval);
+  while (!stopping_) {
+    try {
+      slurm_->poll();
+    } catch (const std::exception& error) {
+      std::cerr << "ballast serve: Slurm executor: " << error.what() << "\n";
+    }
+    std::unique_lock lock(wake_mutex_);
+    wake_.wait_for(lock, interval, [this] { return stopping_.load(); });
+  }
 }
 
 void Service::stop() {
@@ -107,17 +142,21 @@ std::int64_t Service::submit(const JobRequest& request) {
 }
 
 JobRow Service::cancel(std::int64_t job_id) {
+  std::vector<std::int64_t> running;
   {
     std::lock_guard lock(runs_mutex_);
-    for (std::int64_t run : store_.cancel_job(job_id)) {
+    running = store_.cancel_job(job_id);
+    for (std::int64_t run : running) {
       const auto it = stop_flags_.find(run);
       if (it != stop_flags_.end()) *it->second = true;
     }
   }
+  if (slurm_) slurm_->cancel_runs(running);
   return *store_.job(job_id);
 }
 
 std::vector<RunningRun> Service::running_runs(std::int64_t job_id) const {
+  if (slurm_) return slurm_->running(job_id);
   std::lock_guard lock(runs_mutex_);
   std::vector<RunningRun> out;
   for (const auto& [id, run] : running_) {
@@ -161,7 +200,7 @@ void Service::execute(const RunRow& run) {
     // still stops this run.
     std::lock_guard lock(runs_mutex_);
     stop_flags_[run.id] = flag;
-    running_[run.id] = {run.id, run.job_id, {"fill", 0.0, 0.0}};
+    running_[run.id] = {run.id, run.job_id, {"fill", 0.0, 0.0}, std::nullopt};
     try {
       const auto job = store_.job(run.job_id);
       if (!job || job->state == JobState::Cancelled) *flag = true;
@@ -208,6 +247,10 @@ void Service::execute(const RunRow& run) {
     }
     return;
   }
+  record(run, outcome);
+}
+
+void Service::record(const RunRow& run, const RunOutcome& outcome) {
   // The run, its measurements and what it completes commit together. advance() turns the pipeline's own
   // errors into a failed job, so what fails here is the database (busy, full): try again a little later, and
   // if it still fails leave the run marked running, which the next start queues again.

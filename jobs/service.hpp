@@ -15,6 +15,7 @@
 
 #include "jobs/job_request.hpp"
 #include "jobs/repose_runner.hpp"
+#include "jobs/slurm_executor.hpp"
 #include "jobs/store.hpp"
 
 namespace ballast::jobs {
@@ -34,6 +35,10 @@ struct ServiceOptions {
   /// theirs, so reads stay quick while every core runs DEM. Linux's nice is per thread, and threads inherit
   /// their creator's.
   int worker_nice = 10;
+  /// Where runs are made: "local" (the worker threads) or "slurm" (job arrays; `workers` is then the tasks
+  /// in flight per array and `threads_per_run` the CPUs of each task, 1 when 0).
+  std::string executor = "local";
+  SlurmOptions slurm{};
 };
 
 /// The cores this process may run on: those of its CPU affinity (taskset, docker --cpuset-cpus), and no
@@ -49,12 +54,6 @@ unsigned available_cores();
 /// both ways; the share keeps runs predictable, at the price of one idle core for a run left alone at the
 /// end of a stage. Results do not depend on the thread count, so the share changes only the wall time.
 int engine_threads_per_run(const ServiceOptions& options, unsigned cores = available_cores());
-
-/// A running run's progress, for GET /jobs/{id}.
-struct RunningRun {
-  std::int64_t run_id = 0, job_id = 0;
-  RunProgress progress;
-};
 
 /// The queue and its workers over one store.
 class Service {
@@ -83,20 +82,26 @@ class Service {
 
   /// The store, for reads.
   Store& store() { return store_; }
-  /// Worker threads.
+  /// Worker threads (with Slurm: the tasks of an array in flight at once).
   int workers() const { return options_.workers; }
+  /// "local" or "slurm".
+  const std::string& executor() const { return options_.executor; }
   /// Engine threads a run may use (engine_threads_per_run).
   int threads_per_run() const { return threads_per_run_; }
 
  private:
   void work();
+  void follow_slurm();
   void execute(const RunRow& run);
+  /// Records a finished run with what it completes in one transaction, tried again on a busy database.
+  void record(const RunRow& run, const RunOutcome& outcome);
   void advance(std::int64_t job_id);
   void start_next_stage(const JobRow& job, const JobRequest& request, const std::vector<RunRow>& runs);
 
   ServiceOptions options_;
   int threads_per_run_;
   Store store_;
+  std::unique_ptr<SlurmExecutor> slurm_;  ///< with executor "slurm"
   std::vector<std::thread> threads_;
   std::atomic<bool> stopping_{false};
   std::mutex wake_mutex_;

@@ -10,7 +10,7 @@ namespace {
 
 // Migration i takes a file from version i to i + 1. Append, never edit: files in the field went through the
 // old ones.
-const std::array<const char*, 2> kMigrations = {
+const std::array<const char*, 3> kMigrations = {
     // 0 -> 1: the tables.
     R"sql(
 CREATE TABLE jobs (
@@ -56,6 +56,12 @@ CREATE TABLE lab_sets (
 CREATE INDEX runs_by_state ON runs (state, job_id, stage, idx);
 CREATE INDEX jobs_by_state ON jobs (state, kind);
 )sql",
+    // 2 -> 3: where a run runs when it is not on a worker thread: its Slurm array task ("JOBID_TASK"), or
+    // "batch:TOKEN" between the claim and sbatch's answer, so that a restart finds the task again.
+    R"sql(
+ALTER TABLE runs ADD COLUMN executor_task TEXT;
+ALTER TABLE runs ADD COLUMN task_failures INTEGER NOT NULL DEFAULT 0;  -- Slurm tasks that ended without a result
+)sql",
 };
 
 constexpr const char* kJobColumns =
@@ -86,7 +92,8 @@ constexpr const char* kRunColumns =
     "coalesce(started_at, ''), coalesce(finished_at, ''), coalesce(error, ''), wall_time, angle_deg, "
     "slope_fit_angle_deg, heap, attempts, "
     // The reason is in the stored result (result.json's heap_reason); read it there rather than keep a copy.
-    "coalesce(CASE WHEN json_valid(result) THEN json_extract(result, '$.heap_reason') END, '')";
+    "coalesce(CASE WHEN json_valid(result) THEN json_extract(result, '$.heap_reason') END, ''), "
+    "coalesce(executor_task, ''), task_failures";
 
 RunRow read_run(const Statement& s) {
   RunRow run;
@@ -109,6 +116,8 @@ RunRow read_run(const Statement& s) {
   run.heap = s.integer(16) != 0;
   run.attempts = s.integer(17);
   run.heap_reason = s.text(18);
+  run.executor_task = s.text(19);
+  run.task_failures = s.integer(20);
   return run;
 }
 
@@ -327,30 +336,63 @@ std::int64_t Store::unfinished_jobs() {
 }
 
 std::optional<RunRow> Store::claim_next_run(const std::string& engine_version) {
-  std::optional<RunRow> claimed;
+  std::vector<RunRow> claimed = claim_stage_runs(engine_version, 1, "");
+  if (claimed.empty()) return std::nullopt;
+  return claimed.front();
+}
+
+std::vector<RunRow> Store::claim_stage_runs(const std::string& engine_version, std::int64_t max_runs,
+                                            const std::string& executor_task) {
+  std::vector<RunRow> claimed;
   transaction([&] {
-    Statement s(db_,
-                "SELECT r.id FROM runs r JOIN jobs j ON j.id = r.job_id WHERE r.state = 'queued' AND "
-                "j.state IN ('queued', 'running') ORDER BY j.priority DESC, j.id, r.stage, r.idx LIMIT 1");
-    if (!s.step()) return;
-    const std::int64_t id = s.integer(0);
+    Statement first(db_,
+                    "SELECT r.job_id, r.stage FROM runs r JOIN jobs j ON j.id = r.job_id WHERE r.state = 'queued' "
+                    "AND j.state IN ('queued', 'running') ORDER BY j.priority DESC, j.id, r.stage, r.idx LIMIT 1");
+    if (!first.step()) return;
+    const std::int64_t job_id = first.integer(0);
+    const std::string stage = first.text(1);
+    Statement s(db_, "SELECT id FROM runs WHERE job_id = ? AND stage = ? AND state = 'queued' ORDER BY idx LIMIT ?");
+    s.bind(1, job_id).bind(2, stage).bind(3, max_runs);
+    std::vector<std::int64_t> ids;
+    while (s.step()) ids.push_back(s.integer(0));
     const std::string now = utc_now();
-    Statement(db_,
-              "UPDATE runs SET state = 'running', started_at = ?, engine_version = ?, attempts = attempts + 1 "
-              "WHERE id = ?")
-        .bind(1, now)
-        .bind(2, engine_version)
-        .bind(3, id)
-        .run();
-    claimed = run(id);
+    for (std::int64_t id : ids) {
+      Statement(db_,
+                "UPDATE runs SET state = 'running', started_at = ?, engine_version = ?, attempts = attempts + 1, "
+                "executor_task = ? WHERE id = ?")
+          .bind(1, now)
+          .bind(2, engine_version)
+          .bind(3, text_or_null(executor_task))
+          .bind(4, id)
+          .run();
+      claimed.push_back(*run(id));
+    }
     Statement(db_,
               "UPDATE jobs SET state = 'running', started_at = coalesce(started_at, ?) WHERE id = ? AND "
               "state = 'queued'")
         .bind(1, now)
-        .bind(2, claimed->job_id)
+        .bind(2, job_id)
         .run();
   });
   return claimed;
+}
+
+void Store::set_executor_task(std::int64_t run_id, const std::string& executor_task) {
+  transaction([&] {
+    Statement(db_, "UPDATE runs SET executor_task = ? WHERE id = ?")
+        .bind(1, text_or_null(executor_task))
+        .bind(2, run_id)
+        .run();
+  });
+}
+
+std::vector<RunRow> Store::runs_in_executor() {
+  std::lock_guard lock(mutex_);
+  Statement s(db_, std::string("SELECT ") + kRunColumns +
+                       " FROM runs WHERE state = 'running' AND executor_task IS NOT NULL ORDER BY id");
+  std::vector<RunRow> rows;
+  while (s.step()) rows.push_back(read_run(s));
+  return rows;
 }
 
 void Store::record_run(std::int64_t run_id, const RunOutcome& o) {
@@ -388,21 +430,34 @@ std::int64_t requeue_running(Database& db, const std::string& which, std::option
   cancel.bind(1, utc_now());
   if (run_id) cancel.bind(2, *run_id);
   cancel.run();
-  Statement requeue(
-      db, "UPDATE runs SET state = 'queued', started_at = NULL WHERE state = 'running' AND " + which);
+  Statement requeue(db, "UPDATE runs SET state = 'queued', started_at = NULL, executor_task = NULL WHERE state = "
+                       "'running' AND " + which);
   if (run_id) requeue.bind(2, *run_id);
   requeue.run();
   return db.changes();
 }
 }  // namespace
 
+void Store::requeue_after_task_end(std::int64_t run_id, bool count_failure) {
+  transaction([&] {
+    Statement(db_,
+              "UPDATE runs SET state = 'queued', started_at = NULL, executor_task = NULL, task_failures = "
+              "task_failures + ? WHERE id = ? AND state = 'running'")
+        .bind(1, std::int64_t{count_failure ? 1 : 0})
+        .bind(2, run_id)
+        .run();
+  });
+}
+
 void Store::requeue_run(std::int64_t run_id) {
   transaction([&] { requeue_running(db_, "id = ?2", run_id); });
 }
 
-std::int64_t Store::requeue_interrupted_runs() {
+std::int64_t Store::requeue_interrupted_runs(bool keep_executor_runs) {
   std::int64_t requeued = 0;
-  transaction([&] { requeued = requeue_running(db_, "1", std::nullopt); });
+  transaction([&] {
+    requeued = requeue_running(db_, keep_executor_runs ? "executor_task IS NULL" : "1", std::nullopt);
+  });
   return requeued;
 }
 

@@ -107,13 +107,26 @@ class Store {
   /// Takes the next queued run (highest job priority, then oldest job, then run order) of a job that is
   /// not final, marks it running and its job running; nullopt when none is waiting.
   std::optional<RunRow> claim_next_run(const std::string& engine_version);
+  /// Takes up to `max_runs` queued runs of one stage (that of the run claim_next_run would take), in run
+  /// order, in one transaction: each marked running with `executor_task` (the Slurm executor's batch marker).
+  std::vector<RunRow> claim_stage_runs(const std::string& engine_version, std::int64_t max_runs,
+                                       const std::string& executor_task);
+  /// Records where a running run runs ("" for nowhere yet): its Slurm task, once sbatch has named it.
+  void set_executor_task(std::int64_t run_id, const std::string& executor_task);
+  /// The running runs an executor outside this process holds (executor_task set), by id.
+  std::vector<RunRow> runs_in_executor();
   /// Stores a finished run: its state, angle, measurements and result, in the caller's transaction.
   void record_run(std::int64_t run_id, const RunOutcome& outcome);
+  /// Puts a running run whose Slurm task ended without a result back in the queue, counting the end as one
+  /// of its task failures or not (a time limit it resumes from).
+  void requeue_after_task_end(std::int64_t run_id, bool count_failure);
   /// Puts a running run back in the queue (a shutdown interrupted it); cancelled instead when its job was.
   void requeue_run(std::int64_t run_id);
   /// At start-up: every run left running by a process that died goes back to the queue (or is cancelled,
-  /// when its job was cancelled before the run could stop); returns how many were queued.
-  std::int64_t requeue_interrupted_runs();
+  /// when its job was cancelled before the run could stop); returns how many were queued. With
+  /// `keep_executor_runs` the runs held by Slurm tasks (executor_task set) stay running: they outlive the
+  /// service, which follows them again.
+  std::int64_t requeue_interrupted_runs(bool keep_executor_runs = false);
 
   /// Marks a job final with its result or error (in the caller's transaction).
   void finish_job(std::int64_t job_id, JobState state, const std::string& result, const std::string& error);

@@ -102,6 +102,7 @@ Reply health(Context& c, const httplib::Request&) {
            {"engine_version", engine::engine_version()},
            {"schema_version", s.store().schema_version()},
            {"workers", s.workers()},
+           {"executor", s.executor()},
            {"threads_per_run", s.threads_per_run()},
            {"queued_runs", queued},
            {"running_runs", running}},

@@ -12,8 +12,18 @@ json text_or_null(const std::string& text) { return text.empty() ? json(nullptr)
 json number_or_null(const std::optional<double>& value) { return value ? json(*value) : json(nullptr); }
 
 json running_json(const jobs::RunningRun& r) {
-  return {{"run_id", r.run_id}, {"phase", r.progress.phase}, {"simulated_time", r.progress.simulated_time},
-          {"fraction", r.progress.fraction}};
+  json out = {{"run_id", r.run_id}, {"phase", r.progress.phase}, {"simulated_time", r.progress.simulated_time},
+              {"fraction", r.progress.fraction}};
+  if (r.slurm) {
+    out["slurm"] = {{"task", r.slurm->task}, {"state", r.slurm->state}, {"node", r.slurm->node},
+                    {"reason", r.slurm->reason}};
+  }
+  return out;
+}
+
+// A batch marker ("batch:TOKEN", between the claim and sbatch's answer) names no task yet.
+json slurm_task_or_null(const std::string& task) {
+  return task.empty() || task.rfind("batch:", 0) == 0 ? json(nullptr) : json(task);
 }
 }  // namespace
 
@@ -78,6 +88,8 @@ json run_summary_json(const jobs::RunRow& r) {
           {"slope_fit_angle_deg", number_or_null(r.slope_fit_angle_deg)},
           {"wall_time", number_or_null(r.wall_time)},
           {"attempts", r.attempts},
+          {"slurm_task", slurm_task_or_null(r.executor_task)},
+          {"task_failures", r.task_failures},
           {"started_at", text_or_null(r.started_at)},
           {"finished_at", text_or_null(r.finished_at)},
           {"error", text_or_null(r.error)}};

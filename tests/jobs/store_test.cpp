@@ -38,8 +38,9 @@ TEST_CASE("a new database gets the current schema version and every table", "[jo
 TEST_CASE("an older database is migrated forward, a newer one refused", "[jobs][store]") {
   ServiceDir dir("store-migrate");
   { Store store(dir.db()); }
-  // A version-1 file: the tables without the queue's indexes.
-  raw_sql(dir.db(), "DROP INDEX runs_by_state; DROP INDEX jobs_by_state; UPDATE schema_version SET version = 1;");
+  // A version-1 file: the tables without the queue's indexes and the Slurm executor's columns.
+  raw_sql(dir.db(), "DROP INDEX runs_by_state; DROP INDEX jobs_by_state; ALTER TABLE runs DROP COLUMN executor_task; "
+                    "ALTER TABLE runs DROP COLUMN task_failures; UPDATE schema_version SET version = 1;");
   {
     Store store(dir.db());
     CHECK(store.schema_version() == current_schema_version());

@@ -1,0 +1,128 @@
+// The Slurm executor end to end on the one-node Slurm of scripts/slurm-local, started by the test and
+// stopped by its PIDs: a tiny calibration through `ballast serve --executor slurm` must give the very
+// surface, optimum and verification of the worker threads, although one of its array tasks is scancelled
+// from outside (the run is made again) and the service is SIGKILLed in the middle of the design stage and
+// started again on the same database (it finds its tasks again, runs no finished run twice, and keeps
+// every finished run's time).
+#include <catch2/catch.hpp>
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+
+#include "calibration_helpers.hpp"
+#include "jobs/store.hpp"
+#include "server_process.hpp"
+
+using namespace ballast;
+using namespace ballast::test;
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+namespace {
+
+int run_shell(const std::string& command) {
+  const int status = std::system(command.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+// The one-node cluster for the test's life; SLURM_CONF points the server (a child) and scancel at it.
+struct LocalSlurm {
+  fs::path dir;
+  explicit LocalSlurm(fs::path folder) : dir(std::move(folder)) {
+    const std::string log = (dir.parent_path() / "slurm-local.log").string();
+    if (run_shell(script() + " start " + dir.string() + " > " + log + " 2>&1") != 0) {
+      std::ifstream in(log);
+      FAIL("scripts/slurm-local did not start: " << std::string(std::istreambuf_iterator<char>(in), {}));
+    }
+    ::setenv("SLURM_CONF", (dir / "slurm.conf").c_str(), 1);
+  }
+  ~LocalSlurm() {
+    run_shell(script() + " stop " + dir.string());
+    ::unsetenv("SLURM_CONF");
+  }
+  static std::string script() { return std::string(BALLAST_SOURCE_DIR) + "/scripts/slurm-local"; }
+};
+
+double seconds_between(const std::string& from, const std::string& to) {
+  // ISO 8601 UTC with milliseconds, the same day in a test: the clock time's seconds are enough.
+  const auto clock = [](const std::string& t) {
+    return std::stod(t.substr(11, 2)) * 3600 + std::stod(t.substr(14, 2)) * 60 + std::stod(t.substr(17));
+  };
+  return clock(to) - clock(from);
+}
+
+}  // namespace
+
+TEST_CASE("a calibration on Slurm gives the worker threads' surface through a scancel and a restart",
+          "[e2e][slurm]") {
+  json reference;
+  double local_wall = 0.0;
+  {
+    ServiceDir dir("slurm-reference");
+    ServerProcess server(dir.db(), dir.data(), (dir.path / "serve.log").string());
+    httplib::Client c("127.0.0.1", server.port());
+    REQUIRE(c.Post("/api/v1/jobs", small_calibration().dump(), "application/json")->status == 201);
+    REQUIRE(wait_for([&] { return final_state(get(c, "/api/v1/jobs/1").at("state")); }, 600));
+    reference = comparable(c);
+    REQUIRE(reference.at("state") == "succeeded");
+    const json job = get(c, "/api/v1/jobs/1");
+    local_wall = seconds_between(job.at("created_at"), job.at("finished_at"));
+  }
+
+  ServiceDir dir("slurm-executor");
+  LocalSlurm slurm(dir.path / "cluster");
+  const std::vector<std::string> options = {"--executor", "slurm", "--slurm-poll", "0.2"};
+  std::int64_t scancelled_run = 0;
+  std::map<std::int64_t, std::string> finished_before;
+  {
+    ServerProcess server(dir.db(), dir.data(), (dir.path / "serve-1.log").string(), 2, options);
+    httplib::Client c("127.0.0.1", server.port());
+    CHECK(get(c, "/api/v1/health").at("executor") == "slurm");
+    REQUIRE(c.Post("/api/v1/jobs", small_calibration().dump(), "application/json")->status == 201);
+    // The first task seen running on the node is cancelled from outside, as an operator or a pre-emption would.
+    std::string task;
+    const bool seen_running = wait_for([&] {
+      const json job = get(c, "/api/v1/jobs/1");  // named: a loop over a temporary's member dangles
+      for (const json& r : job.at("progress").at("running")) {
+        if (r.contains("slurm") && r.at("slurm").at("state") == "RUNNING") {
+          task = r.at("slurm").at("task");
+          scancelled_run = r.at("run_id");
+          return true;
+        }
+      }
+      return false;
+    }, 120);
+    if (!seen_running) FAIL("no task ran on the node within 120 s; the server said: " << server.log_text());
+    REQUIRE(run_shell("scancel " + task) == 0);
+    // Then the service dies with the design stage part done.
+    REQUIRE(wait_for([&] { return finished_runs(dir.db()).size() >= 4; }, 600));
+    server.stop(SIGKILL);
+    finished_before = finished_runs(dir.db());
+    INFO(server.log_text());
+  }
+  ServerProcess server(dir.db(), dir.data(), (dir.path / "serve-2.log").string(), 2, options);
+  httplib::Client c("127.0.0.1", server.port());
+  REQUIRE(wait_for([&] { return final_state(get(c, "/api/v1/jobs/1").at("state")); }, 600));
+  INFO(server.log_text());
+  const json on_slurm = comparable(c);
+  CHECK(on_slurm.at("state") == "succeeded");
+  CHECK(on_slurm.at("result") == reference.at("result"));
+  CHECK(on_slurm.at("surface") == reference.at("surface"));
+
+  const std::map<std::int64_t, std::string> finished_after = finished_runs(dir.db());
+  for (const auto& [id, at] : finished_before) CHECK(finished_after.at(id) == at);
+  const json runs = get(c, "/api/v1/jobs/1/runs");
+  for (const json& r : runs.at("runs")) {
+    INFO("run " << r.at("id") << ": " << r.dump());
+    CHECK(r.at("state") == "succeeded");
+    CHECK(r.at("slurm_task").is_string());
+    // Made once, or once more for the scancel: a restart neither lost a task nor sent one twice.
+    const int failures = r.at("task_failures");
+    CHECK(failures == (r.at("id") == scancelled_run ? 1 : 0));
+    CHECK(r.at("attempts") == 1 + failures);
+  }
+  const json job = get(c, "/api/v1/jobs/1");
+  std::cout << "slurm executor: tiny calibration " << seconds_between(job.at("created_at"), job.at("finished_at"))
+            << " s on Slurm (with a scancel and a restart) against " << local_wall << " s on worker threads\n";
+}
