@@ -26,11 +26,21 @@ RunOutcome run_repose(const json& config, const std::filesystem::path& data_dir,
                       const std::atomic<bool>* stop,
                       const std::function<void(const RunProgress&)>& progress, const ReposeRunSettings& settings) {
   RunOutcome outcome;
-  const std::string bytes = config.dump(2);
   const std::filesystem::path stl_dir = stl_folder(data_dir);
+  const std::filesystem::path run_dir = run_folder(data_dir, run_id);
+  // The config the run writes names its STL stones from its own folder (DATA/runs/ID/../../stl/NAME), as
+  // `ballast repose` reads a config: the run folder's config.json makes the same run again anywhere the data
+  // folder is, a compute node of the Slurm executor or a user's `ballast repose DATA/runs/ID/config.json`.
+  nlohmann::json written = config;
+  std::string bytes;
   scene::ReposeConfig parsed;
   try {
     check_files_in(config, stl_dir, "");
+    for (const scene::NamedFile& file : scene::repose_config_files(config)) {
+      written[nlohmann::json::json_pointer(file.pointer)] = (std::filesystem::path("../..") / "stl" / file.name).string();
+    }
+    bytes = written.dump(2);
+    // The same files read from DATA/stl (the run folder need not exist yet for "../.." to pass through).
     parsed = scene::parse_repose_config(config, stl_dir.string());
   } catch (const RequestError& error) {
     outcome.state = RunState::Failed;
@@ -46,7 +56,6 @@ RunOutcome run_repose(const json& config, const std::filesystem::path& data_dir,
   parsed.test.stop = stop;
   if (settings.max_threads > 0) parsed.test.threads = std::min(parsed.test.threads, settings.max_threads);
   const std::string sha = scene::sha256_hex(bytes);
-  const std::filesystem::path run_dir = run_folder(data_dir, run_id);
   if (settings.checkpoint_interval >= 0.0) {
     std::filesystem::create_directories(run_dir);
     parsed.test.checkpoint_file = (run_dir / "checkpoint.bin").string();

@@ -12,6 +12,8 @@
 #include "jobs/service.hpp"
 #include "server/problem.hpp"
 #include "server/request_validation.hpp"
+#include "scene/repose_config.hpp"
+#include "scene/sha256.hpp"
 
 using namespace ballast;
 using nlohmann::json;
@@ -154,4 +156,14 @@ TEST_CASE("a run checks its files again when it starts, and reads them from DATA
   CHECK(outcome.state == jobs::RunState::Failed);
   CHECK_THAT(outcome.error, Catch::Contains("/shape/stl") && Catch::Contains("symbolic link"));
   CHECK_FALSE(fs::exists(jobs::run_folder(dir.data(), 1)));
+
+  // Made, the run's config.json names the stone from its own folder, so that `ballast repose` on it (a
+  // user's, or a Slurm node's) reads the very stone.
+  fs::remove(stl / "stone.stl");
+  fs::copy_file(kStone, stl / "stone.stl");
+  const jobs::RunOutcome made = jobs::run_repose(config, dir.data(), 1, &stop, {});
+  REQUIRE(made.state == jobs::RunState::Succeeded);
+  const auto written = scene::read_repose_config((jobs::run_folder(dir.data(), 1) / "config.json").string());
+  CHECK(json::parse(written.bytes).at("shape").at("stl") == "../../stl/stone.stl");
+  CHECK(json::parse(made.result).at("config_sha256") == scene::sha256_hex(written.bytes));
 }

@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <set>
 
 #include "calibration_helpers.hpp"
 #include "jobs/store.hpp"
@@ -50,6 +51,17 @@ double seconds_between(const std::string& from, const std::string& to) {
     return std::stod(t.substr(11, 2)) * 3600 + std::stod(t.substr(14, 2)) * 60 + std::stod(t.substr(17));
   };
   return clock(to) - clock(from);
+}
+
+// `value` without its "run_id" members, at any depth.
+json without_run_ids(json value) {
+  if (value.is_object()) {
+    value.erase("run_id");
+    for (auto& [key, member] : value.items()) member = without_run_ids(member);
+  } else if (value.is_array()) {
+    for (json& element : value) element = without_run_ids(element);
+  }
+  return value;
 }
 
 }  // namespace
@@ -125,4 +137,63 @@ TEST_CASE("a calibration on Slurm gives the worker threads' surface through a sc
   const json job = get(c, "/api/v1/jobs/1");
   std::cout << "slurm executor: tiny calibration " << seconds_between(job.at("created_at"), job.at("finished_at"))
             << " s on Slurm (with a scancel and a restart) against " << local_wall << " s on worker threads\n";
+  server.stop(SIGTERM);
+
+  // Four short runs to a task, and a second job cancelled by request while its tasks run: its tasks leave
+  // the cluster, its runs are cancelled, and the first job's surface is still the worker threads'.
+  ServiceDir packed("slurm-packed");
+  std::vector<std::string> packing = options;
+  packing.insert(packing.end(), {"--slurm-runs-per-task", "4"});
+  ServerProcess second(packed.db(), packed.data(), (packed.path / "serve.log").string(), 2, packing);
+  httplib::Client c2("127.0.0.1", second.port());
+  REQUIRE(c2.Post("/api/v1/jobs", small_calibration().dump(), "application/json")->status == 201);
+  json doomed = small_calibration();
+  doomed["priority"] = 10;
+  REQUIRE(c2.Post("/api/v1/jobs", doomed.dump(), "application/json")->status == 201);
+  REQUIRE(wait_for([&] {
+    const json job2 = get(c2, "/api/v1/jobs/2");
+    for (const json& r : job2.at("progress").at("running")) {
+      if (r.contains("slurm") && r.at("slurm").at("state") == "RUNNING") return true;
+    }
+    return false;
+  }, 120));
+  REQUIRE(c2.Post("/api/v1/jobs/2/cancel", "", "application/json")->status == 200);
+  REQUIRE(wait_for([&] {
+    const json runs2 = get(c2, "/api/v1/jobs/2/runs");
+    for (const json& r : runs2.at("runs")) {
+      if (r.at("state") != "cancelled") return false;
+    }
+    return true;
+  }, 60));
+  REQUIRE(wait_for([&] { return final_state(get(c2, "/api/v1/jobs/1").at("state")); }, 600));
+  INFO(second.log_text());
+  // The cancelled job took run ids 10-18, so job 1's verification runs are 19-20 here, 10-11 there.
+  const json packed_result = without_run_ids(comparable(c2));
+  const json reference_result = without_run_ids(reference);
+  CHECK(packed_result.at("result") == reference_result.at("result"));
+  CHECK(packed_result.at("surface") == reference_result.at("surface"));
+  // Job 1's nine design runs went out as three tasks of four, four and one runs.
+  std::set<std::string> design_tasks;
+  const json runs1 = get(c2, "/api/v1/jobs/1/runs");
+  for (const json& r : runs1.at("runs")) {
+    if (r.at("stage") == "design") design_tasks.insert(r.at("slurm_task").get<std::string>());
+  }
+  CHECK(design_tasks.size() == 3);
+  // Nothing of the cancelled job is left on the cluster.
+  const json runs2 = get(c2, "/api/v1/jobs/2/runs");
+  std::string tasks2;
+  for (const json& r : runs2.at("runs")) {
+    if (r.at("slurm_task").is_string()) tasks2 += (tasks2.empty() ? "" : ",") + r.at("slurm_task").get<std::string>();
+  }
+  REQUIRE_FALSE(tasks2.empty());
+  CHECK(wait_for([&] {
+    const std::string listing = (packed.path / "squeue.txt").string();
+    run_shell("squeue -h -r -t PENDING,RUNNING,COMPLETING -o %i > " + listing);
+    std::ifstream in(listing);
+    std::string id;
+    while (in >> id) {
+      if (("," + tasks2 + ",").find("," + id + ",") != std::string::npos) return false;
+    }
+    return true;
+  }, 30));
 }

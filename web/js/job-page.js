@@ -90,10 +90,21 @@ function runLabel(run) {
   return `${run.stage === 'verification' ? 'V' : run.stage === 'design' ? 'D' : 'R'}${run.index + 1}`;
 }
 
+/** Where a run sent to Slurm is: its array task, Slurm's state and the node (or why it waits). */
+function slurmPlacement(slurm) {
+  if (!slurm) return '';
+  const where = slurm.node ? ` on ${slurm.node}` : slurm.reason ? ` (${slurm.reason})` : '';
+  return el('span', { class: 'muted', title: 'Slurm array task (squeue -j, scontrol show job)' }, ` · Slurm ${slurm.task} ${slurm.state.toLowerCase()}${where}`);
+}
+
 function runState(run) {
   const running = state.job?.progress?.running?.find((r) => r.run_id === run.id);
-  if (running) return el('span', {}, stateBadge('running'), el('span', { class: 'muted' }, ` ${running.phase} ${num(running.simulated_time, 1)} s · ${Math.round(running.fraction * 100)}%`));
-  return stateBadge(run.state);
+  if (running) {
+    const progress = running.phase === 'pending' ? ' waiting' : ` ${running.phase} ${num(running.simulated_time, 1)} s · ${Math.round(running.fraction * 100)}%`;
+    return el('span', {}, stateBadge('running'), el('span', { class: 'muted' }, progress), slurmPlacement(running.slurm));
+  }
+  const retried = run.task_failures > 0 ? el('span', { class: 'muted', title: 'Slurm tasks that ended without its result' }, ` · ${run.task_failures} task failure(s)`) : '';
+  return el('span', {}, stateBadge(run.state), retried);
 }
 
 function inBand(angle) {
