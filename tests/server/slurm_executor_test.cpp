@@ -197,3 +197,40 @@ TEST_CASE("a calibration on Slurm gives the worker threads' surface through a sc
     return true;
   }, 30));
 }
+
+TEST_CASE("a Slurm task that hits its time limit resumes from its checkpoint, or fails at once without one",
+          "[e2e][slurm]") {
+  // A run of about two minutes of wall time (a slow lift) against Slurm's shortest limit, one minute, which
+  // slurmctld enforces every 30 s or so: two services on one cluster, one writing checkpoints every 5 s, the
+  // other none.
+  ServiceDir dir("slurm-timeout");
+  LocalSlurm slurm(dir.path / "cluster");
+  json request = job_data("tiny_repose_job.json");
+  request["repose"]["cylinder"]["lift_speed"] = 0.0004;
+  const std::vector<std::string> limited = {"--executor", "slurm", "--slurm-poll", "0.5", "--slurm-time", "1"};
+  std::vector<std::string> with_checkpoints = limited, without = limited;
+  with_checkpoints.insert(with_checkpoints.end(), {"--checkpoint-interval", "5"});
+  without.insert(without.end(), {"--checkpoint-interval", "-1"});
+  ServerProcess resumed(dir.db(), dir.data(), (dir.path / "serve-1.log").string(), 1, with_checkpoints);
+  ServerProcess failed((dir.path / "other.db").string(), (dir.path / "other-data").string(),
+                       (dir.path / "serve-2.log").string(), 1, without);
+  httplib::Client c1("127.0.0.1", resumed.port()), c2("127.0.0.1", failed.port());
+  REQUIRE(c1.Post("/api/v1/jobs", request.dump(), "application/json")->status == 201);
+  REQUIRE(c2.Post("/api/v1/jobs", request.dump(), "application/json")->status == 201);
+  REQUIRE(wait_for([&] { return final_state(get(c2, "/api/v1/jobs/1").at("state")); }, 600));
+  REQUIRE(wait_for([&] { return final_state(get(c1, "/api/v1/jobs/1").at("state")); }, 900));
+  INFO(resumed.log_text() << failed.log_text());
+
+  const json run1 = get(c1, "/api/v1/runs/1");
+  CHECK(run1.at("state") == "succeeded");
+  CHECK(run1.at("attempts").get<int>() >= 2);  // timed out at least once
+  CHECK(run1.at("task_failures") == 0);        // which is not a failure
+  CHECK(run1.at("result").at("checkpoint_resumes").get<int>() >= 1);
+
+  const json run2 = get(c2, "/api/v1/runs/1");
+  CHECK(run2.at("state") == "failed");
+  CHECK(run2.at("attempts") == 1);
+  CHECK_THAT(run2.at("error").get<std::string>(),
+             Catch::Contains("time limit before it wrote a checkpoint") && Catch::Contains("--slurm-time"));
+  CHECK(get(c2, "/api/v1/jobs/1").at("state") == "failed");
+}
