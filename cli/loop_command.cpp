@@ -19,6 +19,7 @@
 #include "loop/predictions.hpp"
 #include "loop/report_json.hpp"
 #include "loop/residuals.hpp"
+#include "loop/stages.hpp"
 #include "scene/json_fields.hpp"
 #include "scene/measured_data.hpp"
 #include "stats/errors.hpp"
@@ -79,17 +80,6 @@ std::vector<loop::PredictedHeap> run_all(const std::vector<json>& configs,
     out.push_back({condition[k], heaps[k].heap, heaps[k].height_m, heaps[k].radii_m});
   }
   return out;
-}
-
-// The root mean square over the conditions of the residuals of one observable.
-double rms_residual(const loop::ResidualReport& report, loop::Observable o) {
-  double sum = 0.0, n = 0.0;
-  for (const loop::Residual& r : report.residuals) {
-    if (r.observable != o) continue;
-    sum += r.residual * r.residual;
-    n += 1.0;
-  }
-  return std::sqrt(sum / n);
 }
 
 }  // namespace
@@ -198,14 +188,7 @@ int loop_command(const std::vector<std::string>& args) {
     const std::vector<loop::PredictedHeap> heaps =
         run_all(sensitivity_configs, sensitivity_condition, base_dir, jobs);
     run_count += heaps.size();
-    std::vector<std::vector<std::array<std::vector<loop::HeapObservables>, 3>>> sensitivities(
-        plan.knobs.size(),
-        std::vector<std::array<std::vector<loop::HeapObservables>, 3>>(data.conditions.size()));
-    for (std::size_t k = 0; k < heaps.size(); ++k) {
-      if (!heaps[k].heap) continue;
-      sensitivities[plan.runs[k].knob][plan.runs[k].condition][plan.runs[k].level].push_back(
-          loop::observe_heap(heaps[k].height_m, heaps[k].radii_m));
-    }
+    const auto sensitivities = loop::arrange_sensitivities(plan, data.conditions.size(), heaps);
     loop::Comparison comparison;
     try {
       comparison = loop::compare_candidates(input.conditions, plan, sensitivities, alpha);
@@ -229,28 +212,19 @@ int loop_command(const std::vector<std::string>& args) {
     if (comparison.named) {
       const loop::CandidateResult& named = comparison.candidates[*comparison.named];
       std::vector<json> fresh;
-      for (const loop::PredictionRun& r : runs) {
-        json config = loop::with_knob(r.config, named.knob, named.best);
-        config["seed"] = r.seed + 1000;
-        fresh.push_back(config);
-      }
+      for (const loop::PredictionRun& r : loop::effect_runs(runs, named.knob, named.best)) fresh.push_back(r.config);
       const loop::LoopInput after_input =
           loop::loop_input(data, run_all(fresh, run_condition, base_dir, jobs));
       run_count += fresh.size();
       const loop::ResidualReport after = loop::analyse_residuals(after_input.conditions, alpha);
       std::cout << "with " << named.knob.name << " = " << named.best << " (fresh seeds):\n";
-      json rms = json::object();
       for (loop::Observable o : loop::kObservables) {
-        const double before = rms_residual(report, o), now = rms_residual(after, o);
         std::cout << "  rms residual of " << loop::observable_name(o) << ": " << std::setprecision(4)
-                  << before << " -> " << now << "\n";
-        rms[loop::observable_name(o)] = {{"before", before}, {"after", now}};
+                  << loop::rms_residual(report, o) << " -> " << loop::rms_residual(after, o) << "\n";
       }
       std::cout << (after.beyond_noise ? "  something is still beyond the noise\n"
                                        : "  the residuals are now within the noise\n");
-      after_doc = loop::report_json(after_input, after);
-      after_doc["rms_residual"] = rms;
-      after_doc["knob"] = {{"pointer", named.knob.pointer}, {"value", named.best}};
+      after_doc = loop::effect_added_json(report, after_input, after, named.knob, named.best);
     }
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

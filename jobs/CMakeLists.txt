@@ -7,6 +7,7 @@ add_library(ballast_jobs
   job_request.cpp
   job_restore.cpp
   job_types.cpp
+  loop_stages.cpp
   pipeline_plan.cpp
   repose_runner.cpp
   run_files.cpp
@@ -22,5 +23,5 @@ add_library(ballast_jobs
   verification_report.cpp
 )
 target_include_directories(ballast_jobs PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(ballast_jobs PUBLIC ballast_engine ballast_stats ballast_scene ballast_render nlohmann_json::nlohmann_json
+target_link_libraries(ballast_jobs PUBLIC ballast_engine ballast_stats ballast_scene ballast_loop ballast_render nlohmann_json::nlohmann_json
                       SQLite::SQLite3 ZLIB::ZLIB Threads::Threads)

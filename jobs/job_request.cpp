@@ -6,6 +6,8 @@
 
 #include "jobs/data_folder.hpp"
 #include "jobs/errors.hpp"
+#include "loop/candidates.hpp"
+#include "scene/measured_data.hpp"
 #include "scene/json_fields.hpp"
 #include "scene/repose_config.hpp"
 #include "stats/errors.hpp"
@@ -89,6 +91,48 @@ json parameters_of(const json& doc) {
   return parameters;
 }
 
+// A loop's own fields, checked as `ballast loop` checks its options: the data set parsed, the knobs read.
+void normalise_loop(const json& doc, JobRequest& r, json& full) {
+  if (!scene::repose_config_files(r.repose).empty()) {
+    throw RequestError("/repose", "a loop job's model cannot name STL files yet: use a built-in shape");
+  }
+  const json data = doc.at("data");
+  for (const char* part : {"declared"}) {
+    if (data.contains(part) && !scene::repose_config_files(data[part]).empty())
+      throw RequestError(std::string("/data/") + part, "a loop job's data set cannot name STL files yet: use a built-in shape");
+  }
+  const json tests = data.value("tests", json::array());
+  for (std::size_t i = 0; i < tests.size(); ++i) {
+    if (tests[i].contains("conditions") && !scene::repose_config_files(tests[i]["conditions"]).empty())
+      throw RequestError("/data/tests/" + std::to_string(i) + "/conditions",
+                         "a loop job's data set cannot name STL files yet: use a built-in shape");
+  }
+  try {
+    (void)scene::parse_measured_data(data, "");
+  } catch (const scene::SceneFileError& error) {
+    throw RequestError("/data" + error.pointer(), error.reason());
+  }
+  const auto knob_list = [&](const char* field) {
+    json list = doc.value(field, json::array());
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      try {
+        (void)loop::parse_knob(list[i].get<std::string>());
+      } catch (const stats::InputError& error) {
+        throw RequestError(std::string("/") + field + "/" + std::to_string(i), error.what());
+      }
+    }
+    return list;
+  };
+  full["parameters"] = r.parameters;
+  full["data"] = data;
+  full["seeds"] = doc.value("seeds", 6);
+  full["first_seed"] = doc.value("first_seed", 1);
+  full["alpha"] = doc.value("alpha", 0.05);
+  full["catalogue"] = doc.value("catalogue", true);
+  full["knobs"] = knob_list("knobs");
+  full["free"] = knob_list("free");
+}
+
 }  // namespace
 
 JobRequest normalise_request(const json& doc) {
@@ -146,6 +190,7 @@ JobRequest normalise_request(const json& doc) {
       if (r.verification.repeats == 1) throw RequestError("/verification/repeats", "a t test needs at least 2 runs (or 0 for none)");
     }
   }
+  if (r.kind == JobKind::Loop) normalise_loop(doc, r, full);
   if (r.kind == JobKind::Calibration) {
     const json factors = doc.value("factors", kDefaultFactors);
     std::set<std::string> seen;

@@ -52,6 +52,8 @@ struct JobRequest {
   std::vector<FactorSpec> factors;  ///< calibration
   TargetSpec target;                ///< verification and calibration
   VerificationSpec verification;    ///< verification and calibration
+  /// A loop's measured data set (as given, checked), seeds, alpha and knobs: in `full` ("data", "seeds",
+  /// "first_seed", "alpha", "catalogue", "knobs", "free"); the model is `repose` with `parameters`.
 };
 
 /// Fills the defaults and checks what the schema cannot; throws RequestError with the JSON pointer.

@@ -8,13 +8,13 @@
 namespace ballast::jobs {
 
 /// What a job does.
-enum class JobKind : std::uint8_t { Repose, Verification, Calibration };
+enum class JobKind : std::uint8_t { Repose, Verification, Calibration, Loop };
 /// Where a job is in its life; succeeded, failed and cancelled are final.
 enum class JobState : std::uint8_t { Queued, Running, Succeeded, Failed, Cancelled };
 /// Where a run (one DEM repose test) is.
 enum class RunState : std::uint8_t { Queued, Running, Succeeded, Failed, Cancelled };
 
-/// "repose", "verification", "calibration".
+/// "repose", "verification", "calibration", "loop".
 const char* kind_name(JobKind kind);
 /// The kind of a name; nullopt for an unknown one.
 std::optional<JobKind> parse_kind(const std::string& name);
@@ -36,7 +36,9 @@ struct JobRow {
   std::string name;
   std::int64_t priority = 0;  ///< higher runs first
   JobState state = JobState::Queued;
-  std::string stage;    ///< "single", "design" or "verification": the runs the job now waits for
+  /// The runs the job now waits for: "single", "design" or "verification"; a loop's "predictions",
+  /// "sensitivities" or "effect".
+  std::string stage;
   std::string request;  ///< the full request as JSON text, every default filled in
   std::string created_at, started_at, finished_at;  ///< ISO 8601 UTC, "" when not yet
   std::string error;                                ///< why it failed, "" otherwise

@@ -41,6 +41,23 @@ std::vector<RunPlan> verification_runs(const JobRequest& request, const nlohmann
 /// interval of the difference and TOST within the margin. Throws stats::InputError with fewer than 2 heaps.
 nlohmann::json verification_report(const JobRequest& request, const std::vector<RunRow>& runs);
 
+/// A loop job's first stage: each condition of its data set under the model, with each seed.
+std::vector<RunPlan> loop_prediction_runs(const JobRequest& request);
+/// A loop job's runs at most: the predictions, every candidate's sensitivities and the effect added.
+std::int64_t loop_planned_run_count(const JobRequest& request);
+
+/// What a loop stage's end leads to: the next stage's runs, or the job's report.
+struct LoopStep {
+  std::string next_stage;           ///< "" when the job is done
+  std::vector<RunPlan> runs;        ///< the next stage's
+  nlohmann::json report;            ///< the job's result when done: what `ballast loop --json` writes
+};
+/// The step after a loop job's current stage, from every run the job has made (with each one's stored
+/// result: `results[k]` is `runs[k]`'s JSON text). Throws stats::InputError when the residual analysis
+/// cannot be made (too few heaps).
+LoopStep advance_loop(const JobRequest& request, const std::string& stage, const std::vector<RunRow>& runs,
+                      const std::vector<std::string>& results);
+
 /// The API's JSON for a surface row (GET /jobs/{id}/surface).
 nlohmann::json surface_json(const SurfaceRow& surface);
 

@@ -48,6 +48,7 @@ std::string first_stage(JobKind kind) {
     case JobKind::Repose: return "single";
     case JobKind::Verification: return "verification";
     case JobKind::Calibration: return "design";
+    case JobKind::Loop: return "predictions";
   }
   return "single";
 }
@@ -58,6 +59,7 @@ std::vector<RunPlan> first_stage_runs(const JobRequest& r) {
     return {{"single", r.parameters.dump(), seed, run_config(r, r.parameters, seed).dump(), "{}"}};
   }
   if (r.kind == JobKind::Verification) return verification_runs(r, r.parameters);
+  if (r.kind == JobKind::Loop) return loop_prediction_runs(r);
   const stats::Design design = design_of(r);
   const Eigen::MatrixXd actual = design.actual();
   const int replicates = r.full.at("design").at("replicates").get<int>();
@@ -84,6 +86,7 @@ std::vector<RunPlan> first_stage_runs(const JobRequest& r) {
 std::int64_t planned_run_count(const JobRequest& r) {
   if (r.kind == JobKind::Repose) return 1;
   if (r.kind == JobKind::Verification) return r.verification.repeats;
+  if (r.kind == JobKind::Loop) return loop_planned_run_count(r);
   const std::int64_t design = static_cast<std::int64_t>(design_of(r).coded.rows()) *
                               r.full.at("design").at("replicates").get<std::int64_t>();
   return design + r.verification.repeats;

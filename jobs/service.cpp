@@ -301,6 +301,19 @@ void Service::advance(std::int64_t job_id) {
 }
 
 void Service::start_next_stage(const JobRow& job, const JobRequest& request, const std::vector<RunRow>& runs) {
+  if (job.kind == JobKind::Loop) {
+    // A loop's stages read every run the job has made (the predictions stay the reference throughout).
+    const std::vector<RunRow> all = store_.runs_of(job.id);
+    std::vector<std::string> results;
+    for (const RunRow& run : all) results.push_back(store_.run_result(run.id));
+    const LoopStep step = advance_loop(request, job.stage, all, results);
+    if (step.next_stage.empty()) {
+      store_.finish_job(job.id, JobState::Succeeded, step.report.dump(), "");
+    } else {
+      store_.add_stage(job.id, step.next_stage, step.runs);
+    }
+    return;
+  }
   if (job.stage == "single") {
     const RunRow& run = runs.at(0);
     if (run.state != RunState::Succeeded) {

@@ -7,6 +7,7 @@ add_library(ballast_loop
   observables.cpp
   predictions.cpp
   report_json.cpp
+  stages.cpp
   residuals.cpp
 )
 target_include_directories(ballast_loop PUBLIC ${PROJECT_SOURCE_DIR})

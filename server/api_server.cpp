@@ -6,6 +6,7 @@
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <regex>
+#include <set>
 #include <sstream>
 
 #include "engine/simulation.hpp"
@@ -167,14 +168,17 @@ Reply job_runs(Context& c, const httplib::Request& req) {
   return {200, {{"job_id", job.id}, {"runs", list}}, ""};
 }
 
-// The runs as CSV for R and Design-Expert (jobs/run_table.hpp); ?stage=design|verification|single keeps one stage.
+// The runs as CSV for R and Design-Expert (jobs/run_table.hpp); ?stage=STAGE keeps one stage.
 Reply job_runs_csv(Context& c, const httplib::Request& req) {
   jobs::Service& s = c.service;
   const jobs::JobRow job = job_or_404(s, id_of(req, "job"));
   const std::string stage = req.has_param("stage") ? req.get_param_value("stage") : "";
-  if (!stage.empty() && stage != "design" && stage != "verification" && stage != "single") {
-    throw HttpError(400, "Bad query parameter", "stage: '" + stage + "' is not design, verification or single",
-                    json::array({{{"pointer", "stage"}, {"detail", "design, verification or single"}}}));
+  static const std::set<std::string> kStages = {"design", "verification", "single", "predictions", "sensitivities",
+                                                 "effect"};
+  if (!stage.empty() && !kStages.count(stage)) {
+    const std::string known = "design, verification or single; a loop's predictions, sensitivities or effect";
+    throw HttpError(400, "Bad query parameter", "stage: '" + stage + "' is not " + known,
+                    json::array({{{"pointer", "stage"}, {"detail", known}}}));
   }
   std::vector<jobs::RunRow> runs;
   std::vector<std::string> results;

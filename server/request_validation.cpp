@@ -22,6 +22,8 @@ const scene::SchemaValidator& validator(const std::string& name) {
   static const std::unique_ptr<scene::SchemaValidator> repose = compile("repose_job.schema.json");
   static const std::unique_ptr<scene::SchemaValidator> verification = compile("verification_job.schema.json");
   static const std::unique_ptr<scene::SchemaValidator> calibration = compile("calibration_job.schema.json");
+  static const std::unique_ptr<scene::SchemaValidator> loop = compile("loop_job.schema.json");
+  if (name == "loop") return *loop;
   if (name == "repose") return *repose;
   if (name == "verification") return *verification;
   if (name == "calibration") return *calibration;

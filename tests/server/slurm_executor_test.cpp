@@ -181,9 +181,9 @@ TEST_CASE("a calibration on Slurm gives the worker threads' surface through a sc
   CHECK(design_tasks.size() == 3);
   // Nothing of the cancelled job is left on the cluster.
   const json runs2 = get(c2, "/api/v1/jobs/2/runs");
-  std::string tasks2;
+  std::set<std::string> tasks2;
   for (const json& r : runs2.at("runs")) {
-    if (r.at("slurm_task").is_string()) tasks2 += (tasks2.empty() ? "" : ",") + r.at("slurm_task").get<std::string>();
+    if (r.at("slurm_task").is_string()) tasks2.insert(r.at("slurm_task").get<std::string>());
   }
   REQUIRE_FALSE(tasks2.empty());
   CHECK(wait_for([&] {
@@ -192,7 +192,7 @@ TEST_CASE("a calibration on Slurm gives the worker threads' surface through a sc
     std::ifstream in(listing);
     std::string id;
     while (in >> id) {
-      if (("," + tasks2 + ",").find("," + id + ",") != std::string::npos) return false;
+      if (tasks2.count(id)) return false;
     }
     return true;
   }, 30));

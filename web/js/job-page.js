@@ -33,7 +33,7 @@ function renderHeader() {
   const { job } = state;
   document.title = `#${job.id} ${job.name} · ballast`;
   $('#job-title').textContent = `#${job.id} ${job.name}`;
-  const stage = job.kind === 'calibration' && job.state === 'running' ? ` · ${job.stage} stage` : '';
+  const stage = (job.kind === 'calibration' || job.kind === 'loop') && job.state === 'running' ? ` · ${job.stage} stage` : '';
   $('#job-subtitle').replaceChildren(
     `${job.kind}${stage} · `, stateBadge(job.state),
     ` · submitted ${when(job.created_at)}`, job.finished_at ? ` · finished ${when(job.finished_at)}` : '',
@@ -122,7 +122,10 @@ function renderRuns() {
   $('#runs thead').replaceChildren(head);
   const rows = [];
   let stage = null;
-  for (const run of state.runs) {
+  // Stages in the order a job makes them (the API sorts them by name).
+  const order = ['single', 'design', 'verification', 'predictions', 'sensitivities', 'effect'];
+  const runs = [...state.runs].sort((a, b) => order.indexOf(a.stage) - order.indexOf(b.stage) || a.index - b.index);
+  for (const run of runs) {
     if (run.stage !== stage) {
       stage = run.stage;
       const count = state.runs.filter((r) => r.stage === stage).length;
@@ -148,6 +151,9 @@ function renderRuns() {
 
 function renderAngles() {
   const node = $('#angles-plot');
+  // A loop's runs are conditions and candidates, not tries at one target: its card shows them instead.
+  $('#angles-card').hidden = state.job?.kind === 'loop';
+  if (state.job?.kind === 'loop') return;
   if (!havePlotly()) return plotMessage(node, 'plotly.js is missing: run scripts/setup (it installs web/node_modules).');
   if (!state.runs.length) return plotMessage(node, 'No runs yet.');
   drawAngles(node, state.runs, target());
@@ -326,6 +332,61 @@ function renderVerification() {
   $('#verification-verdict').replaceChildren(el('div', { class: `callout ${eq?.equivalent ? '' : 'warn'}` }, verdicts.join(' ')));
 }
 
+// ---- loop: the model against measured data ---------------------------------------------------------------
+
+const OBSERVABLES = { angle_of_repose_deg: ['angle', '°', 1], height_m: ['H', 'cm', 100], mean_radius_m: ['mean L', 'cm', 100] };
+
+/** A residual-scale number with the observable's unit (lengths in cm, as the lab reads them). */
+function observableValue(observable, value, digits = 2) {
+  const [, unit, scale] = OBSERVABLES[observable] ?? [observable, '', 1];
+  return value === null || value === undefined ? '–' : `${num(value * scale, digits)} ${unit}`;
+}
+
+function renderLoop() {
+  const report = state.job?.kind === 'loop' ? state.job.result : null;
+  $('#loop-card').hidden = !report;
+  if (!report) return;
+  const comparison = report.comparison;
+  const verdict = comparison?.verdict ?? (report.beyond_noise ? 'The model misses something these data show.' : 'No residual beyond the noise of these data.');
+  $('#loop-verdict').replaceChildren(el('div', { class: `callout ${comparison?.named || report.beyond_noise ? 'warn' : ''}` }, verdict));
+  $('#loop-residuals').replaceChildren(
+    el('thead', {}, el('tr', {}, el('th', {}, 'Condition'), el('th', {}, 'Observable'), el('th', { class: 'num' }, 'Measured'),
+      el('th', { class: 'num' }, 'Predicted'), el('th', { class: 'num' }, 'Residual ± se'), el('th', { class: 'num' }, 'p'))),
+    el('tbody', {}, report.residuals.map((r) => el('tr', {},
+      el('td', {}, r.condition), el('td', {}, OBSERVABLES[r.observable]?.[0] ?? r.observable),
+      el('td', { class: 'num' }, `${observableValue(r.observable, r.measured_mean)} (${r.measured_n})`),
+      el('td', { class: 'num' }, `${observableValue(r.observable, r.predicted_mean)} (${r.predicted_n})`),
+      el('td', { class: 'num' }, `${observableValue(r.observable, r.residual)} ± ${observableValue(r.observable, r.standard_error)}`),
+      el('td', { class: 'num' }, pValue(r.p))))));
+  $('#loop-family').textContent = `(Holm over ${report.tests.length}, alpha ${report.alpha})`;
+  $('#loop-tests').replaceChildren(
+    el('thead', {}, el('tr', {}, el('th', {}, 'Test'), el('th', {}, 'Observable'), el('th', { class: 'num' }, 'Estimate'),
+      el('th', { class: 'num' }, 'p (Holm)'), el('th', { class: 'num' }, 'Detectable'), el('th', {}, ''))),
+    el('tbody', {}, report.tests.map((t) => el('tr', {},
+      el('td', {}, t.covariate ? `${t.kind} in ${t.covariate}` : t.kind), el('td', {}, OBSERVABLES[t.observable]?.[0] ?? t.observable),
+      el('td', { class: 'num' }, num(t.estimate, 4)), el('td', { class: 'num' }, pValue(t.p_holm)),
+      el('td', { class: 'num' }, t.detectable === null || t.detectable === undefined ? '–' : num(t.detectable, 4)),
+      el('td', {}, t.beyond_noise ? el('span', { class: 'badge no' }, 'beyond noise') : '')))));
+  const candidates = comparison?.candidates ?? [];
+  $('#loop-candidates').replaceChildren(
+    el('thead', {}, el('tr', {}, el('th', {}, 'Candidate'), el('th', { class: 'num' }, 'Declared'), el('th', { class: 'num' }, 'Fitted [95%]'),
+      el('th', { class: 'num' }, 'Evidence'), el('th', { class: 'num' }, 'p (Holm)'), el('th', { class: 'num' }, 'Detectable change'),
+      el('th', { class: 'num' }, 'Held-out χ² before → after'))),
+    el('tbody', {}, candidates.length === 0 ? el('tr', {}, el('td', { class: 'muted', colspan: 7 }, 'No candidates were compared.'))
+      : candidates.map((c) => el('tr', { class: c.name === comparison.named ? 'selected' : '' },
+        el('td', {}, c.name, c.name === comparison.named ? el('span', { class: 'badge yes' }, ' named') : ''),
+        el('td', { class: 'num' }, num(c.declared, 3)), el('td', { class: 'num' }, `${num(c.best, 3)} [${num(c.interval?.[0], 3)}, ${num(c.interval?.[1], 3)}]`),
+        el('td', { class: 'num' }, num(c.evidence, 2)), el('td', { class: 'num' }, pValue(c.p_holm)), el('td', { class: 'num' }, num(c.detectable_change, 3)),
+        el('td', { class: 'num' }, `${num(c.held_out_chi2_before, 1)} → ${num(c.held_out_chi2_after, 1)}`)))));
+  const effect = report.effect_added;
+  $('#loop-effect').replaceChildren(effect ? el('div', {},
+    el('h3', {}, `With ${effect.knob.pointer} = ${num(effect.knob.value, 3)}, fresh seeds`),
+    el('table', { class: 'data facts' }, el('tbody', {}, Object.entries(effect.rms_residual).map(([o, v]) => el('tr', {},
+      el('td', {}, `rms residual of ${OBSERVABLES[o]?.[0] ?? o}`), el('td', { class: 'num' }, `${observableValue(o, v.before)} → ${observableValue(o, v.after)}`))))),
+    el('div', { class: `callout ${effect.beyond_noise ? 'warn' : ''}` }, effect.beyond_noise ? 'Something is still beyond the noise.' : 'The residuals are now within the noise.'),
+  ) : '', el('p', { class: 'footnote' }, `${report.cost?.runs ?? '?'} DEM runs, seeds ${(report.seeds ?? []).join(', ')}.`));
+}
+
 // ---- heap pictures --------------------------------------------------------------------------------------
 
 function heapRuns() {
@@ -425,6 +486,7 @@ async function refresh() {
   await loadSurface();
   renderSummary();
   renderVerification();
+  renderLoop();
 }
 
 async function poll() {

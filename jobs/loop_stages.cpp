@@ -1,0 +1,152 @@
+// A loop job's stages (pipeline.hpp): the predictions, the candidates' sensitivities and the effect added,
+// each planned by loop/ from the request and the runs made so far, so that the service's report is the one
+// `ballast loop --json` writes for the same data, model, seeds and knobs.
+#include <algorithm>
+#include <map>
+
+#include "jobs/pipeline.hpp"
+#include "loop/candidates.hpp"
+#include "loop/comparison.hpp"
+#include "loop/predictions.hpp"
+#include "loop/report_json.hpp"
+#include "loop/residuals.hpp"
+#include "loop/stages.hpp"
+#include "scene/measured_data.hpp"
+
+namespace ballast::jobs {
+
+using nlohmann::json;
+
+namespace {
+
+// The loop as the request gives it: data set, model, seeds, alpha and knobs (the catalogue first, then the
+// request's own, then the free parameters, as `ballast loop` orders them).
+struct LoopSetup {
+  scene::MeasuredDataSet data;
+  json model;
+  std::vector<std::uint64_t> seeds;
+  double alpha = 0.05;
+  std::vector<loop::Knob> knobs;
+};
+
+LoopSetup loop_setup(const JobRequest& r) {
+  LoopSetup s;
+  s.data = scene::parse_measured_data(r.full.at("data"), "");
+  s.model = r.repose;
+  s.model["parameters"] = r.parameters;
+  s.model.erase("seed");
+  const int seeds = r.full.at("seeds").get<int>(), first = r.full.at("first_seed").get<int>();
+  for (int k = 0; k < seeds; ++k) s.seeds.push_back(static_cast<std::uint64_t>(first + k));
+  s.alpha = r.full.at("alpha").get<double>();
+  if (r.full.at("catalogue").get<bool>()) s.knobs = loop::repose_catalogue();
+  for (const json& k : r.full.at("knobs")) s.knobs.push_back(loop::parse_knob(k.get<std::string>()));
+  for (const json& k : r.full.at("free")) {
+    s.knobs.push_back(loop::parse_knob(k.get<std::string>()));
+    s.knobs.back().free = true;
+    s.knobs.back().moves = "a model parameter free to move with each candidate";
+  }
+  return s;
+}
+
+RunPlan run_plan(const std::string& stage, const json& config, std::uint64_t seed, const json& point) {
+  return {stage, config.value("parameters", json::object()).dump(), static_cast<std::int64_t>(seed), config.dump(),
+          point.dump()};
+}
+
+// The heaps of one stage's runs, in run order, each in the condition its point names.
+std::vector<loop::PredictedHeap> stage_heaps(const std::string& stage, const std::vector<RunRow>& runs,
+                                             const std::vector<std::string>& results) {
+  std::vector<std::pair<std::int64_t, loop::PredictedHeap>> indexed;
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    const RunRow& run = runs[k];
+    if (run.stage != stage) continue;
+    loop::PredictedHeap heap;
+    heap.condition = json::parse(run.point).at("condition").get<std::size_t>();
+    if (run.state == RunState::Succeeded && run.heap && !results[k].empty()) {
+      const json result = json::parse(results[k]);
+      heap.heap = true;
+      heap.height_m = result.at("apex_height").get<double>();
+      heap.radii_m = result.at("base_radii").get<std::vector<double>>();
+    }
+    indexed.emplace_back(run.index, heap);
+  }
+  std::sort(indexed.begin(), indexed.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<loop::PredictedHeap> heaps;
+  for (auto& [index, heap] : indexed) heaps.push_back(std::move(heap));
+  return heaps;
+}
+
+}  // namespace
+
+std::vector<RunPlan> loop_prediction_runs(const JobRequest& r) {
+  const LoopSetup s = loop_setup(r);
+  std::vector<RunPlan> runs;
+  for (const loop::PredictionRun& p : loop::plan_predictions(s.data, s.model, s.seeds)) {
+    runs.push_back(run_plan("predictions", p.config, p.seed,
+                            {{"condition", p.condition}, {"condition_name", s.data.conditions[p.condition].name}}));
+  }
+  return runs;
+}
+
+std::int64_t loop_planned_run_count(const JobRequest& r) {
+  const LoopSetup s = loop_setup(r);
+  const std::vector<loop::PredictionRun> predictions = loop::plan_predictions(s.data, s.model, s.seeds);
+  const std::size_t sensitivities = s.knobs.empty() ? 0 : loop::plan_sensitivities(predictions, s.knobs).runs.size();
+  return static_cast<std::int64_t>(2 * predictions.size() + sensitivities);
+}
+
+LoopStep advance_loop(const JobRequest& r, const std::string& stage, const std::vector<RunRow>& runs,
+                      const std::vector<std::string>& results) {
+  const LoopSetup s = loop_setup(r);
+  const std::vector<loop::PredictionRun> predictions = loop::plan_predictions(s.data, s.model, s.seeds);
+  const loop::LoopInput input = loop::loop_input(s.data, stage_heaps("predictions", runs, results));
+  const loop::ResidualReport report = loop::analyse_residuals(input.conditions, s.alpha);
+  LoopStep step;
+  json comparison_doc, after_doc;
+  if (stage == "predictions" && !s.knobs.empty()) {
+    const loop::SensitivityPlan plan = loop::plan_sensitivities(predictions, s.knobs);
+    step.next_stage = "sensitivities";
+    for (const loop::SensitivityRun& run : plan.runs) {
+      step.runs.push_back(run_plan("sensitivities", run.config, run.seed,
+                                   {{"condition", run.condition}, {"knob", plan.knobs[run.knob].name},
+                                    {"knob_index", run.knob}, {"level", run.level},
+                                    {"value", plan.levels[run.knob][run.level]}}));
+    }
+    return step;
+  }
+  if (stage == "sensitivities" || stage == "effect") {
+    const loop::SensitivityPlan plan = loop::plan_sensitivities(predictions, s.knobs);
+    const loop::Comparison comparison = loop::compare_candidates(
+        input.conditions, plan,
+        loop::arrange_sensitivities(plan, s.data.conditions.size(), stage_heaps("sensitivities", runs, results)),
+        s.alpha);
+    comparison_doc = loop::comparison_json(comparison);
+    if (comparison.named) {
+      const loop::CandidateResult& named = comparison.candidates[*comparison.named];
+      const std::vector<loop::PredictionRun> fresh = loop::effect_runs(predictions, named.knob, named.best);
+      if (stage == "sensitivities") {
+        step.next_stage = "effect";
+        for (const loop::PredictionRun& p : fresh) {
+          step.runs.push_back(run_plan("effect", p.config, p.seed,
+                                       {{"condition", p.condition}, {"knob", named.knob.name}, {"value", named.best}}));
+        }
+        return step;
+      }
+      const loop::LoopInput after_input = loop::loop_input(s.data, stage_heaps("effect", runs, results));
+      const loop::ResidualReport after = loop::analyse_residuals(after_input.conditions, s.alpha);
+      after_doc = loop::effect_added_json(report, after_input, after, named.knob, named.best);
+    }
+  }
+  double wall_time = 0.0;
+  for (const RunRow& run : runs) wall_time += run.wall_time.value_or(0.0);
+  step.report = loop::report_json(input, report);
+  step.report["comparison"] = comparison_doc;
+  step.report["effect_added"] = after_doc;
+  step.report["data_set"] = {{"source", s.data.source}, {"warnings", s.data.warnings}};
+  step.report["model"] = s.model;
+  step.report["seeds"] = s.seeds;
+  step.report["cost"] = {{"runs", runs.size()}, {"run_wall_time", wall_time}};
+  return step;
+}
+
+}  // namespace ballast::jobs

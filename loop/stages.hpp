@@ -1,0 +1,37 @@
+#pragma once
+/// The loop as stages of runs, for whoever makes the runs (`ballast loop` on its own threads, the job
+/// service through its queue): the predictions (plan_predictions), the sensitivities of the candidates
+/// (plan_sensitivities), and the effect added (effect_runs), each stage's heaps in the order of its plan.
+/// What the stages' heaps make is the report, the same document whoever made the runs.
+#include <array>
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <vector>
+
+#include "loop/comparison.hpp"
+#include "loop/predictions.hpp"
+#include "loop/residuals.hpp"
+
+namespace ballast::loop {
+
+/// The sensitivity runs' heaps by knob, condition and level, as compare_candidates takes them; `heaps` are
+/// in the order of `plan.runs`, and a run without a heap is left out.
+std::vector<std::vector<std::array<std::vector<HeapObservables>, 3>>> arrange_sensitivities(
+    const SensitivityPlan& plan, std::size_t condition_count, const std::vector<PredictedHeap>& heaps);
+
+/// Seeds of the runs that check an added effect are the predictions' seeds plus this: fresh fills.
+inline constexpr std::uint64_t kEffectSeedOffset = 1000;
+
+/// The prediction runs again with the knob at `value` and fresh seeds: the model with the effect added.
+std::vector<PredictionRun> effect_runs(const std::vector<PredictionRun>& predictions, const Knob& knob,
+                                       double value);
+
+/// The effect added, as the report gives it: the residual analysis with the effect, the root mean square
+/// residual of each observable over the conditions before and after, and the knob at its value.
+nlohmann::json effect_added_json(const ResidualReport& before, const LoopInput& after_input,
+                                 const ResidualReport& after, const Knob& knob, double value);
+
+/// The root mean square over the conditions of one observable's residuals.
+double rms_residual(const ResidualReport& report, Observable observable);
+
+}  // namespace ballast::loop

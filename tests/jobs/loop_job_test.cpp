@@ -1,0 +1,116 @@
+// A loop job of the service (kind "loop"): the same data set, model, seeds and knob through the queue and
+// through `ballast loop --json` on the command line must give the same report, to the last bit of every
+// residual, test, candidate and added effect. The data set is engine-made (`ballast synth`, tiny heaps at
+// two lift speeds) with an undeclared floor friction of 0.25 against the declared 0.52, which these seeds
+// name (the cli test of the loop shows the same on a larger set), so all three stages run: predictions,
+// sensitivities, and the effect added.
+#include <sys/wait.h>
+
+#include <catch2/catch.hpp>
+#include <cstdlib>
+#include <fstream>
+
+#include "jobs/errors.hpp"
+#include "jobs/job_request.hpp"
+#include "jobs/service.hpp"
+#include "jobs_test_support.hpp"
+
+using namespace ballast::jobs;
+using ballast::test::ServiceDir;
+using ballast::test::wait_for;
+using nlohmann::json;
+
+namespace {
+
+int run_ballast(const std::string& arguments, const std::string& log) {
+  const int status = std::system((std::string(BALLAST_EXE) + " " + arguments + " > " + log + " 2>&1").c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+json read_json(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  return json::parse(in);
+}
+
+// For the shell: JSON inside single quotes (the documents here hold none). Built with append: GCC 12
+// warns, wrongly, on "'" + temporary (-Wrestrict).
+std::string quoted(const json& value) {
+  std::string text = "'";
+  text.append(value.dump()).append("'");
+  return text;
+}
+
+}  // namespace
+
+TEST_CASE("a loop job through the queue gives the report of `ballast loop` on the same data, bit for bit",
+          "[jobs][loop][e2e]") {
+  ServiceDir dir("loop-job");
+  json declared = ballast::test::job_data("tiny_repose.json");
+  declared.erase("seed");
+  declared.erase("threads");
+  const std::string data_file = (dir.path / "data.json").string();
+  const std::string log = (dir.path / "ballast.log").string();
+  REQUIRE(run_ballast("synth --declared " + quoted(declared) + " --condition '{\"cylinder\":{\"lift_speed\":0.05}}'" +
+                          " --condition '{\"cylinder\":{\"lift_speed\":0.1}}' --actual " +
+                          quoted({{"floor", {{"static_friction", 0.25}}}}) +
+                          " --replicates 3 --units mm --round 1 --out " + data_file,
+                      log) == 0);
+  const json data = read_json(data_file);
+  const std::string knob = "/floor/static_friction=0.2:0.8";
+  const json parameters = {{"restitution", 0.72}, {"static_friction", 0.56}, {"rolling_friction", 0.27}};
+
+  Service service({dir.db(), dir.data(), 2});
+  service.start();
+  const json request = {{"kind", "loop"}, {"data", data},        {"parameters", parameters}, {"seeds", 2},
+                        {"catalogue", false}, {"knobs", {knob}}};
+  const std::int64_t id = service.submit(normalise_request(request));
+  REQUIRE(wait_for([&] { return is_final(service.store().job(id)->state); }, 600));
+  const JobRow job = *service.store().job(id);
+  INFO(job.error);
+  REQUIRE(job.state == JobState::Succeeded);
+  const json served = json::parse(job.result);
+
+  const std::string report_file = (dir.path / "report.json").string();
+  REQUIRE(run_ballast("loop " + data_file + " --seeds 2 --no-catalogue --knob " + knob + " --model " +
+                          quoted({{"parameters", parameters}}) + " --jobs 2 --json " + report_file,
+                      log) == 0);
+  const json printed = read_json(report_file);
+
+  // Every stage ran: 4 predictions (2 conditions x 2 seeds), 8 sensitivities, 4 runs with the effect added.
+  std::map<std::string, int> stages;
+  for (const RunRow& run : service.store().runs_of(id)) ++stages[run.stage];
+  CHECK(stages == std::map<std::string, int>{{"predictions", 4}, {"sensitivities", 8}, {"effect", 4}});
+  CHECK(served.at("comparison").at("named") == "floor/static_friction");
+  CHECK(served.at("cost").at("runs") == printed.at("cost").at("runs"));
+  for (const char* part : {"conditions", "residuals", "tests", "beyond_noise", "notes", "comparison", "effect_added",
+                           "seeds", "model"}) {
+    INFO(part);
+    CHECK(served.at(part) == printed.at(part));
+  }
+  CHECK(job.planned_runs == 16);
+}
+
+TEST_CASE("a loop request is refused with the field named: its data set, its knobs, STL stones",
+          "[jobs][loop]") {
+  const json data = {{"units", "cm"},
+                     {"tests", {{{"test", 1}, {"H", 10.0}, {"L", {20.0, 21.0, 19.0, 20.0}}},
+                                {{"test", 2}, {"H", 11.0}, {"L", {20.0, 22.0, 19.0, 21.0}}}}}};
+  CHECK_NOTHROW(normalise_request({{"kind", "loop"}, {"data", data}}));
+  const auto refusal = [](const json& request) {
+    try {
+      normalise_request(request);
+    } catch (const RequestError& error) {
+      return std::string(error.what());
+    }
+    return std::string("accepted");
+  };
+  json bad = data;
+  bad["tests"][1]["H"] = -1.0;
+  CHECK_THAT(refusal({{"kind", "loop"}, {"data", bad}}), Catch::Contains("/data/tests/1/H"));
+  CHECK_THAT(refusal({{"kind", "loop"}, {"data", data}, {"knobs", {"/floor/static_friction=0.9:0.1"}}}),
+             Catch::Contains("/knobs/0"));
+  json stone = data;
+  stone["declared"] = {{"shape", {{"stl", "stone.stl"}, {"scale", 0.1}, {"spheres", 5}}}};
+  CHECK_THAT(refusal({{"kind", "loop"}, {"data", stone}}), Catch::Contains("/data/declared") &&
+                                                               Catch::Contains("STL"));
+}
