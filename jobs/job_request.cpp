@@ -93,6 +93,12 @@ json parameters_of(const json& doc) {
 
 // A loop's own fields, checked as `ballast loop` checks its options: the data set parsed, the knobs read.
 void normalise_loop(const json& doc, JobRequest& r, json& full) {
+  if (doc.contains("calibration_job") && (doc.contains("parameters") || doc.contains("repose"))) {
+    throw RequestError("/calibration_job", "give either a calibration job, whose optimum and repose config are the "
+                                           "model, or 'parameters' and 'repose', not both");
+  }
+  if (doc.contains("calibration_job")) full["calibration_job"] = doc["calibration_job"];  // resolved at submission
+  if (doc.contains("calibration")) full["calibration"] = doc["calibration"];  // where a resolved model came from
   if (!scene::repose_config_files(r.repose).empty()) {
     throw RequestError("/repose", "a loop job's model cannot name STL files yet: use a built-in shape");
   }

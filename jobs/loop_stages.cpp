@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <map>
 
+#include "jobs/errors.hpp"
 #include "jobs/pipeline.hpp"
 #include "loop/candidates.hpp"
 #include "loop/comparison.hpp"
@@ -77,6 +78,39 @@ std::vector<loop::PredictedHeap> stage_heaps(const std::string& stage, const std
 }
 
 }  // namespace
+
+JobRequest with_calibration_model(const JobRequest& loop_request, const std::optional<JobRow>& calibration) {
+  const std::int64_t id = loop_request.full.at("calibration_job").get<std::int64_t>();
+  const std::string job = "job " + std::to_string(id);
+  if (!calibration) throw RequestError("/calibration_job", "there is no " + job);
+  if (calibration->kind != JobKind::Calibration) {
+    throw RequestError("/calibration_job", job + " is a " + kind_name(calibration->kind) + " job, not a calibration");
+  }
+  if (calibration->state != JobState::Succeeded) {
+    throw RequestError("/calibration_job", job + " is " + state_name(calibration->state) +
+                                               ": a loop starts from a finished calibration's optimum");
+  }
+  const json result = json::parse(calibration->result);
+  const JobRequest fitted = stored_request(calibration->request);
+  json doc = loop_request.full;
+  doc.erase("calibration_job");
+  doc["parameters"] = result.at("parameters");
+  doc["repose"] = fitted.repose;
+  json free = doc.value("free", json::array());
+  for (const FactorSpec& f : fitted.factors) {
+    const std::string pointer = "/parameters/" + f.parameter;
+    bool given = false;
+    for (const json& knob : free) given = given || knob.get<std::string>().rfind(pointer + "=", 0) == 0;
+    if (!given) free.push_back(pointer + "=" + json(f.low).dump() + ":" + json(f.high).dump());
+  }
+  doc["free"] = free;
+  doc["calibration"] = {{"job", id},
+                        {"name", calibration->name},
+                        {"parameters", result.at("parameters")},
+                        {"optimum", result.value("optimum", json(nullptr))},
+                        {"engine_version", calibration->engine_version}};
+  return normalise_request(doc);
+}
 
 std::vector<RunPlan> loop_prediction_runs(const JobRequest& r) {
   const LoopSetup s = loop_setup(r);

@@ -46,6 +46,13 @@ std::vector<RunPlan> loop_prediction_runs(const JobRequest& request);
 /// A loop job's runs at most: the predictions, every candidate's sensitivities and the effect added.
 std::int64_t loop_planned_run_count(const JobRequest& request);
 
+/// A loop request naming a calibration job ("calibration_job": ID) with that calibration's model put in:
+/// its optimum's parameters, its repose config, and each of its factors free to move within its limits
+/// (a bias the calibration absorbed is then not named as a missing effect); "calibration" records where
+/// the model came from. Throws RequestError at /calibration_job for a job that is missing, of another
+/// kind, or not succeeded.
+JobRequest with_calibration_model(const JobRequest& loop_request, const std::optional<JobRow>& calibration);
+
 /// What a loop stage's end leads to: the next stage's runs, or the job's report.
 struct LoopStep {
   std::string next_stage;           ///< "" when the job is done

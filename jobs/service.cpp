@@ -115,7 +115,12 @@ void Service::stop() {
   threads_.clear();
 }
 
-std::int64_t Service::submit(const JobRequest& request) {
+std::int64_t Service::submit(const JobRequest& given) {
+  // A loop may take its model from a finished calibration of this service.
+  const JobRequest request =
+      given.kind == JobKind::Loop && given.full.contains("calibration_job")
+          ? with_calibration_model(given, store_.job(given.full.at("calibration_job").get<std::int64_t>()))
+          : given;
   check_request_files(request, stl_folder(options_.data_dir));
   // Counted before the transaction: two submissions racing past a full queue by one are harmless, a queue
   // that grows without end is not.

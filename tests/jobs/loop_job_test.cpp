@@ -114,3 +114,54 @@ TEST_CASE("a loop request is refused with the field named: its data set, its kno
   CHECK_THAT(refusal({{"kind", "loop"}, {"data", stone}}), Catch::Contains("/data/declared") &&
                                                                Catch::Contains("STL"));
 }
+
+TEST_CASE("a loop takes its model from a finished calibration, its factors free to move", "[jobs][loop]") {
+  ServiceDir dir("loop-calibration");
+  Service service({dir.db(), dir.data(), 0});  // no workers: only what is stored is checked
+  service.start();
+  const JobRequest calibration = normalise_request(ballast::test::job_data("tiny_calibration.json"));
+  const std::int64_t calibration_id = service.submit(calibration);
+  const json data = {{"units", "cm"},
+                     {"tests", {{{"test", 1}, {"H", 5.0}, {"L", {9.0, 10.0, 9.5, 10.5}}},
+                                {{"test", 2}, {"H", 5.5}, {"L", {9.5, 10.0, 10.0, 10.5}}}}}};
+  const json loop = {{"kind", "loop"}, {"data", data}, {"calibration_job", calibration_id},
+                     {"free", {"/parameters/rolling_friction=0.05:0.25"}}};
+  const auto refusal = [&](const json& request) {
+    try {
+      service.submit(normalise_request(request));
+    } catch (const RequestError& error) {
+      return std::string(error.what());
+    }
+    return std::string("accepted");
+  };
+  // Not before it has finished, not another kind, not one that does not exist, not beside a model.
+  CHECK_THAT(refusal(loop), Catch::Contains("/calibration_job") && Catch::Contains("is queued"));
+  json missing = loop;
+  missing["calibration_job"] = 99;
+  CHECK_THAT(refusal(missing), Catch::Contains("there is no job 99"));
+  json both = loop;
+  both["parameters"] = {{"restitution", 0.5}};
+  CHECK_THAT(refusal(both), Catch::Contains("not both"));
+  const std::int64_t repose_id = service.submit(normalise_request(ballast::test::job_data("tiny_repose_job.json")));
+  json repose = loop;
+  repose["calibration_job"] = repose_id;
+  CHECK_THAT(refusal(repose), Catch::Contains("is a repose job, not a calibration"));
+
+  const json optimum = {{"restitution", 0.61}, {"static_friction", 0.73}, {"rolling_friction", 0.12}};
+  service.store().finish_job(calibration_id, JobState::Succeeded,
+                             json{{"parameters", optimum}, {"optimum", {{"predicted_deg", 30.0}}}}.dump(), "");
+  const std::int64_t id = service.submit(normalise_request(loop));
+  const json stored = json::parse(service.store().job(id)->request);
+  CHECK(stored.at("parameters") == optimum);
+  CHECK(stored.at("repose") == calibration.repose);
+  CHECK(stored.at("calibration").at("job") == calibration_id);
+  CHECK_FALSE(stored.contains("calibration_job"));
+  // The calibration's three factors move with every candidate, within its limits; the request's own free
+  // rolling friction keeps its narrower range.
+  CHECK(stored.at("free") == json({"/parameters/rolling_friction=0.05:0.25", "/parameters/restitution=0.4:0.8",
+                                   "/parameters/static_friction=0.5:1.0"}));
+  // The predictions run the calibrated model.
+  const auto runs = service.store().runs_of(id);
+  REQUIRE_FALSE(runs.empty());
+  CHECK(json::parse(runs.front().input).at("parameters") == optimum);
+}

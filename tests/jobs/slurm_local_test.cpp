@@ -1,6 +1,7 @@
 // The one-node Slurm cluster that the Slurm executor's tests run on (scripts/slurm-local): it starts as the
-// calling user with everything in one folder, runs a job array with a limit on the tasks in flight (what the
-// executor submits: `sbatch --parsable --array=0-N%W`), and stops by its daemons' PIDs, leaving none behind.
+// calling user with everything in one folder and its own munged authenticating the daemons and commands,
+// runs a job array with a limit on the tasks in flight (what the executor submits: `sbatch --parsable
+// --array=0-N%W`), and stops by its daemons' PIDs, leaving none behind.
 #include <signal.h>
 #include <sys/wait.h>
 
@@ -48,8 +49,10 @@ TEST_CASE("a one-node Slurm starts, runs a job array of ballast tasks two at a t
   REQUIRE(start_status == 0);
   const int controller = pid_in(dir.path / "cluster" / "slurmctld.pid");
   const int node = pid_in(dir.path / "cluster" / "slurmd.pid");
+  const int munge = pid_in(dir.path / "cluster" / "munged.pid");
   CHECK(::kill(controller, 0) == 0);
   CHECK(::kill(node, 0) == 0);
+  CHECK(::kill(munge, 0) == 0);
 
   const std::string env = "SLURM_CONF=" + cluster + "/slurm.conf ";
   const std::string out = (dir.path / "task-%a.txt").string();
@@ -71,5 +74,6 @@ TEST_CASE("a one-node Slurm starts, runs a job array of ballast tasks two at a t
   REQUIRE(shell(script + " stop " + cluster).second == 0);
   CHECK(::kill(controller, 0) != 0);  // gone, not merely stopping
   CHECK(::kill(node, 0) != 0);
+  CHECK(::kill(munge, 0) != 0);
   CHECK_FALSE(fs::exists(dir.path / "cluster" / "slurmctld.pid"));
 }
