@@ -19,11 +19,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-int run_shell(const std::string& command) {
-  const int status = std::system(command.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
 std::string file_text(const fs::path& path) {
   std::ifstream in(path);
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
@@ -32,16 +27,7 @@ std::string file_text(const fs::path& path) {
 }  // namespace
 
 TEST_CASE("a calibration exported mid-run and restored elsewhere finishes as if never moved", "[e2e][move]") {
-  json reference;
-  {
-    ServiceDir dir("move-reference");
-    ServerProcess server(dir.db(), dir.data(), (dir.path / "serve.log").string());
-    httplib::Client c("127.0.0.1", server.port());
-    REQUIRE(c.Post("/api/v1/jobs", small_calibration().dump(), "application/json")->status == 201);
-    REQUIRE(wait_for([&] { return final_state(get(c, "/api/v1/jobs/1").at("state")); }, 600));
-    reference = comparable(c);
-    REQUIRE(reference.at("state") == "succeeded");
-  }
+  const json reference = uninterrupted_calibration("move-reference");
 
   ServiceDir first("move-first"), second("move-second");
   const fs::path exported = first.path / "export";

@@ -23,17 +23,7 @@ using nlohmann::json;
 
 TEST_CASE("a calibration killed at random moments and at every fault point finishes as if never killed",
           "[e2e][kill]") {
-  // The uninterrupted run.
-  json reference;
-  {
-    test::ServiceDir dir("kill-reference");
-    test::ServerProcess server(dir.db(), dir.data(), (dir.path / "serve.log").string());
-    httplib::Client c("127.0.0.1", server.port());
-    REQUIRE(c.Post("/api/v1/jobs", small_calibration().dump(), "application/json")->status == 201);
-    REQUIRE(test::wait_for([&] { return final_state(get(c, "/api/v1/jobs/1").at("state")); }, 600));
-    reference = comparable(c);
-    REQUIRE(reference.at("state") == "succeeded");
-  }
+  const json reference = uninterrupted_calibration("kill-reference");
 
   test::ServiceDir dir("kill-harness");
   const int random_kills = std::getenv("BALLAST_KILLS") ? std::atoi(std::getenv("BALLAST_KILLS")) : 3;

@@ -22,11 +22,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-int run_shell(const std::string& command) {
-  const int status = std::system(command.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
 // The one-node cluster for the test's life; SLURM_CONF points the server (a child) and scancel at it.
 struct LocalSlurm {
   fs::path dir;
@@ -45,14 +40,6 @@ struct LocalSlurm {
   static std::string script() { return std::string(BALLAST_SOURCE_DIR) + "/scripts/slurm-local"; }
 };
 
-double seconds_between(const std::string& from, const std::string& to) {
-  // ISO 8601 UTC with milliseconds, the same day in a test: the clock time's seconds are enough.
-  const auto clock = [](const std::string& t) {
-    return std::stod(t.substr(11, 2)) * 3600 + std::stod(t.substr(14, 2)) * 60 + std::stod(t.substr(17));
-  };
-  return clock(to) - clock(from);
-}
-
 // `value` without its "run_id" members, at any depth.
 json without_run_ids(json value) {
   if (value.is_object()) {
@@ -68,19 +55,8 @@ json without_run_ids(json value) {
 
 TEST_CASE("a calibration on Slurm gives the worker threads' surface through a scancel and a restart",
           "[e2e][slurm]") {
-  json reference;
   double local_wall = 0.0;
-  {
-    ServiceDir dir("slurm-reference");
-    ServerProcess server(dir.db(), dir.data(), (dir.path / "serve.log").string());
-    httplib::Client c("127.0.0.1", server.port());
-    REQUIRE(c.Post("/api/v1/jobs", small_calibration().dump(), "application/json")->status == 201);
-    REQUIRE(wait_for([&] { return final_state(get(c, "/api/v1/jobs/1").at("state")); }, 600));
-    reference = comparable(c);
-    REQUIRE(reference.at("state") == "succeeded");
-    const json job = get(c, "/api/v1/jobs/1");
-    local_wall = seconds_between(job.at("created_at"), job.at("finished_at"));
-  }
+  const json reference = uninterrupted_calibration("slurm-reference", &local_wall);
 
   ServiceDir dir("slurm-executor");
   LocalSlurm slurm(dir.path / "cluster");
