@@ -91,6 +91,26 @@ json parameters_of(const json& doc) {
   return parameters;
 }
 
+// The parts of a measured data set that hold repose config fields, with their pointers in the request.
+std::vector<std::pair<json, std::string>> data_set_configs(const json& data) {
+  std::vector<std::pair<json, std::string>> parts;
+  if (data.contains("declared")) parts.emplace_back(data["declared"], "/data/declared");
+  const json tests = data.value("tests", json::array());
+  for (std::size_t i = 0; i < tests.size(); ++i) {
+    if (tests[i].contains("conditions"))
+      parts.emplace_back(tests[i]["conditions"], "/data/tests/" + std::to_string(i) + "/conditions");
+  }
+  return parts;
+}
+
+void build_data_set(const json& data, const std::filesystem::path& stl_dir) {
+  try {
+    (void)scene::parse_measured_data(data, stl_dir.string());
+  } catch (const scene::SceneFileError& error) {
+    throw RequestError("/data" + error.pointer(), error.reason());
+  }
+}
+
 // A loop's own fields, checked as `ballast loop` checks its options: the data set parsed, the knobs read.
 void normalise_loop(const json& doc, JobRequest& r, json& full) {
   if (doc.contains("calibration_job") && (doc.contains("parameters") || doc.contains("repose"))) {
@@ -99,25 +119,15 @@ void normalise_loop(const json& doc, JobRequest& r, json& full) {
   }
   if (doc.contains("calibration_job")) full["calibration_job"] = doc["calibration_job"];  // resolved at submission
   if (doc.contains("calibration")) full["calibration"] = doc["calibration"];  // where a resolved model came from
-  if (!scene::repose_config_files(r.repose).empty()) {
-    throw RequestError("/repose", "a loop job's model cannot name STL files yet: use a built-in shape");
-  }
   const json data = doc.at("data");
-  for (const char* part : {"declared"}) {
-    if (data.contains(part) && !scene::repose_config_files(data[part]).empty())
-      throw RequestError(std::string("/data/") + part, "a loop job's data set cannot name STL files yet: use a built-in shape");
+  // STL names are checked for form here; a data set that names stones is built by check_request_files,
+  // which knows the server's STL folder (opening them from the working folder could read any file).
+  bool names_files = false;
+  for (const auto& [config, pointer] : data_set_configs(data)) {
+    check_file_names(config, pointer);
+    names_files = names_files || !scene::repose_config_files(config).empty();
   }
-  const json tests = data.value("tests", json::array());
-  for (std::size_t i = 0; i < tests.size(); ++i) {
-    if (tests[i].contains("conditions") && !scene::repose_config_files(tests[i]["conditions"]).empty())
-      throw RequestError("/data/tests/" + std::to_string(i) + "/conditions",
-                         "a loop job's data set cannot name STL files yet: use a built-in shape");
-  }
-  try {
-    (void)scene::parse_measured_data(data, "");
-  } catch (const scene::SceneFileError& error) {
-    throw RequestError("/data" + error.pointer(), error.reason());
-  }
+  if (!names_files) build_data_set(data, "");
   const auto knob_list = [&](const char* field) {
     json list = doc.value(field, json::array());
     for (std::size_t i = 0; i < list.size(); ++i) {
@@ -239,6 +249,14 @@ JobRequest normalise_request(const json& doc) {
 }
 
 void check_request_files(const JobRequest& request, const std::filesystem::path& stl_dir) {
+  if (request.kind == JobKind::Loop) {
+    bool names_files = false;
+    for (const auto& [config, pointer] : data_set_configs(request.full.at("data"))) {
+      check_files_in(config, stl_dir, pointer);
+      names_files = names_files || !scene::repose_config_files(config).empty();
+    }
+    if (names_files) build_data_set(request.full.at("data"), stl_dir);
+  }
   const json config = run_config(request, request.parameters, base_seed(request));
   if (scene::repose_config_files(config).empty()) return;
   check_files_in(config, stl_dir, "/repose");

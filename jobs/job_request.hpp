@@ -54,6 +54,9 @@ struct JobRequest {
   VerificationSpec verification;    ///< verification and calibration
   /// A loop's measured data set (as given, checked), seeds, alpha and knobs: in `full` ("data", "seeds",
   /// "first_seed", "alpha", "catalogue", "knobs", "free"); the model is `repose` with `parameters`.
+  /// The folder the request's STL names are relative to (the server's DATA/stl/), set by the service before
+  /// it plans a loop's runs, whose data set is built again from it; empty until then.
+  std::filesystem::path stl_dir;
 };
 
 /// Fills the defaults and checks what the schema cannot; throws RequestError with the JSON pointer.

@@ -32,7 +32,7 @@ struct LoopSetup {
 
 LoopSetup loop_setup(const JobRequest& r) {
   LoopSetup s;
-  s.data = scene::parse_measured_data(r.full.at("data"), "");
+  s.data = scene::parse_measured_data(r.full.at("data"), r.stl_dir.string());
   s.model = r.repose;
   s.model["parameters"] = r.parameters;
   s.model.erase("seed");

@@ -117,11 +117,12 @@ void Service::stop() {
 
 std::int64_t Service::submit(const JobRequest& given) {
   // A loop may take its model from a finished calibration of this service.
-  const JobRequest request =
+  JobRequest request =
       given.kind == JobKind::Loop && given.full.contains("calibration_job")
           ? with_calibration_model(given, store_.job(given.full.at("calibration_job").get<std::int64_t>()))
           : given;
-  check_request_files(request, stl_folder(options_.data_dir));
+  request.stl_dir = stl_folder(options_.data_dir);
+  check_request_files(request, request.stl_dir);
   // Counted before the transaction: two submissions racing past a full queue by one are harmless, a queue
   // that grows without end is not.
   if (const std::int64_t unfinished = store_.unfinished_jobs(); unfinished >= options_.max_unfinished_jobs) {
@@ -289,7 +290,9 @@ void Service::advance(std::int64_t job_id) {
     stage_runs.push_back(std::move(r));
   }
   try {
-    start_next_stage(*job, stored_request(job->request), stage_runs);
+    JobRequest request = stored_request(job->request);
+    request.stl_dir = stl_folder(options_.data_dir);
+    start_next_stage(*job, request, stage_runs);
   } catch (const stats::InputError& error) {
     store_.finish_job(job_id, JobState::Failed, "", std::string(job->stage) + " stage: " + error.what());
   } catch (const RequestError& error) {

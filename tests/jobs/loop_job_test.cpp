@@ -110,9 +110,32 @@ TEST_CASE("a loop request is refused with the field named: its data set, its kno
   CHECK_THAT(refusal({{"kind", "loop"}, {"data", data}, {"knobs", {"/floor/static_friction=0.9:0.1"}}}),
              Catch::Contains("/knobs/0"));
   json stone = data;
-  stone["declared"] = {{"shape", {{"stl", "stone.stl"}, {"scale", 0.1}, {"spheres", 5}}}};
-  CHECK_THAT(refusal({{"kind", "loop"}, {"data", stone}}), Catch::Contains("/data/declared") &&
-                                                               Catch::Contains("STL"));
+  stone["declared"] = {{"shape", {{"stl", "/etc/passwd"}, {"scale", 0.1}, {"spheres", 5}}}};
+  CHECK_THAT(refusal({{"kind", "loop"}, {"data", stone}}), Catch::Contains("/data/declared/shape/stl") &&
+                                                               Catch::Contains("absolute path"));
+}
+
+TEST_CASE("a loop job's data set names its STL stones in the server's DATA/stl", "[jobs][loop]") {
+  ServiceDir dir("loop-stones");
+  Service service({dir.db(), dir.data(), 0});
+  service.start();
+  json data = {{"units", "cm"},
+               {"declared", {{"shape", {{"stl", "stone.stl"}, {"scale", 0.1}, {"spheres", 5}}}}},
+               {"tests", {{{"test", 1}, {"H", 5.0}, {"L", {9.0, 10.0, 9.5, 10.5}}},
+                          {{"test", 2}, {"H", 5.5}, {"L", {9.5, 10.0, 10.0, 10.5}}}}}};
+  const json request = {{"kind", "loop"}, {"data", data}, {"catalogue", false}};
+  try {
+    service.submit(normalise_request(request));
+    FAIL("a stone missing from DATA/stl was accepted");
+  } catch (const RequestError& error) {
+    CHECK(error.pointer() == "/data/declared/shape/stl");
+    CHECK_THAT(error.what(), Catch::Contains("no file 'stone.stl'"));
+  }
+  std::filesystem::copy_file(std::string(BALLAST_TEST_DATA) + "/sleeper.stl", dir.path / "data" / "stl" / "stone.stl");
+  const std::int64_t id = service.submit(normalise_request(request));
+  const auto runs = service.store().runs_of(id);
+  REQUIRE(runs.size() == 6);  // one condition, six seeds
+  CHECK(json::parse(runs.front().input).at("shape").at("stl") == "stone.stl");
 }
 
 TEST_CASE("a loop takes its model from a finished calibration, its factors free to move", "[jobs][loop]") {
