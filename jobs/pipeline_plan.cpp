@@ -1,6 +1,7 @@
 // Which runs a job makes: the design of a calibration in actual parameter values, the repeats of a
 // verification, the single run of a repose job.
 #include <Eigen/Dense>
+#include <map>
 
 #include "jobs/pipeline.hpp"
 #include "stats/design.hpp"
@@ -64,7 +65,15 @@ std::vector<RunPlan> first_stage_runs(const JobRequest& r) {
   const Eigen::MatrixXd actual = design.actual();
   const int replicates = r.full.at("design").at("replicates").get<int>();
   std::vector<RunPlan> runs;
+  // A point the design holds more than once (the centre points) is a replicate too: its k-th occurrence
+  // takes seeds past those of the earlier ones, so that no two runs of the job are the same fill. (With the
+  // same config and seed a run is the same run, bit for bit; the pure error and lack of fit would count
+  // copies as independent tests.) A point held once keeps the seeds base + replicate.
+  std::map<std::vector<double>, int> occurrences;
   for (Eigen::Index i = 0; i < actual.rows(); ++i) {
+    const Eigen::RowVectorXd row = design.coded.row(i);
+    const int occurrence = occurrences[std::vector<double>(row.data(), row.data() + row.size())]++;
+    const std::int64_t first = seed + static_cast<std::int64_t>(occurrence) * replicates;
     json parameters = r.parameters;
     json coded = json::object();
     for (std::size_t j = 0; j < r.factors.size(); ++j) {
@@ -77,7 +86,7 @@ std::vector<RunPlan> first_stage_runs(const JobRequest& r) {
                           {"point_type", design.point_type[static_cast<std::size_t>(i)]},
                           {"coded", coded},
                           {"replicate", rep + 1}};
-      runs.push_back({"design", parameters.dump(), seed + rep, run_config(r, parameters, seed + rep).dump(), point.dump()});
+      runs.push_back({"design", parameters.dump(), first + rep, run_config(r, parameters, first + rep).dump(), point.dump()});
     }
   }
   return runs;

@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <fstream>
+#include <set>
 
 #include "jobs/pipeline.hpp"
 #include "jobs_test_support.hpp"
@@ -57,6 +58,29 @@ TEST_CASE("verification against raw lab data is Welch's test: p = 0.84 against T
   CHECK(report.at("target").at("lab_n") == 10);
   // Within the lab's own scatter (sd 4.00) the runs are shown equivalent.
   CHECK(report.at("equivalence").at("margin_deg").get<double>() == Approx(4.00).margin(0.01));
+}
+
+TEST_CASE("no two runs of a design are the same fill: repeated points take seeds past the earlier ones",
+          "[jobs][pipeline]") {
+  // Table 1's Box-Behnken design with its 3 centre points, 2 replicates each: 30 runs. Before, the three
+  // centre points took the seeds 1 and 2 each, so four of the six centre runs copied the other two bit
+  // for bit and the pure error counted copies as tests.
+  JobRequest request = normalise_request(json{{"kind", "calibration"}, {"design", {{"replicates", 2}}}});
+  const std::vector<RunPlan> runs = first_stage_runs(request);
+  REQUIRE(runs.size() == 30);
+  std::set<std::pair<std::string, std::int64_t>> fills;
+  std::set<std::int64_t> centre_seeds;
+  for (const RunPlan& run : runs) {
+    CHECK(fills.insert({run.parameters, run.seed}).second);
+    CHECK(json::parse(run.input).at("seed") == run.seed);
+    const json point = json::parse(run.point);
+    if (point.at("point_type") == "centre") {
+      centre_seeds.insert(run.seed);
+    } else {
+      CHECK(run.seed == 1 + point.at("replicate").get<std::int64_t>() - 1);  // a point held once: base + rep
+    }
+  }
+  CHECK(centre_seeds == std::set<std::int64_t>{1, 2, 3, 4, 5, 6});
 }
 
 TEST_CASE("a verification with fewer than two heaps is refused with the reason", "[jobs][pipeline]") {
