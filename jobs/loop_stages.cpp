@@ -13,6 +13,7 @@
 #include "loop/residuals.hpp"
 #include "loop/stages.hpp"
 #include "scene/measured_data.hpp"
+#include "stats/errors.hpp"
 
 namespace ballast::jobs {
 
@@ -131,14 +132,30 @@ std::int64_t loop_planned_run_count(const JobRequest& r) {
 
 LoopStep advance_loop(const JobRequest& r, const std::string& stage, const std::vector<RunRow>& runs,
                       const std::vector<std::string>& results) {
+  // A run the engine stopped (a guard, a config it could not build) made no heap, as in `ballast loop`; one
+  // that failed for another reason (Slurm gave up on it, it could not be sent) was never made, and the
+  // loop's statistics cannot stand in for it.
+  for (const RunRow& run : runs) {
+    const bool engine = run.error.rfind("simulation stopped", 0) == 0 || run.error.rfind("scene:", 0) == 0 ||
+                        run.error.rfind("repose config:", 0) == 0;
+    if (run.stage == stage && run.state == RunState::Failed && !engine) {
+      throw stats::InputError("run " + std::to_string(run.id) + " was not made: " + run.error);
+    }
+  }
   const LoopSetup s = loop_setup(r);
   const std::vector<loop::PredictionRun> predictions = loop::plan_predictions(s.data, s.model, s.seeds);
   const loop::LoopInput input = loop::loop_input(s.data, stage_heaps("predictions", runs, results));
   const loop::ResidualReport report = loop::analyse_residuals(input.conditions, s.alpha);
   LoopStep step;
   json comparison_doc, after_doc;
-  if (stage == "predictions" && !s.knobs.empty()) {
-    const loop::SensitivityPlan plan = loop::plan_sensitivities(predictions, s.knobs);
+  const loop::SensitivityPlan plan =
+      s.knobs.empty() ? loop::SensitivityPlan{} : loop::plan_sensitivities(predictions, s.knobs);
+  if (stage == "predictions" && plan.runs.empty() && !s.knobs.empty()) {
+    // Every knob was left out (each declared differently across the conditions): nothing to compare.
+    comparison_doc = {{"candidates", json::array()}, {"named", nullptr}, {"notes", plan.notes},
+                      {"verdict", "no candidate could be compared: every knob was left out (see the notes)"}};
+  }
+  if (stage == "predictions" && !plan.runs.empty()) {
     step.next_stage = "sensitivities";
     for (const loop::SensitivityRun& run : plan.runs) {
       step.runs.push_back(run_plan("sensitivities", run.config, run.seed,
@@ -149,7 +166,6 @@ LoopStep advance_loop(const JobRequest& r, const std::string& stage, const std::
     return step;
   }
   if (stage == "sensitivities" || stage == "effect") {
-    const loop::SensitivityPlan plan = loop::plan_sensitivities(predictions, s.knobs);
     const loop::Comparison comparison = loop::compare_candidates(
         input.conditions, plan,
         loop::arrange_sensitivities(plan, s.data.conditions.size(), stage_heaps("sensitivities", runs, results)),

@@ -140,11 +140,12 @@ std::optional<std::pair<RunOutcome, std::string>> read_run_outcome(const fs::pat
   const fs::path file = run_outcome_file(data_dir, run_id);
   std::error_code error;
   if (!fs::exists(file, error)) return std::nullopt;
+  const std::string text = read_text(file);  // an I/O error is std::runtime_error: not damage, try again
   try {
-    return parse_outcome_json(json::parse(read_text(file)));
+    return parse_outcome_json(json::parse(text));
   } catch (const json::exception& e) {
     throw std::invalid_argument(file.string() + ": not JSON: " + e.what());
-  } catch (const std::exception& e) {
+  } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(file.string() + ": " + e.what());
   }
 }

@@ -43,7 +43,8 @@ void write_json_file_atomically(const std::filesystem::path& path, const nlohman
 void write_run_outcome(const std::filesystem::path& data_dir, std::int64_t run_id, const RunOutcome& outcome,
                        const std::string& engine_version);
 /// The run's outcome file, nullopt when there is none yet. A file that is there but not an outcome is an
-/// std::invalid_argument naming the file, the field and the reason.
+/// std::invalid_argument naming the file, the field and the reason; one that cannot be read (a stale
+/// handle, a lost mount) is an std::runtime_error, for the caller to try again.
 std::optional<std::pair<RunOutcome, std::string>> read_run_outcome(const std::filesystem::path& data_dir,
                                                                    std::int64_t run_id);
 /// Writes the run's progress file.

@@ -53,10 +53,24 @@ std::vector<std::int64_t> task_run_ids(const fs::path& runs_file, int index) {
 
 void run_task(const TaskOptions& options) {
   for (std::int64_t run_id : options.run_ids) {
-    if (read_run_outcome(options.data_dir, run_id)) continue;
-    std::ifstream in(run_input_file(options.data_dir, run_id));
-    if (!in) throw std::runtime_error("cannot read " + run_input_file(options.data_dir, run_id).string());
-    const json config = json::parse(std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()));
+    try {
+      if (read_run_outcome(options.data_dir, run_id)) continue;
+    } catch (const std::invalid_argument&) {
+      // A damaged outcome is no outcome: the run is made again and writes a whole one.
+    }
+    // A run whose input cannot be read fails alone, with the reason; the task goes on with its line.
+    json config;
+    try {
+      std::ifstream in(run_input_file(options.data_dir, run_id));
+      if (!in) throw std::runtime_error("cannot read " + run_input_file(options.data_dir, run_id).string());
+      config = json::parse(std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()));
+    } catch (const std::exception& error) {
+      RunOutcome failed;
+      failed.state = RunState::Failed;
+      failed.error = std::string("the task could not read the run's input: ") + error.what();
+      write_run_outcome(options.data_dir, run_id, failed, options.engine_version);
+      continue;
+    }
     auto last_write = std::chrono::steady_clock::now() - std::chrono::hours(1);
     std::string last_phase;
     const auto progress = [&](const RunProgress& p) {

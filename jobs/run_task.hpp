@@ -27,8 +27,9 @@ struct TaskOptions {
 std::vector<std::int64_t> task_run_ids(const std::filesystem::path& runs_file, int index);
 
 /// Makes each run and writes its outcome.json; a run already holding an outcome (a task started again after
-/// it wrote one) is skipped. Throws engine::RunCancelled when `stop` is set (the run under way keeps its
-/// checkpoint and writes no outcome), std::runtime_error when a run's input cannot be read.
+/// it wrote one) is skipped, and one whose input cannot be read gets a failed outcome with the reason.
+/// Throws engine::RunCancelled when `stop` is set (the run under way keeps its checkpoint and writes no
+/// outcome), std::runtime_error when an outcome cannot be written.
 void run_task(const TaskOptions& options);
 
 }  // namespace ballast::jobs

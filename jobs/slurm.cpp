@@ -12,6 +12,7 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
 
 namespace ballast::jobs {
 
@@ -68,14 +69,17 @@ CommandResult run_command(const std::vector<std::string>& argv, std::chrono::mil
   pollfd fds[2] = {{out_pipe[0], POLLIN, 0}, {err_pipe[0], POLLIN, 0}};
   std::string* sinks[2] = {&result.out, &result.err};
   int open_pipes = 2;
-  bool timed_out = false;
+  bool timed_out = false, broken = false;
   while (open_pipes > 0) {
     const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
     if (left.count() <= 0) {
       timed_out = true;
       break;
     }
-    if (::poll(fds, 2, static_cast<int>(left.count())) < 0 && errno != EINTR) break;
+    if (::poll(fds, 2, static_cast<int>(left.count())) < 0 && errno != EINTR) {
+      broken = true;
+      break;
+    }
     for (int k = 0; k < 2; ++k) {
       if (fds[k].fd < 0 || (fds[k].revents & (POLLIN | POLLHUP | POLLERR)) == 0) continue;
       char buffer[4096];
@@ -92,12 +96,27 @@ CommandResult run_command(const std::vector<std::string>& argv, std::chrono::mil
   for (pollfd& f : fds) {
     if (f.fd >= 0) ::close(f.fd);
   }
-  if (timed_out) ::kill(pid, SIGKILL);
+  if (timed_out || broken) ::kill(pid, SIGKILL);
+  // Reaped without blocking past the deadline: a child that closed its pipes may still run.
   int status = 0;
-  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  pid_t reaped = 0;
+  for (;;) {
+    reaped = ::waitpid(pid, &status, WNOHANG);
+    if (reaped < 0 && errno == EINTR) continue;
+    if (reaped != 0) break;
+    if (std::chrono::steady_clock::now() >= deadline && !timed_out) {
+      timed_out = true;
+      ::kill(pid, SIGKILL);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
   if (timed_out) {
+    result.timed_out = true;
     result.err = argv[0] + " did not answer within " + std::to_string(timeout.count() / 1000) + " s";
+    return result;
+  }
+  if (reaped < 0 || broken) {
+    result.err = "lost track of " + argv[0] + ": " + std::strerror(errno);
     return result;
   }
   result.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;

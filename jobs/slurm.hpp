@@ -13,6 +13,9 @@ namespace ballast::jobs {
 /// What a finished command left.
 struct CommandResult {
   int status = -1;  ///< exit status; -1 when it could not start, was killed or timed out
+  /// It did not answer in time and was killed: whatever it was asked may have been done (an sbatch whose
+  /// controller took the job before the answer came).
+  bool timed_out = false;
   std::string out, err;
   /// "sbatch: error: ..." or "cannot start squeue: ..." in one line, for messages.
   std::string message() const;

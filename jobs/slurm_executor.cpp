@@ -24,6 +24,16 @@ constexpr const char* kJobNamePrefix = "ballast-";
 // controller restarting answers again within seconds, a partition that does not exist never.
 constexpr int kSbatchAttempts = 3;
 constexpr std::chrono::seconds kSbatchRetryDelay{10};
+// How long a task that ended COMPLETED may take to show its outcome file here (NFS attribute caching).
+constexpr std::chrono::seconds kOutcomeGrace{60};
+
+// Slurm's states of a job that has not ended.
+bool is_active_state(const std::string& state) {
+  static const std::set<std::string> kActive = {"PENDING",   "RUNNING",  "SUSPENDED", "COMPLETING", "CONFIGURING",
+                                                "REQUEUED",  "REQUEUE_HOLD", "REQUEUE_FED", "RESIZING", "SIGNALING",
+                                                "STAGE_OUT", "STOPPED"};
+  return kActive.count(state) > 0;
+}
 
 std::string user_id() { return std::to_string(::getuid()); }
 
@@ -73,6 +83,18 @@ SlurmExecutor::SlurmExecutor(Store& store, SlurmTaskSettings settings, SlurmOpti
 void SlurmExecutor::check_cluster() {
   const CommandResult queue = run_command({"squeue", "-h", "-u", user_id(), "-o", "%i"}, std::chrono::seconds(30));
   if (queue.status != 0) throw std::runtime_error("squeue does not answer: " + queue.message());
+  // An array may hold at most MaxArraySize - 1 as its last index (default 1001): larger stages go out as
+  // several arrays.
+  const CommandResult config = run_command({"scontrol", "show", "config"});
+  const auto at = config.out.find("MaxArraySize");
+  if (config.status == 0 && at != std::string::npos) {
+    const auto eq = config.out.find('=', at);
+    try {
+      max_array_size_ = std::max<std::int64_t>(1, std::stoll(config.out.substr(eq + 1)));
+    } catch (const std::exception&) {
+      // Slurm's default stands.
+    }
+  }
   if (!options_.partition.empty()) {
     const CommandResult info = run_command({"sinfo", "-h", "-p", options_.partition, "-o", "%P"});
     if (info.status != 0 || info.out.empty()) {
@@ -97,18 +119,24 @@ void SlurmExecutor::poll() {
     return;
   }
   const CommandResult queue =
-      run_command({"squeue", "-h", "-r", "-u", user_id(), "-o", kSqueueFormat}, std::chrono::seconds(30));
+      run_command({"squeue", "-h", "-a", "-r", "-u", user_id(), "-o", kSqueueFormat}, std::chrono::seconds(30));
   if (queue.status != 0) {
     // Nothing can be told of a task while the controller does not answer; the next poll tries again.
     std::cerr << "ballast serve: squeue: " << queue.message() << "\n";
     return;
   }
   const std::map<std::string, SlurmTask> tasks = parse_squeue(queue.out);
+  // A task makes its line's runs in id order: of the runs it still holds, the lowest is the one it was
+  // making, and the others had not started.
+  std::map<std::string, std::int64_t> making;
+  for (const RunRow& run : held) {
+    if (!making.count(run.executor_task)) making[run.executor_task] = run.id;
+  }
   std::set<std::int64_t> held_ids;
   for (const RunRow& run : held) {
     held_ids.insert(run.id);
     try {
-      follow(run, tasks);
+      follow(run, tasks, making.at(run.executor_task) == run.id);
     } catch (const std::exception& error) {
       std::cerr << "ballast serve: run " << run.id << " (Slurm task " << run.executor_task << "): " << error.what() << "\n";
     }
@@ -128,7 +156,8 @@ void SlurmExecutor::submit_queued() {
                                                  std::chrono::system_clock::now().time_since_epoch())
                                                  .count()) +
                               "-" + std::to_string(++batches_);
-    const std::vector<RunRow> runs = store_.claim_stage_runs(engine_version_, 100000, kBatchMarker + token);
+    const std::vector<RunRow> runs =
+        store_.claim_stage_runs(engine_version_, max_array_size_ * options_.runs_per_task, kBatchMarker + token);
     if (runs.empty()) return;
     submit_batch(runs);
   }
@@ -180,22 +209,32 @@ void SlurmExecutor::submit_batch(const std::vector<RunRow>& runs) {
     for (const std::string& extra : options_.sbatch_options) args.push_back(extra);
     args.push_back((folder / "task.sh").string());
     const CommandResult submitted = run_command(args);
+    std::string array;
     if (submitted.status == 0) {
       try {
-        const std::string array = parse_sbatch_job_id(submitted.out);
-        for (std::size_t k = 0; k < runs.size(); ++k) {
-          store_.set_executor_task(runs[k].id, array + "_" + std::to_string(k / per_task));
-        }
-        sbatch_failures_.erase(job_id);
-        std::cerr << "ballast serve: job " << job_id << ": " << runs.size() << " run(s) sent to Slurm as array " << array
-                  << " (" << task_count << " task(s), " << settings_.max_tasks << " at once)\n";
-        return;
-      } catch (const std::exception& error) {
-        sbatch_error = error.what();
+        array = parse_sbatch_job_id(submitted.out);
+      } catch (const std::exception&) {
+        array.clear();
       }
-    } else {
-      sbatch_error = "sbatch: " + submitted.message();
     }
+    if (submitted.timed_out || (submitted.status == 0 && array.empty())) {
+      // sbatch may have been taken without its answer reaching here: the runs keep their batch marker, and
+      // the next polls find the array by its name (adopt) or, when Slurm has none, queue them again.
+      std::cerr << "ballast serve: job " << job_id << ": sbatch gave no job id (" << submitted.message()
+                << "); looking for the batch by its name\n";
+      return;
+    }
+    if (!array.empty()) {
+      // A database error here leaves the markers, which the next polls adopt the same way.
+      for (std::size_t k = 0; k < runs.size(); ++k) {
+        store_.set_executor_task(runs[k].id, array + "_" + std::to_string(k / per_task));
+      }
+      sbatch_failures_.erase(job_id);
+      std::cerr << "ballast serve: job " << job_id << ": " << runs.size() << " run(s) sent to Slurm as array " << array
+                << " (" << task_count << " task(s), " << settings_.max_tasks << " at once)\n";
+      return;
+    }
+    sbatch_error = "sbatch: " + submitted.message();
   }
   // Not submitted: back to the queue for the next round, or failed with sbatch's words once it keeps refusing.
   const int failures = ++sbatch_failures_[job_id];
@@ -236,12 +275,13 @@ std::string SlurmExecutor::adopt(const RunRow& run, const std::map<std::string, 
   return "";
 }
 
-void SlurmExecutor::follow(const RunRow& run, const std::map<std::string, SlurmTask>& queue) {
+void SlurmExecutor::follow(const RunRow& run, const std::map<std::string, SlurmTask>& queue, bool started) {
   std::string task = run.executor_task;
   if (is_batch_marker(task)) task = adopt(run, queue);
   std::string unreadable;
   try {
     if (const auto outcome = read_run_outcome(settings_.data_dir, run.id)) {
+      gone_since_.erase(run.id);
       const auto& [result, version] = *outcome;
       record_(run, version == engine_version_
                        ? result
@@ -267,7 +307,7 @@ void SlurmExecutor::follow(const RunRow& run, const std::map<std::string, SlurmT
     record_(run, cancelled);
     return;
   }
-  if (task.empty() && unreadable.empty()) {
+  if (task.empty()) {
     // Claimed, but sbatch never took it (the service died in between): it has not run, so it has not failed.
     store_.requeue_after_task_end(run.id, false);
     return;
@@ -290,13 +330,39 @@ void SlurmExecutor::follow(const RunRow& run, const std::map<std::string, SlurmT
   }
   RunRow gone = run;
   gone.executor_task = task;
-  end_gone_task(gone, unreadable);
+  end_gone_task(gone, unreadable, started);
 }
 
-void SlurmExecutor::end_gone_task(const RunRow& run, const std::string& failure) {
+void SlurmExecutor::end_gone_task(const RunRow& run, const std::string& failure, bool started) {
   std::optional<SlurmTask> final_state;
   const CommandResult shown = run_command({"scontrol", "-o", "show", "job", run.executor_task});
-  if (shown.status == 0) final_state = parse_scontrol_job(shown.out);
+  if (shown.status == 0) {
+    final_state = parse_scontrol_job(shown.out);
+  } else if (shown.message().find("Invalid job id") == std::string::npos) {
+    return;  // the controller did not answer: nothing can be told until it does
+  }
+  // Alive after all (squeue's snapshot missed it, or it is being requeued): the next poll sees it.
+  if (final_state && is_active_state(final_state->state)) return;
+  // A finished task's outcome may not be visible yet on this node (an NFS client caches the folder for up
+  // to a minute): listing the folder revalidates it, and a clean end waits that long before it counts.
+  if (final_state && final_state->state == "COMPLETED" && failure.empty()) {
+    std::error_code ignored;
+    for (auto it = fs::directory_iterator(run_folder(settings_.data_dir, run.id), ignored);
+         it != fs::directory_iterator(); it.increment(ignored)) {
+    }
+    const auto now = std::chrono::steady_clock::now();
+    const auto first = gone_since_.emplace(run.id, now).first->second;
+    if (now - first < kOutcomeGrace) return;
+  }
+  gone_since_.erase(run.id);
+  if (!started) {
+    // The task ended before it reached this run (a time limit, a scancel, a failure in an earlier run of
+    // its line): it has not run, so it has not failed.
+    std::cerr << "ballast serve: run " << run.id << ": its Slurm task " << run.executor_task
+              << " ended before reaching it; queued again\n";
+    store_.requeue_after_task_end(run.id, false);
+    return;
+  }
   const std::string log = file_tail(task_log(run.executor_task).string(), 5);
   GoneTaskDecision decision = decide_gone_task(final_state, fresh_checkpoint(settings_.data_dir, run.id),
                                                static_cast<int>(run.task_failures), options_.max_failures, log);
@@ -331,7 +397,11 @@ void SlurmExecutor::cancel_leftover_tasks(Store& store) {
   if (held.empty()) return;
   std::vector<std::string> args = {"scancel"};
   for (const RunRow& run : held) {
-    if (!is_batch_marker(run.executor_task)) args.push_back(run.executor_task);
+    if (is_batch_marker(run.executor_task)) {
+      run_command({"scancel", "--name=" + std::string(kJobNamePrefix) + token_of(run.executor_task)});
+    } else {
+      args.push_back(run.executor_task);
+    }
   }
   std::cerr << "ballast serve: " << held.size() << " run(s) were in Slurm tasks of an earlier --executor slurm; "
             << "they are cancelled there and run here\n";

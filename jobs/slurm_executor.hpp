@@ -62,8 +62,9 @@ class SlurmExecutor {
  private:
   void submit_queued();
   void submit_batch(const std::vector<RunRow>& runs);
-  void follow(const RunRow& run, const std::map<std::string, SlurmTask>& queue);
-  void end_gone_task(const RunRow& run, const std::string& failure);
+  /// `started`: the run is the one its task was making (the lowest id the task still holds).
+  void follow(const RunRow& run, const std::map<std::string, SlurmTask>& queue, bool started);
+  void end_gone_task(const RunRow& run, const std::string& failure, bool started);
   std::string adopt(const RunRow& run, const std::map<std::string, SlurmTask>& queue);
   std::filesystem::path batch_folder(const std::string& token) const;
   std::filesystem::path task_log(const std::string& task) const;
@@ -74,8 +75,10 @@ class SlurmExecutor {
   std::string engine_version_;
   Recorder record_;
   std::int64_t batches_ = 0;
+  std::int64_t max_array_size_ = 1001;  ///< tasks an array may hold (Slurm's MaxArraySize)
   std::map<std::int64_t, int> sbatch_failures_;  ///< by job: sbatch refusals in a row
   std::chrono::steady_clock::time_point next_submit_{};  ///< after a refusal, the next try waits
+  std::map<std::int64_t, std::chrono::steady_clock::time_point> gone_since_;  ///< COMPLETED, no outcome seen
   mutable std::mutex mutex_;                     ///< guards running_
   std::map<std::int64_t, RunningRun> running_;
 };

@@ -440,6 +440,14 @@ std::int64_t requeue_running(Database& db, const std::string& which, std::option
 
 void Store::requeue_after_task_end(std::int64_t run_id, bool count_failure) {
   transaction([&] {
+    // Its job cancelled meanwhile (a cancel while sbatch or scontrol answered): cancelled, not queued for ever.
+    Statement(db_,
+              "UPDATE runs SET state = 'cancelled', finished_at = ?, error = 'cancelled', executor_task = NULL "
+              "WHERE id = ? AND state = 'running' AND job_id IN (SELECT id FROM jobs WHERE state NOT IN "
+              "('queued', 'running'))")
+        .bind(1, utc_now())
+        .bind(2, run_id)
+        .run();
     Statement(db_,
               "UPDATE runs SET state = 'queued', started_at = NULL, executor_task = NULL, task_failures = "
               "task_failures + ? WHERE id = ? AND state = 'running'")

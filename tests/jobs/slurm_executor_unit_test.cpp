@@ -3,6 +3,7 @@
 // task that vanished without a result, the outcome file a task hands the service (every bit of every
 // double kept), the runs file of a batch, and the store's claim of a stage's runs for one array.
 #include <catch2/catch.hpp>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -165,4 +166,35 @@ TEST_CASE("a stage's queued runs are claimed together for one array, and a resta
   CHECK(run->task_failures == 1);
   CHECK(store.requeue_interrupted_runs(false) == 2);
   CHECK(store.runs_in_executor().empty());
+}
+
+TEST_CASE("a command that does not answer is killed at its deadline and says so", "[jobs][slurm]") {
+  const auto start = std::chrono::steady_clock::now();
+  const CommandResult slow = run_command({"sleep", "5"}, std::chrono::milliseconds(300));
+  CHECK(slow.timed_out);
+  CHECK(slow.status == -1);
+  CHECK(std::chrono::steady_clock::now() - start < std::chrono::seconds(3));
+  const CommandResult quick = run_command({"sh", "-c", "echo out; echo err >&2; exit 3"});
+  CHECK_FALSE(quick.timed_out);
+  CHECK(quick.status == 3);
+  CHECK(quick.out == "out\n");
+  CHECK(quick.message() == "err");
+  CHECK(run_command({"ballast-no-such-command"}).status == 127);
+}
+
+TEST_CASE("a task whose run has no readable input fails that run alone, with the reason", "[jobs][slurm]") {
+  ServiceDir dir("task-input");
+  std::filesystem::create_directories(dir.path / "runs" / "5");
+  std::ofstream(run_input_file(dir.path, 5)) << "{ not json";
+  TaskOptions options;
+  options.data_dir = dir.path;
+  options.run_ids = {4, 5};
+  options.engine_version = "v";
+  run_task(options);
+  for (std::int64_t id : {4, 5}) {
+    const auto outcome = read_run_outcome(dir.path, id);
+    REQUIRE(outcome);
+    CHECK(outcome->first.state == RunState::Failed);
+    CHECK_THAT(outcome->first.error, Catch::Contains("could not read the run's input"));
+  }
 }
