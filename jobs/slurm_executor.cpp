@@ -7,6 +7,7 @@
 #include <iostream>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
 
 #include "jobs/data_folder.hpp"
 #include "jobs/run_files.hpp"
@@ -408,6 +409,22 @@ void SlurmExecutor::cancel_leftover_tasks(Store& store) {
   if (args.size() > 1) {
     const CommandResult cancelled = run_command(args);
     if (cancelled.status != 0) std::cerr << "ballast serve: scancel: " << cancelled.message() << "\n";
+  }
+  // A dying task may still write its run's checkpoint: the local workers take the runs once Slurm has let
+  // go of them (or after a minute, said so).
+  const std::set<std::string> ids(args.begin() + 1, args.end());
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (!ids.empty()) {
+    const CommandResult queue = run_command({"squeue", "-h", "-a", "-r", "-u", user_id(), "-o", kSqueueFormat});
+    if (queue.status != 0) break;  // no Slurm to ask: nothing more to wait for
+    bool alive = false;
+    for (const auto& [id, task] : parse_squeue(queue.out)) alive = alive || ids.count(id) > 0;
+    if (!alive) break;
+    if (std::chrono::steady_clock::now() > deadline) {
+      std::cerr << "ballast serve: the cancelled Slurm tasks are still there after a minute; going on\n";
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
   }
 }
 
