@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <fstream>
 #include <iostream>
@@ -11,6 +12,7 @@
 
 #include "jobs/data_folder.hpp"
 #include "jobs/run_files.hpp"
+#include "jobs/run_task.hpp"
 #include "scene/result_writer.hpp"
 
 namespace ballast::jobs {
@@ -46,7 +48,6 @@ std::string this_executable() {
 
 std::string token_of(const std::string& executor_task) { return executor_task.substr(std::string(kBatchMarker).size()); }
 
-bool is_batch_marker(const std::string& executor_task) { return executor_task.rfind(kBatchMarker, 0) == 0; }
 
 // A checkpoint written after the run's input (rewritten at every submission): the attempt that just ended
 // made progress, so resuming from it is not a loop.
@@ -104,6 +105,8 @@ void SlurmExecutor::check_cluster() {
     }
   }
 }
+
+bool is_batch_marker(const std::string& executor_task) { return executor_task.rfind(kBatchMarker, 0) == 0; }
 
 fs::path SlurmExecutor::batch_folder(const std::string& token) const { return settings_.data_dir / "slurm" / token; }
 
@@ -260,20 +263,21 @@ std::string SlurmExecutor::adopt(const RunRow& run, const std::map<std::string, 
     if (task.name == name) array = id.substr(0, id.find('_'));
   }
   if (array.empty()) return "";
-  std::ifstream runs_file(batch_folder(token_of(run.executor_task)) / "runs.txt");
-  std::string line;
-  for (int index = 0; std::getline(runs_file, line); ++index) {
-    std::istringstream words(line);
-    std::int64_t id = 0;
-    while (words >> id) {
-      if (id == run.id) {
-        const std::string task = array + "_" + std::to_string(index);
-        store_.set_executor_task(run.id, task);
-        return task;
-      }
+  // The run's task is the line of the batch's runs file that names it, read as the tasks read it.
+  const fs::path runs_file = batch_folder(token_of(run.executor_task)) / "runs.txt";
+  for (int index = 0;; ++index) {
+    std::vector<std::int64_t> ids;
+    try {
+      ids = task_run_ids(runs_file, index);
+    } catch (const std::runtime_error&) {
+      return "";  // past the last line (or no file): not in this batch
+    }
+    if (std::find(ids.begin(), ids.end(), run.id) != ids.end()) {
+      const std::string task = array + "_" + std::to_string(index);
+      store_.set_executor_task(run.id, task);
+      return task;
     }
   }
-  return "";
 }
 
 void SlurmExecutor::follow(const RunRow& run, const std::map<std::string, SlurmTask>& queue, bool started) {

@@ -21,6 +21,10 @@
 
 namespace ballast::jobs {
 
+/// Whether a run's executor_task is a batch marker ("batch:TOKEN": claimed, sbatch not yet answered), which
+/// names no Slurm task yet.
+bool is_batch_marker(const std::string& executor_task);
+
 /// The options of `ballast serve --executor slurm`.
 struct SlurmOptions {
   std::string partition;    ///< sbatch --partition; "" the cluster's default

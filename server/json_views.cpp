@@ -1,5 +1,6 @@
 #include "server/json_views.hpp"
 
+#include "jobs/slurm_executor.hpp"
 #include "server/problem.hpp"
 
 namespace ballast::server {
@@ -21,9 +22,8 @@ json running_json(const jobs::RunningRun& r) {
   return out;
 }
 
-// A batch marker ("batch:TOKEN", between the claim and sbatch's answer) names no task yet.
 json slurm_task_or_null(const std::string& task) {
-  return task.empty() || task.rfind("batch:", 0) == 0 ? json(nullptr) : json(task);
+  return task.empty() || jobs::is_batch_marker(task) ? json(nullptr) : json(task);
 }
 }  // namespace
 
