@@ -6,9 +6,11 @@ add_library(ballast_engine
   contact_law.cpp
   grading.cpp
   heap_measurement.cpp
+  lateral_test.cpp
   material.cpp
   neighbor_list.cpp
   pair_batch.cpp
+  checkpoint_file.cpp
   rain_fill.cpp
   repose_test.cpp
   run_scene.cpp

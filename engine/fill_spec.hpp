@@ -32,6 +32,9 @@ struct FillSpec {
   double settle_kinetic_energy = 1e-4;  ///< J per kg of fill below which the pack counts as settled
   double max_duration = 60.0;           ///< s of simulated time before the fill gives up
   double drop_speed = 0.5;              ///< m/s downward given to each inserted particle
+  /// m: no batch is inserted lower than this height, so that it clears walls standing in the region (the
+  /// sleepers of a bed); by default batches start half a stone above the highest particle.
+  double insert_above = -1e300;
 };
 
 /// What a fill produced.

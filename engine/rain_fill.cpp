@@ -186,7 +186,7 @@ void RainFill::insert_batch(Simulation& sim) {
   for (std::size_t b = 0; b < bodies.size(); ++b) {
     if (bodies.active[b]) top = std::max(top, bodies.position[b].z() + bodies.radius[b]);
   }
-  const double slab_bottom = top + gap_;
+  const double slab_bottom = std::max(top + gap_, fill.insert_above);
   bool inserting = true;
   std::vector<ParticleSpec> batch;
   std::vector<double> batch_bound;

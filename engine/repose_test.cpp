@@ -3,12 +3,11 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <filesystem>
-#include <fstream>
 #include <memory>
 #include <optional>
 #include <sstream>
 
+#include "engine/checkpoint_file.hpp"
 #include "engine/errors.hpp"
 #include "engine/rain_fill.hpp"
 #include "engine/state_fields.hpp"
@@ -167,7 +166,11 @@ constexpr std::uint32_t kCheckpointFormat = 1;
 // write a checkpoint between two of them and a later run can resume there with the same bits.
 class ReposeRun {
  public:
-  ReposeRun(const ReposeTest& t, const ReposeProgress& progress) : t_(t), progress_(progress), scene_(repose_scene(t)) {
+  ReposeRun(const ReposeTest& t, const ReposeProgress& progress)
+      : t_(t),
+        progress_(progress),
+        scene_(repose_scene(t)),
+        checkpoint_(t.checkpoint_file, t.checkpoint_interval, kCheckpointMagic, kCheckpointFormat, t.checkpoint_key) {
     wanted_ = t.snapshot_times;
     std::sort(wanted_.begin(), wanted_.end());
     start_over();
@@ -177,7 +180,6 @@ class ReposeRun {
 
   ReposeResult run() {
     const auto start = std::chrono::steady_clock::now();
-    last_checkpoint_ = start;
     resume();
     while (p_.phase != Phase::Done) {
       maybe_checkpoint();
@@ -194,8 +196,7 @@ class ReposeRun {
     }
     measure();
     r_.wall_time = p_.earlier_wall_time + std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    std::error_code ignored;
-    if (!t_.checkpoint_file.empty()) std::filesystem::remove(t_.checkpoint_file, ignored);
+    checkpoint_.remove();
     return std::move(p_.result);
   }
 
@@ -371,72 +372,33 @@ class ReposeRun {
     p_.counted = sim_->steps();
   }
 
-  // A checkpoint that cannot be written (a full disk, a folder gone) costs only the ability to resume: the
-  // run goes on, with one warning, and tries again at the next interval.
+  // Between two stretches: the protocol's state, the fill's and the simulation's (CheckpointFile::write).
   void maybe_checkpoint() {
-    if (t_.checkpoint_file.empty()) return;
-    const auto now = std::chrono::steady_clock::now();
-    if (std::chrono::duration<double>(now - last_checkpoint_).count() < t_.checkpoint_interval) return;
-    last_checkpoint_ = now;
-    const std::filesystem::path file(t_.checkpoint_file);
-    const std::filesystem::path part = file.string() + ".part";
-    std::error_code error;
-    {
-      std::ofstream out(part, std::ios::binary | std::ios::trunc);
-      StateWriter io(out);
-      io(std::string(kCheckpointMagic)), io(kCheckpointFormat), io(std::string(engine_version()));
-      io(t_.checkpoint_key);
-      io(p_.earlier_wall_time + std::chrono::duration<double>(now - run_start_).count());
+    if (!checkpoint_.due()) return;
+    const double spent = std::chrono::duration<double>(std::chrono::steady_clock::now() - run_start_).count();
+    checkpoint_.write(p_.earlier_wall_time + spent, [&](StateWriter& io, std::ostream& out) {
       protocol_fields(io);
       rain_->save(io);
-      try {
-        if (out) sim_->save_state(out);
-      } catch (const SimulationError&) {
-        out.setstate(std::ios::badbit);
-      }
-      out.flush();
-      if (!out) error = std::make_error_code(std::errc::io_error);
-    }
-    // A reader sees the old checkpoint or the new one, never half of one.
-    if (!error) std::filesystem::rename(part, file, error);
-    if (error) {
-      std::filesystem::remove(part, error);
-      if (!checkpoint_warned_) {
-        r_.warnings.push_back("checkpoint: cannot write " + part.string() + " (is the disk full?); the run went on");
-        checkpoint_warned_ = true;
-      }
-    }
+      if (out) sim_->save_state(out);
+    }, r_.warnings);
   }
 
   // Resumes from the checkpoint file if there is one of this config and engine version; a file that does not
   // match or does not read is set aside with a warning and the run starts from the beginning.
   void resume() {
     run_start_ = std::chrono::steady_clock::now();
-    if (t_.checkpoint_file.empty() || !std::filesystem::exists(t_.checkpoint_file)) return;
-    const std::string file = t_.checkpoint_file;
     try {
-      const std::uint64_t bytes = std::filesystem::file_size(file);
-      std::ifstream in(file, std::ios::binary);
-      StateReader io(in, bytes);
-      std::string magic;
-      io(magic);
-      if (magic != kCheckpointMagic) throw SceneError("checkpoint: not a repose checkpoint");
-      io.expect(kCheckpointFormat, "the checkpoint's format");
-      io.expect(std::string(engine_version()), "the engine version");
-      io.expect(t_.checkpoint_key, "the config");
-      io(p_.earlier_wall_time);
-      protocol_fields(io);
-      rain_->load(io);
-      sim_->load_state(in, bytes);
-      if (p_.phase > Phase::Done) throw SceneError("checkpoint: damaged (the phase)");
+      const bool resumed = checkpoint_.read(p_.earlier_wall_time, [&](StateReader& io, std::istream& in, std::uint64_t bytes) {
+        protocol_fields(io);
+        rain_->load(io);
+        sim_->load_state(in, bytes);
+        if (p_.phase > Phase::Done) throw SceneError("checkpoint: damaged (the phase)");
+      });
+      if (resumed) ++r_.checkpoint_resumes;
     } catch (const SceneError& error) {
       start_over();
-      r_.warnings.push_back(std::string(error.what()) + ": " + file + " was not resumed; the run started again");
-      std::error_code ignored;
-      std::filesystem::rename(file, file + ".refused", ignored);
-      return;
+      r_.warnings.push_back(checkpoint_.set_aside(error.what()));
     }
-    ++r_.checkpoint_resumes;
   }
 
   // Where the protocol is: everything a checkpoint keeps besides the simulation and the fill.
@@ -461,8 +423,8 @@ class ReposeRun {
   std::vector<double> wanted_;
   Protocol p_;
   ReposeResult& r_ = p_.result;
-  std::chrono::steady_clock::time_point run_start_, last_checkpoint_;
-  bool checkpoint_warned_ = false;
+  CheckpointFile checkpoint_;
+  std::chrono::steady_clock::time_point run_start_;
 };
 
 }  // namespace

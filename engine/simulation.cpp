@@ -540,10 +540,6 @@ void Simulation::Impl::compute_forces(bool finish_step, bool drift_next) {
     const DriftKit kit = drift_kit();
     double max_move_sq = 0.0;
     std::uint8_t drift_flag = 0;
-    // Per thread and kept, so a chunk with wall contacts allocates nothing.
-    static thread_local std::vector<std::uint32_t> triangles;
-    static thread_local std::vector<MeshContact> mesh_contacts;
-    static thread_local std::vector<WallHistory> new_history;
     WallLoad* loads = chunk_wall_loads.data() + chunk * wall_stride;
     std::fill(loads, loads + wall_count, WallLoad{});
     // Local pointers for the gather, as in pass 1.
@@ -578,93 +574,10 @@ void Simulation::Impl::compute_forces(bool finish_step, bool drift_next) {
           torque += (side ? torque_second_in : torque_first_in)[p];
         }
 
-        // Walls: one history record per (wall, triangle) in contact, looked up in last step's records.
-        // Most spheres have no wall within reach and no record to clear.
-        const std::uint32_t candidates_begin = candidate_start[i], candidates_end = candidate_start[i + 1];
-        if (candidates_begin == candidates_end && wall_history[i].empty()) {
-          spheres.force[i] = force;
-          spheres.torque[i] = torque;
-          body_force += force;
-          body_torque += lone ? torque : Vec3(torque + S.arm[i].cross(force));
-          continue;
+        // Walls: most spheres have no wall within reach and no record to clear.
+        if (candidate_start[i] != candidate_start[i + 1] || !wall_history[i].empty()) {
+          sphere_wall_contacts(i, b, loads, tally, force, torque);
         }
-        const std::vector<WallHistory>& old_history = wall_history[i];
-        new_history.clear();
-        auto wall_contact = [&](std::uint32_t w, std::uint32_t triangle, const Vec3& normal, double overlap) {
-          WallHistory record{w, triangle, {}, {}};
-          for (const WallHistory& h : old_history) {
-            if (h.wall == w && h.triangle == triangle) {
-              record = h;
-              break;
-            }
-          }
-          const WallSpec& wall = walls[w];
-          const double radius = S.radius[i];
-          tally.note(overlap, radius, i, -static_cast<std::int64_t>(w) - 2);
-          ContactGeometry g;
-          g.normal = normal;
-          g.overlap = overlap;
-          // The contact point is at arm = -a n from the sphere's centre (see pass 1 for the cross products).
-          const double reach = radius - 0.5 * overlap;  // a
-          const Vec3 arm = normal * -reach;
-          g.effective_radius = radius;  // a wall has infinite radius and mass
-          g.effective_mass = B.mass[b];
-          const Vec3 contact_point = S.position[i] + arm;
-          // A wall that turns moves at its contact point with v + omega x (p - c), and its spin counts in the
-          // relative rolling.
-          const bool turning = turns(w);
-          const Vec3 wall_spin = turning ? wall_turns[w].angular_velocity : Vec3::Zero();
-          const Vec3 wall_centre = turning ? Vec3(wall_turns[w].centre0 + wall_offset(w)) : Vec3::Zero();
-          const Vec3 wall_velocity =
-              turning ? Vec3(wall.velocity + wall_spin.cross(contact_point - wall_centre)) : wall.velocity;
-          g.relative_velocity = S.velocity[i] - wall_velocity + normal.cross(B.angular_velocity[b]) * reach;
-          const PairParameters& params = pair(S.material[i], wall.material);
-          const ContactForce cf = hertz_mindlin(params, g, record.tangential, dt);
-          Vec3 rolling_torque = Vec3::Zero();
-          if (params.rolling_model != RollingModel::None) {
-            RollingGeometry r;
-            r.normal = normal;
-            r.relative_angular_velocity = turning ? Vec3(B.angular_velocity[b] - wall_spin) : B.angular_velocity[b];
-            r.lever_i = lone ? reach : (S.arm[i] + arm).norm();  // Eq. (18), as for pairs
-            r.inverse_inertia_i = inverse_smallest_inertia[b];
-            r.effective_radius = radius;
-            r.rolling_inertia = smallest_inertia[b] + B.mass[b] * r.lever_i * r.lever_i;
-            r.normal_stiffness = cf.normal_stiffness;
-            rolling_torque = rolling_resistance(params, r, cf, record.rolling, dt).on_i;
-          }
-          force += cf.force;
-          torque += normal.cross(cf.force) * -reach + rolling_torque;
-          // The wall receives the opposite force, and the opposite rolling couple.
-          const Vec3 torque_point =
-              turning ? Vec3(wall_centre + wall_turns[w].turn * (wall.torque_point - wall_turns[w].centre0))
-                      : Vec3(wall.torque_point + wall_offset(w));
-          const Vec3 lever = contact_point - torque_point;
-          loads[w].force -= cf.force;
-          loads[w].torque += lever.cross(-cf.force) - rolling_torque;
-          new_history.push_back(record);
-        };
-
-        // Candidates come grouped by wall: one analytic entry, or a run of a mesh's triangles.
-        for (std::uint32_t k = candidates_begin; k < candidates_end;) {
-          const std::uint32_t w = wall_candidates[k].wall;
-          if (wall_candidates[k].triangle == kNoTriangle) {
-            const WallPoint wp = analytic_wall_point(w, S.position[i]);
-            if (wp.distance < S.radius[i]) wall_contact(w, kNoTriangle, wp.normal, S.radius[i] - wp.distance);
-            ++k;
-            continue;
-          }
-          triangles.clear();
-          for (; k < candidates_end && wall_candidates[k].wall == w; ++k)
-            triangles.push_back(wall_candidates[k].triangle);
-          mesh_contacts.clear();
-          sphere_mesh_contacts(std::get<MeshShape>(walls[w].shape).mesh, mesh_local(w, S.position[i]), S.radius[i],
-                               triangles, mesh_contacts);
-          for (const MeshContact& c : mesh_contacts) {
-            const Vec3 normal = turns(w) ? Vec3(wall_turns[w].turn * c.normal) : c.normal;
-            wall_contact(w, c.triangle, normal, S.radius[i] - c.distance);
-          }
-        }
-        wall_history[i].assign(new_history.begin(), new_history.end());
         spheres.force[i] = force;
         spheres.torque[i] = torque;
         body_force += force;
@@ -697,6 +610,98 @@ void Simulation::Impl::compute_forces(bool finish_step, bool drift_next) {
     }
     check_guard(worst);
   }
+}
+
+// One sphere's contacts with the walls within reach: one history record per (wall, triangle) in contact,
+// looked up in the last step's records. Adds the forces and torques on the sphere to `force` and `torque`
+// and the opposite ones to the walls' `loads`.
+void Simulation::Impl::sphere_wall_contacts(std::uint32_t i, std::size_t b, WallLoad* loads, detail::ChunkTally& tally,
+                                            Vec3& force, Vec3& torque) {
+  using detail::WallHistory;
+  // Per thread and kept, so a chunk with wall contacts allocates nothing.
+  static thread_local std::vector<std::uint32_t> triangles;
+  static thread_local std::vector<MeshContact> mesh_contacts;
+  static thread_local std::vector<WallHistory> new_history;
+  const SphereArrays& S = spheres;
+  const ParticleArrays& B = bodies;
+  const bool lone = B.sphere_count[b] == 1;
+  const std::vector<WallHistory>& old_history = wall_history[i];
+  new_history.clear();
+  auto wall_contact = [&](std::uint32_t w, std::uint32_t triangle, const Vec3& normal, double overlap) {
+    WallHistory record{w, triangle, {}, {}, Vec3::Zero()};
+    for (const WallHistory& h : old_history) {
+      if (h.wall == w && h.triangle == triangle) {
+        record = h;
+        break;
+      }
+    }
+    const WallSpec& wall = walls[w];
+    const double radius = S.radius[i];
+    tally.note(overlap, radius, i, -static_cast<std::int64_t>(w) - 2);
+    ContactGeometry g;
+    g.normal = normal;
+    g.overlap = overlap;
+    // The contact point is at arm = -a n from the sphere's centre (see pass 1 for the cross products).
+    const double reach = radius - 0.5 * overlap;  // a
+    const Vec3 arm = normal * -reach;
+    g.effective_radius = radius;  // a wall has infinite radius and mass
+    g.effective_mass = B.mass[b];
+    const Vec3 contact_point = S.position[i] + arm;
+    // A wall that turns moves at its contact point with v + omega x (p - c), and its spin counts in the
+    // relative rolling.
+    const bool turning = turns(w);
+    const Vec3 wall_spin = turning ? wall_turns[w].angular_velocity : Vec3::Zero();
+    const Vec3 wall_centre = turning ? Vec3(wall_turns[w].centre0 + wall_offset(w)) : Vec3::Zero();
+    const Vec3 wall_velocity =
+        turning ? Vec3(wall.velocity + wall_spin.cross(contact_point - wall_centre)) : wall.velocity;
+    g.relative_velocity = S.velocity[i] - wall_velocity + normal.cross(B.angular_velocity[b]) * reach;
+    const PairParameters& params = pair(S.material[i], wall.material);
+    const ContactForce cf = hertz_mindlin(params, g, record.tangential, dt);
+    Vec3 rolling_torque = Vec3::Zero();
+    if (params.rolling_model != RollingModel::None) {
+      RollingGeometry r;
+      r.normal = normal;
+      r.relative_angular_velocity = turning ? Vec3(B.angular_velocity[b] - wall_spin) : B.angular_velocity[b];
+      r.lever_i = lone ? reach : (S.arm[i] + arm).norm();  // Eq. (18), as for pairs
+      r.inverse_inertia_i = inverse_smallest_inertia[b];
+      r.effective_radius = radius;
+      r.rolling_inertia = smallest_inertia[b] + B.mass[b] * r.lever_i * r.lever_i;
+      r.normal_stiffness = cf.normal_stiffness;
+      rolling_torque = rolling_resistance(params, r, cf, record.rolling, dt).on_i;
+    }
+    force += cf.force;
+    torque += normal.cross(cf.force) * -reach + rolling_torque;
+    // The wall receives the opposite force, and the opposite rolling couple.
+    const Vec3 torque_point = turning ? Vec3(wall_centre + wall_turns[w].turn * (wall.torque_point - wall_turns[w].centre0))
+                                      : Vec3(wall.torque_point + wall_offset(w));
+    const Vec3 lever = contact_point - torque_point;
+    loads[w].force -= cf.force;
+    loads[w].torque += lever.cross(-cf.force) - rolling_torque;
+    record.force = cf.force;
+    new_history.push_back(record);
+  };
+
+  // Candidates come grouped by wall: one analytic entry, or a run of a mesh's triangles.
+  const std::uint32_t candidates_end = wall_candidate_start[i + 1];
+  for (std::uint32_t k = wall_candidate_start[i]; k < candidates_end;) {
+    const std::uint32_t w = wall_candidates[k].wall;
+    if (wall_candidates[k].triangle == kNoTriangle) {
+      const WallPoint wp = analytic_wall_point(w, S.position[i]);
+      if (wp.distance < S.radius[i]) wall_contact(w, kNoTriangle, wp.normal, S.radius[i] - wp.distance);
+      ++k;
+      continue;
+    }
+    triangles.clear();
+    for (; k < candidates_end && wall_candidates[k].wall == w; ++k) triangles.push_back(wall_candidates[k].triangle);
+    mesh_contacts.clear();
+    sphere_mesh_contacts(std::get<MeshShape>(walls[w].shape).mesh, mesh_local(w, S.position[i]), S.radius[i],
+                         triangles, mesh_contacts);
+    for (const MeshContact& c : mesh_contacts) {
+      const Vec3 normal = turns(w) ? Vec3(wall_turns[w].turn * c.normal) : c.normal;
+      wall_contact(w, c.triangle, normal, S.radius[i] - c.distance);
+    }
+  }
+  wall_history[i].assign(new_history.begin(), new_history.end());
 }
 
 // The wall loads of the last force pass, summed over the chunks in chunk order.
@@ -1080,6 +1085,17 @@ const std::vector<WallLoad>& Simulation::wall_loads() const {
   impl_->sum_wall_loads();
   return impl_->wall_loads;
 }
+std::vector<WallContact> Simulation::wall_contacts(std::size_t wall) const {
+  const Impl& s = *impl_;
+  if (wall >= s.walls.size()) throw SceneError("wall_contacts: no wall " + std::to_string(wall));
+  std::vector<WallContact> contacts;
+  for (std::size_t i = 0; i < s.wall_history.size(); ++i) {
+    for (const detail::WallHistory& h : s.wall_history[i]) {
+      if (h.wall == wall) contacts.push_back({h.triangle, s.bodies.id[s.spheres.body[i]], h.force});
+    }
+  }
+  return contacts;
+}
 Vec3 Simulation::wall_displacement(std::size_t wall) const { return impl_->wall_offset(wall); }
 Eigen::Quaterniond Simulation::wall_turn(std::size_t wall) const {
   const Impl& s = *impl_;
@@ -1101,6 +1117,24 @@ void Simulation::set_wall_load(std::size_t wall, const Vec3& load) {
   if (!impl_->walls[wall].body) throw SceneError("set_wall_load: wall " + std::to_string(wall) + " is not a rigid body");
   if (!load.allFinite()) throw SceneError("set_wall_load: the load must be finite");
   impl_->walls[wall].body->load = load;
+}
+void Simulation::set_static_friction(std::uint32_t material_a, std::uint32_t material_b, double friction) {
+  Impl& s = *impl_;
+  if (material_a >= s.material_count || material_b >= s.material_count)
+    throw SceneError("set_static_friction: no material " + std::to_string(std::max(material_a, material_b)));
+  if (!s.pair_defined[material_a * s.material_count + material_b])
+    throw SceneError("set_static_friction: the scene defines no interaction of materials " + std::to_string(material_a) +
+                     " and " + std::to_string(material_b));
+  if (!(friction >= 0.0) || !std::isfinite(friction))
+    throw SceneError("set_static_friction: the friction must be finite and >= 0");
+  s.pair_table[material_a * s.material_count + material_b].static_friction = friction;
+  s.pair_table[material_b * s.material_count + material_a].static_friction = friction;
+}
+double Simulation::static_friction(std::uint32_t material_a, std::uint32_t material_b) const {
+  const Impl& s = *impl_;
+  if (material_a >= s.material_count || material_b >= s.material_count)
+    throw SceneError("static_friction: no material " + std::to_string(std::max(material_a, material_b)));
+  return s.pair_table[material_a * s.material_count + material_b].static_friction;
 }
 const std::vector<LostParticle>& Simulation::lost_particles() const { return impl_->lost; }
 std::size_t Simulation::contact_count() const {

@@ -22,6 +22,14 @@ struct WallLoad {
   Vec3 torque = Vec3::Zero();  ///< N m, about the wall's (moving) torque point
 };
 
+/// One particle-wall contact of the last force pass.
+struct WallContact {
+  static constexpr std::uint32_t kNoFace = 0xffffffffu;
+  std::uint32_t triangle = kNoFace;  ///< the mesh face it touches (kNoFace for planes and cylinders)
+  std::uint32_t body = 0;            ///< the particle, by its index in particles()
+  Vec3 force = Vec3::Zero();         ///< N, on the particle from the wall (the wall receives the opposite)
+};
+
 /// A particle removed because it left the domain box.
 struct LostParticle {
   std::uint32_t id = 0;
@@ -80,6 +88,9 @@ class Simulation {
   const SphereArrays& spheres() const;
   /// Loads on each wall after the last step, in scene order.
   const std::vector<WallLoad>& wall_loads() const;
+  /// The contacts of one wall after the last step, each as the particle feels it: summed and negated they
+  /// make the wall's force in wall_loads() (to rounding), and a mesh's split by its faces.
+  std::vector<WallContact> wall_contacts(std::size_t wall) const;
   /// Current position offset of a wall from its scene position (its velocity integrated over time), m.
   Vec3 wall_displacement(std::size_t wall) const;
   /// The rotation of a wall that turns (WallBody::free_rotation) since t = 0, about its centre of mass at
@@ -96,6 +107,13 @@ class Simulation {
   /// under force control, load steps held a while. Throws SceneError for a wall without a body or a
   /// non-finite load.
   void set_wall_load(std::size_t wall, const Vec3& load);
+  /// Changes the static friction of a pair of materials from the next step on: a fill packed denser at a
+  /// lowered friction, then the calibrated one restored. The saved state does not hold it (the scene does),
+  /// so a caller that resumes from a checkpoint sets it again. Throws SceneError for an unknown material, a
+  /// pair the scene does not define, or a friction that is negative or not finite.
+  void set_static_friction(std::uint32_t material_a, std::uint32_t material_b, double static_friction);
+  /// The static friction a pair of materials has now.
+  double static_friction(std::uint32_t material_a, std::uint32_t material_b) const;
   const std::vector<LostParticle>& lost_particles() const;
   /// Translational plus rotational kinetic energy of active bodies, J.
   double kinetic_energy() const;

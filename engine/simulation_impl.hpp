@@ -39,6 +39,7 @@ struct WallHistory {
   std::uint32_t triangle = kNoTriangle;  // mesh face the contact was found on; none for analytic walls
   TangentialHistory tangential;
   RollingHistory rolling;
+  Vec3 force = Vec3::Zero();  // N, on the sphere, from the last force pass (Simulation::wall_contacts)
 };
 
 /// A wall (and for a mesh, one of its triangles) within reach of a sphere at the last neighbour-list
@@ -241,6 +242,8 @@ struct Simulation::Impl {
   DriftKit drift_kit();
   void drift_body(const DriftKit& kit, std::size_t b, double& max_move_sq, std::uint8_t& flag);
   void compute_forces(bool finish_step, bool drift_next = false);
+  void sphere_wall_contacts(std::uint32_t i, std::size_t b, WallLoad* loads, detail::ChunkTally& tally, Vec3& force,
+                            Vec3& torque);
   void check_guard(const detail::OverlapRecord& worst) const;
   void kick_and_drift();
   void start_drift();

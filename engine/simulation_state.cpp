@@ -14,7 +14,7 @@ namespace ballast::engine {
 namespace detail {
 template <class Io>
 void state_fields(Io& io, WallHistory& h) {
-  io(h.wall), io(h.triangle), io(h.tangential), io(h.rolling);
+  io(h.wall), io(h.triangle), io(h.tangential), io(h.rolling), io(h.force);
 }
 template <class Io>
 void state_fields(Io& io, WallCandidate& c) {
@@ -33,7 +33,7 @@ void state_fields(Io& io, ChunkTally& t) {
 namespace {
 
 constexpr char kMagic[] = "ballast simulation state";
-constexpr std::uint32_t kFormat = 2;  // 2: rigid-body walls' accelerations, loads and turns
+constexpr std::uint32_t kFormat = 3;  // 2: rigid-body walls' accelerations, loads and turns; 3: wall contact forces
 
 // What must match between the saving and the restoring simulation: the scene's settings that the state
 // does not carry. A checkpoint of another scene is refused by name.
