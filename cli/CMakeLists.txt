@@ -2,6 +2,7 @@
 add_executable(ballast
   main.cpp
   help_texts.cpp
+  lateral_command.cpp
   local_runs.cpp
   loop_command.cpp
   measure_heap_command.cpp
@@ -14,6 +15,7 @@ add_executable(ballast
   stats_commands.cpp
   submit_command.cpp
   task_command.cpp
+  test_run_options.cpp
 )
 target_link_libraries(ballast PRIVATE ballast_scene ballast_stats ballast_loop ballast_server ballast_render)
 # `ballast serve` serves the source tree's web page unless --web names another folder.

@@ -51,6 +51,9 @@ int shapes_command(const std::vector<std::string>& args);  ///< `ballast shapes`
 /// `ballast repose CONFIG.json [--out DIR]`: the injection repose test.
 int repose_command(const std::vector<std::string>& args);
 int render_command(const std::vector<std::string>& args);  ///< `ballast render STATE.json`: PNG and .vtu.
+/// `ballast lateral CONFIG.json [--out DIR]`: the lateral resistance test of a ballasted bed.
+int lateral_command(const std::vector<std::string>& args);
+
 /// `ballast measure-heap FILE`: a LIGGGHTS dump or x,y,z,r CSV measured by the repose test's heap rule.
 int measure_heap_command(const std::vector<std::string>& args);
 

@@ -34,6 +34,24 @@ the contact lever, E = 5.45e8 Pa).
   --no-checkpoint            write none
 Exit codes: 0 done, 2 bad config, 3 the simulation stopped on a guard, 1 other.
 )"},
+    {"lateral", R"(usage: ballast lateral CONFIG.json [--out DIR] [--checkpoint-interval S | --no-checkpoint]
+
+The lateral resistance test of a ballasted bed (seed paper 6.2): rain the bed in between moulds over a rigid
+subgrade, level it, lower the sleepers onto it under their weight, rain in the cribs and shoulders and dress
+them to the profile, take the moulds off, let the bed come to rest, then push the middle sleeper along its
+length at a constant speed while it is free to lift and tilt.
+CONFIG.json follows schemas/lateral.schema.json; every field is optional ('{}' is the paper's bed: three
+Type-III sleepers at 0.6 m, 0.35 m under them, 0.5 m shoulders 0.15 m high, 1:1.75 slopes, ballast_blocky
+clumps with their stones' mass, parameters 0.72 / 0.56 / 0.27, E = 5.45e8 Pa, pushed 10 mm at 1 mm/s; some
+10^5 clumps, hours on two cores).
+  --out DIR                  result folder (default ./result): config.json, result.json (the curve, the
+                             resistance at 1, 2, 5 and 10 mm, the plateau, the share of base, cribs and
+                             shoulder, the bed's density), curve.csv, snapshots/ (bed, final)
+  --checkpoint-interval S    write DIR/checkpoint.bin every S s of wall time (default 300); a run killed part
+                             way and started again with the same config and --out resumes there, to the bit
+  --no-checkpoint            write none
+Exit codes: 0 done, 2 bad config, 3 the simulation stopped on a guard or the bed did not come to rest, 1 other.
+)"},
     {"render", R"(usage: ballast render STATE.json [options]
 
 Draws a snapshot (DIR/snapshots/*.json) or a repose result.json with OSMesa.

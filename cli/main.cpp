@@ -89,6 +89,8 @@ constexpr Command kCommands[] = {
     {"run", "SCENE.json [--out DIR]", "run a scene; write DIR/result.json and DIR/scene.json (DIR: ./result)",
      run_command},
     {"repose", "CONFIG.json [--out DIR]", "the injection angle-of-repose test; write DIR/result.json", repose_command},
+    {"lateral", "CONFIG.json [--out DIR]", "the lateral resistance of a ballasted bed; write DIR/result.json",
+     lateral_command},
     {"render", "STATE.json [--view V] [--size WxH] [--color F] [--ortho] [-o PNG] [--vtu VTU]",
      "a PNG picture (OSMesa) and/or ParaView .vtu of a particle state", render_command},
     {"measure-heap", "FILE [--format csv|liggghts] [--json]", "a heap from any code measured by the repose rule",

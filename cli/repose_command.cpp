@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "cli/commands.hpp"
+#include "cli/test_run_options.hpp"
 #include "engine/repose_test.hpp"
 #include "scene/repose_config.hpp"
 #include "scene/repose_result_writer.hpp"
@@ -50,31 +51,9 @@ class ReposeProgressReporter {
 }  // namespace
 
 int repose_command(const std::vector<std::string>& args) {
-  std::optional<std::string> config_path;
-  std::string out_dir = "result";
-  std::optional<double> checkpoint_interval;
-  bool checkpoints = true;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    if (args[i] == "--out") {
-      if (i + 1 == args.size()) throw UsageError("--out needs a folder");
-      out_dir = args[++i];
-    } else if (args[i] == "--checkpoint-interval") {
-      if (i + 1 == args.size()) throw UsageError("--checkpoint-interval needs a number of seconds");
-      checkpoint_interval = parse_number("--checkpoint-interval", args[++i]);
-      if (*checkpoint_interval < 0.0) throw UsageError("--checkpoint-interval: must be >= 0 s");
-    } else if (args[i] == "--no-checkpoint") {
-      checkpoints = false;
-    } else if (!args[i].empty() && args[i][0] == '-') {
-      throw UsageError("unknown option '" + args[i] + "' for repose");
-    } else if (config_path) {
-      throw UsageError("repose takes one config file");
-    } else {
-      config_path = args[i];
-    }
-  }
-  if (!config_path) throw UsageError("repose needs a config file (an empty object {} runs the defaults)");
-  if (out_dir.empty()) throw UsageError("--out needs a folder");
-
+  const TestRunOptions options = parse_test_run_options(args, "repose");
+  const std::string& out_dir = options.out_dir;
+  const std::string* config_path = &options.config_path;
   scene::ReposeConfigFile file;
   try {
     file = scene::read_repose_config(*config_path);
@@ -83,12 +62,10 @@ int repose_command(const std::vector<std::string>& args) {
   }
   engine::ReposeTest& test = file.config.test;
   // A run killed part way resumes when started again with the same --out (and the same config).
-  if (checkpoints) {
-    std::filesystem::create_directories(out_dir);
-    test.checkpoint_file = (std::filesystem::path(out_dir) / "checkpoint.bin").string();
+  if (options.checkpoints) {
+    test.checkpoint_file = prepare_checkpoint(options);
     test.checkpoint_key = scene::sha256_hex(file.bytes);
-    if (checkpoint_interval) test.checkpoint_interval = *checkpoint_interval;
-    if (std::filesystem::exists(test.checkpoint_file)) std::cerr << "resuming from " << test.checkpoint_file << "\n";
+    if (options.checkpoint_interval) test.checkpoint_interval = *options.checkpoint_interval;
   }
   std::cerr << "repose test: " << test.cylinder_diameter * 1000.0 << " x " << test.cylinder_height * 1000.0
             << " mm cylinder lifted at " << test.lift_speed * 1000.0 << " mm/s, shape " << file.config.shape

@@ -241,7 +241,7 @@ Scene lateral_scene(const LateralTest& t) {
     WallSpec w;
     w.material = kLateralSleeper;
     w.torque_point = Vec3(0, g.sleeper_y[k], park + e.low.z());
-    w.shape = MeshShape{std::move(mesh), "sleeper"};
+    w.shape = MeshShape{std::move(mesh), ""};  // made here: a state file carries its triangles
     WallBody body;
     body.mass = t.sleeper.mass;
     body.free_axes = {false, false, true};

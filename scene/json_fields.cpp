@@ -315,6 +315,54 @@ engine::Grading read_grading(const json& item) {
   }
 }
 
+const json& object_or_empty(const json& doc, const char* key) {
+  static const json empty = json::object();
+  const auto it = doc.find(key);
+  return it == doc.end() ? empty : *it;
+}
+
+void read_material_overrides(const json& materials, double youngs_modulus, std::map<std::string, engine::Material>& known) {
+  for (const auto& [name, item] : materials.items()) {
+    engine::Material& m = known.try_emplace(name, engine::Material{name, 2600.0, youngs_modulus, 0.24}).first->second;
+    read_optional(item, "density", m.density);
+    read_optional(item, "youngs_modulus", m.youngs_modulus);
+    read_optional(item, "poisson_ratio", m.poisson_ratio);
+  }
+}
+
+void apply_interaction_overrides(const json& interactions, const std::vector<engine::Material>& materials,
+                                 std::vector<engine::Interaction>& pairs) {
+  for (const engine::Interaction& given : read_interactions(interactions, MaterialTable(materials))) {
+    const auto same = std::find_if(pairs.begin(), pairs.end(), [&](const engine::Interaction& q) {
+      return std::minmax(q.material_a, q.material_b) == std::minmax(given.material_a, given.material_b);
+    });
+    if (same == pairs.end()) {
+      pairs.push_back(given);
+    } else {
+      *same = given;
+    }
+  }
+}
+
+engine::Interaction read_ballast_parameters(const json& doc, std::uint32_t ballast_material) {
+  const json& p = object_or_empty(doc, "parameters");
+  engine::Interaction ballast;
+  ballast.material_a = ballast.material_b = ballast_material;
+  ballast.restitution = p.value("restitution", 0.72);
+  ballast.static_friction = p.value("static_friction", 0.56);
+  ballast.rolling_friction = p.value("rolling_friction", 0.27);
+  read_rolling_conventions(p, "/parameters", ballast);
+  return ballast;
+}
+
+json parse_json_bytes(const std::string& bytes) {
+  try {
+    return json::parse(bytes);
+  } catch (const json::exception& error) {
+    throw SceneFileError("", std::string("not valid JSON: ") + error.what());
+  }
+}
+
 std::string read_bytes(const std::string& path) {
   // A folder opens as a stream on Linux and then reads as nothing; say what is actually wrong.
   std::error_code ignored;

@@ -100,6 +100,9 @@ std::vector<engine::Interaction> read_interactions(const nlohmann::json& interac
 /// "rolling_stiffness") of an interaction or a repose config's "parameters", over what `out` holds.
 void read_rolling_conventions(const nlohmann::json& item, const std::string& pointer,
                               engine::Interaction& out);
+/// The ballast-ballast pair of a test config's "parameters" (defaults: the paper's optimum, restitution 0.72,
+/// static friction 0.56, rolling friction 0.27) with its rolling conventions.
+engine::Interaction read_ballast_parameters(const nlohmann::json& doc, std::uint32_t ballast_material);
 /// The same fields of an interaction, every one that its rolling model reads, so a result names the
 /// conventions it ran under.
 nlohmann::json rolling_conventions_json(const engine::Interaction& interaction);
@@ -115,6 +118,22 @@ std::int32_t template_index(const nlohmann::json& name_value,
 
 /// The grading object at "/grading": a sieve curve or size classes.
 engine::Grading read_grading(const nlohmann::json& item);
+
+/// `doc[key]`, or an empty object when the key is absent (optional sections of a config).
+const nlohmann::json& object_or_empty(const nlohmann::json& doc, const char* key);
+
+/// A config's "materials" object applied over `known` (name -> material): a named material's given fields
+/// replace the default's, and a new name adds a material of 2600 kg/m^3, `youngs_modulus` and nu 0.24.
+void read_material_overrides(const nlohmann::json& materials, double youngs_modulus,
+                             std::map<std::string, engine::Material>& known);
+
+/// A config's "interactions" array over the pairs its sections set: each entry replaces the pair of the same
+/// two materials, or is added.
+void apply_interaction_overrides(const nlohmann::json& interactions, const std::vector<engine::Material>& materials,
+                                 std::vector<engine::Interaction>& pairs);
+
+/// A config file's bytes as JSON; refused (pointer "") when they are not valid JSON.
+nlohmann::json parse_json_bytes(const std::string& bytes);
 
 /// A file's bytes; refused (pointer "") when it is a folder or cannot be read.
 std::string read_bytes(const std::string& path);

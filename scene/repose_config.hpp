@@ -25,8 +25,9 @@ struct NamedFile {
   std::string name;     ///< the path as the config gives it
 };
 
-/// Every file `doc` names (an STL stone in 'shape', then in 'templates' by name), so that a caller
-/// can check them before parse_repose_config opens them. `doc` need not be valid; unnamed parts are skipped.
+/// Every file `doc` names (an STL stone in 'shape', then in 'templates' by name, then a lateral config's STL
+/// sleeper), so that a caller can check them before a config is parsed and opens them. `doc` need not be
+/// valid; unnamed parts are skipped.
 std::vector<NamedFile> repose_config_files(const nlohmann::json& doc);
 
 /// A config file's exact bytes (hashed into the result) and the test they describe.

@@ -1,6 +1,5 @@
 #include "scene/repose_result_writer.hpp"
 
-#include <cctype>
 #include <cmath>
 #include <filesystem>
 
@@ -22,41 +21,13 @@ json angles_or_null(const std::vector<double>& values, bool measured) {
   return out;
 }
 
-json interaction_json(const engine::Interaction& i, const std::vector<engine::Material>& materials) {
-  json out = {{"materials", {materials.at(i.material_a).name, materials.at(i.material_b).name}},
-              {"restitution", i.restitution},
-              {"static_friction", i.static_friction},
-              {"rolling_friction", i.rolling_friction}};
-  out.update(rolling_conventions_json(i));
-  return out;
-}
-
-json parameters_json(const engine::Interaction& ballast) {
-  json out = {{"restitution", ballast.restitution},
-              {"static_friction", ballast.static_friction},
-              {"rolling_friction", ballast.rolling_friction}};
-  out.update(rolling_conventions_json(ballast));
-  return out;
-}
-
 }  // namespace
 
-std::string snapshot_file(const engine::ParticleSnapshot& snapshot) {
-  std::string name;
-  for (char c : snapshot.label) name += (std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-') ? c : '_';
-  return "snapshots/" + name + ".json";
-}
 
 json repose_result_to_json(const engine::ReposeResult& r, const ReposeConfig& config, const std::string& config_sha256) {
   const engine::ReposeTest& t = config.test;
   const engine::HeapMeasurement& h = r.heap;
   const engine::Interaction& ballast = t.interactions.at(0);
-  json materials = json::object();
-  for (const engine::Material& m : t.materials) {
-    materials[m.name] = {{"density", m.density}, {"youngs_modulus", m.youngs_modulus}, {"poisson_ratio", m.poisson_ratio}};
-  }
-  json interactions = json::array();
-  for (const engine::Interaction& i : t.interactions) interactions.push_back(interaction_json(i, t.materials));
 
   json out = {
       {"angle_of_repose_deg", angle_or_null(h.angle_of_repose_deg, h.heap)},
@@ -77,8 +48,8 @@ json repose_result_to_json(const engine::ReposeResult& r, const ReposeConfig& co
         {"min_heap_fraction", t.heap_rule.min_heap_fraction}}},
       {"parameters", parameters_json(ballast)},
       {"youngs_modulus", t.materials.at(engine::kReposeBallast).youngs_modulus},
-      {"materials", std::move(materials)},
-      {"interactions", std::move(interactions)},
+      {"materials", materials_json(t.materials)},
+      {"interactions", interactions_json(t.interactions, t.materials)},
       {"shape", config.shape},
       {"cylinder", {{"diameter", t.cylinder_diameter}, {"height", t.cylinder_height}, {"lift_speed", t.lift_speed}}},
       {"seed", t.seed},
@@ -133,11 +104,7 @@ void write_repose_result(const std::string& dir, const engine::ReposeResult& res
                          const std::string& config_bytes, const std::string& config_sha256) {
   // result.json goes last: once it exists, the folder is complete.
   write_file_atomically(dir, "config.json", config_bytes);
-  const std::vector<engine::WallSpec> walls = engine::repose_scene(config.test).walls;
-  for (const engine::ParticleSnapshot& snapshot : result.snapshots) {
-    const std::filesystem::path file = std::filesystem::path(dir) / snapshot_file(snapshot);
-    write_json_file(file.parent_path().string(), file.filename().string(), state_json(snapshot, config.test.templates, walls));
-  }
+  write_snapshots(dir, result.snapshots, config.test.templates, engine::repose_scene(config.test).walls);
   write_json_file(dir, "result.json", repose_result_to_json(result, config, config_sha256));
 }
 

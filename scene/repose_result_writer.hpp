@@ -6,6 +6,7 @@
 
 #include "engine/repose_test.hpp"
 #include "scene/repose_config.hpp"
+#include "scene/result_writer.hpp"
 
 namespace ballast::scene {
 
@@ -14,9 +15,6 @@ namespace ballast::scene {
 /// timings and the final particles.
 nlohmann::json repose_result_to_json(const engine::ReposeResult& result, const ReposeConfig& config,
                                      const std::string& config_sha256);
-
-/// Where a snapshot's state goes in the result folder: "snapshots/<label>.json".
-std::string snapshot_file(const engine::ParticleSnapshot& snapshot);
 
 /// Writes DIR/config.json (the config's bytes), DIR/snapshots/<label>.json (each a state_json) and then
 /// DIR/result.json, each complete or absent; result.json lists the snapshots.

@@ -1,10 +1,13 @@
 #include "scene/result_writer.hpp"
 
+#include <cctype>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
 #include <system_error>
 #include <variant>
+
+#include "scene/json_fields.hpp"
 
 namespace ballast::scene {
 
@@ -107,7 +110,17 @@ json walls_json(const std::vector<engine::WallSpec>& walls, const std::vector<en
                    {"height", tube->height}});
     } else {
       const auto& mesh = std::get<engine::MeshShape>(walls[w].shape);
-      wall.update({{"type", "mesh"}, {"stl", mesh.source}, {"displacement", vec3_json(moved)}});
+      wall.update({{"type", "mesh"}, {"displacement", vec3_json(moved)}});
+      if (!mesh.source.empty()) {
+        wall["stl"] = mesh.source;
+      } else {
+        // A mesh made in code (a sleeper prism) has no file to name: it travels with the state.
+        json vertices = json::array(), triangles = json::array();
+        for (const engine::Vec3& v : mesh.mesh.vertices) vertices.push_back(vec3_json(v));
+        for (const auto& t : mesh.mesh.triangles) triangles.push_back({t[0], t[1], t[2]});
+        wall["vertices"] = std::move(vertices);
+        wall["triangles"] = std::move(triangles);
+      }
     }
     out.push_back(std::move(wall));
   }
@@ -122,6 +135,35 @@ json state_json(const engine::ParticleSnapshot& snapshot, const std::vector<engi
           {"templates", templates_json(templates)},
           {"walls", walls_json(walls, snapshot.wall_displacements)},
           {"particles", particles_json(snapshot.particles, templates)}};
+}
+
+json materials_json(const std::vector<engine::Material>& materials) {
+  json out = json::object();
+  for (const engine::Material& m : materials) {
+    out[m.name] = {{"density", m.density}, {"youngs_modulus", m.youngs_modulus}, {"poisson_ratio", m.poisson_ratio}};
+  }
+  return out;
+}
+
+json interactions_json(const std::vector<engine::Interaction>& interactions, const std::vector<engine::Material>& materials) {
+  json out = json::array();
+  for (const engine::Interaction& i : interactions) {
+    json item = {{"materials", {materials.at(i.material_a).name, materials.at(i.material_b).name}},
+                 {"restitution", i.restitution},
+                 {"static_friction", i.static_friction},
+                 {"rolling_friction", i.rolling_friction}};
+    item.update(rolling_conventions_json(i));
+    out.push_back(std::move(item));
+  }
+  return out;
+}
+
+json parameters_json(const engine::Interaction& ballast) {
+  json out = {{"restitution", ballast.restitution},
+              {"static_friction", ballast.static_friction},
+              {"rolling_friction", ballast.rolling_friction}};
+  out.update(rolling_conventions_json(ballast));
+  return out;
 }
 
 json fill_json(const engine::FillResult& f) {
@@ -182,6 +224,20 @@ void write_result(const std::string& dir, const engine::RunResult& result, const
 
 void write_scene_copy(const std::string& dir, const std::string& scene_bytes) {
   write_file_atomically(dir, "scene.json", scene_bytes);
+}
+
+std::string snapshot_file(const engine::ParticleSnapshot& snapshot) {
+  std::string name;
+  for (char c : snapshot.label) name += (std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-') ? c : '_';
+  return "snapshots/" + name + ".json";
+}
+
+void write_snapshots(const std::string& dir, const std::vector<engine::ParticleSnapshot>& snapshots,
+                     const std::vector<engine::ClumpTemplate>& templates, const std::vector<engine::WallSpec>& walls) {
+  for (const engine::ParticleSnapshot& snapshot : snapshots) {
+    const std::filesystem::path file = std::filesystem::path(dir) / snapshot_file(snapshot);
+    write_json_file(file.parent_path().string(), file.filename().string(), state_json(snapshot, templates, walls));
+  }
 }
 
 }  // namespace ballast::scene

@@ -25,6 +25,13 @@ nlohmann::json state_json(const engine::ParticleSnapshot& snapshot, const std::v
 /// Particles that left the domain: id, time, position.
 nlohmann::json lost_particles_json(const std::vector<engine::LostParticle>& lost);
 /// What a rain fill produced, with its target and realised grading.
+/// Materials by name: density, Young's modulus, Poisson's ratio.
+nlohmann::json materials_json(const std::vector<engine::Material>& materials);
+/// Each interaction with its materials' names, its coefficients and the rolling conventions it ran under.
+nlohmann::json interactions_json(const std::vector<engine::Interaction>& interactions,
+                                 const std::vector<engine::Material>& materials);
+/// The ballast-ballast coefficients and their rolling conventions.
+nlohmann::json parameters_json(const engine::Interaction& ballast);
 nlohmann::json fill_json(const engine::FillResult& fill);
 
 /// The result of a run as the JSON document stored in result.json (see write_result for the fields).
@@ -39,6 +46,11 @@ void write_result(const std::string& dir, const engine::RunResult& result, const
                   const std::vector<engine::ClumpTemplate>& templates = {});
 
 /// Writes `bytes` as DIR/NAME (creating `dir`), complete or not at all. Throws std::runtime_error.
+/// Where a snapshot's state goes in the result folder: "snapshots/<label>.json".
+std::string snapshot_file(const engine::ParticleSnapshot& snapshot);
+/// Writes each snapshot to DIR/snapshots/<label>.json as a state_json (the walls where it stood).
+void write_snapshots(const std::string& dir, const std::vector<engine::ParticleSnapshot>& snapshots,
+                     const std::vector<engine::ClumpTemplate>& templates, const std::vector<engine::WallSpec>& walls);
 void write_file_atomically(const std::string& dir, const std::string& name, const std::string& bytes);
 /// Writes `doc` compactly as DIR/NAME (creating `dir`), complete or not at all. Throws std::runtime_error.
 void write_json_file(const std::string& dir, const std::string& name, const nlohmann::json& doc);

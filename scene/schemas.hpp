@@ -13,4 +13,7 @@ const std::string& repose_schema_text();
 /// The text of schemas/measured_data.schema.json (`ballast loop`'s measured data sets).
 const std::string& measured_data_schema_text();
 
+/// The text of schemas/lateral.schema.json (the lateral resistance test's CONFIG.json).
+const std::string& lateral_schema_text();
+
 }  // namespace ballast::scene

@@ -1,6 +1,7 @@
 #include "scene/state_reader.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -44,6 +45,32 @@ struct StateReader {
     return *it;
   }
 };
+
+// A mesh that travels with the state (one made in code, such as a sleeper prism), moved by its displacement.
+engine::MeshShape inline_mesh(const StateReader& r, const json& item, const std::string& pointer) {
+  const json& vertices = r.field(item, "vertices", pointer);
+  const json& triangles = r.field(item, "triangles", pointer);
+  if (!vertices.is_array() || vertices.empty()) r.fail(pointer + "/vertices", "expected a non-empty array");
+  if (!triangles.is_array() || triangles.empty()) r.fail(pointer + "/triangles", "expected a non-empty array");
+  engine::MeshShape mesh;
+  const engine::Vec3 d = item.contains("displacement") ? r.vec3(item["displacement"], pointer + "/displacement")
+                                                       : engine::Vec3::Zero();
+  for (std::size_t k = 0; k < vertices.size(); ++k)
+    mesh.mesh.vertices.push_back(r.vec3(vertices[k], pointer + "/vertices/" + std::to_string(k)) + d);
+  for (std::size_t k = 0; k < triangles.size(); ++k) {
+    const std::string p = pointer + "/triangles/" + std::to_string(k);
+    const json& t = triangles[k];
+    if (!t.is_array() || t.size() != 3) r.fail(p, "expected three vertex indices");
+    std::array<std::uint32_t, 3> corners{};
+    for (std::size_t c = 0; c < 3; ++c) {
+      if (!t[c].is_number_unsigned() || t[c].get<std::uint64_t>() >= vertices.size())
+        r.fail(p + "/" + std::to_string(c), "expected the index of a vertex");
+      corners[c] = static_cast<std::uint32_t>(t[c].get<std::uint64_t>());
+    }
+    mesh.mesh.triangles.push_back(corners);
+  }
+  return mesh;
+}
 
 std::vector<engine::ClumpTemplate> read_templates(const StateReader& r, const json& doc) {
   std::vector<engine::ClumpTemplate> templates;
@@ -142,6 +169,8 @@ std::vector<engine::WallSpec> read_walls(const StateReader& r, const json& doc, 
           engine::CylinderShape{r.vec3(r.field(item, "base", pointer), pointer + "/base"), axis.normalized(),
                                 r.positive(r.field(item, "radius", pointer), pointer + "/radius"),
                                 r.positive(r.field(item, "height", pointer), pointer + "/height")};
+    } else if (type == "mesh" && item.contains("vertices")) {
+      wall.shape = inline_mesh(r, item, pointer);
     } else if (type == "mesh") {
       const json& stl = r.field(item, "stl", pointer);
       if (!stl.is_string()) r.fail(pointer + "/stl", "expected a path");

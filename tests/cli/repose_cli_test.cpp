@@ -1,6 +1,8 @@
 // End-to-end: `ballast repose` on the scaled test, from CONFIG.json to the result folder.
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <string>
 
 #include "cli_test_support.hpp"
@@ -72,4 +74,52 @@ TEST_CASE("ballast repose refuses a bad config naming the field, and writes noth
   CHECK(outcome.exit_code == 2);
   CHECK_THAT(outcome.err, Catch::Contains("/cylinder") && Catch::Contains("lift_sped"));
   CHECK_FALSE(fs::exists(out_dir));
+}
+
+TEST_CASE("ballast lateral pushes a small bed's sleeper and writes the curve", "[cli][lateral]") {
+  TempDir temp("lateral");
+  const fs::path out_dir = temp.path / "push";
+  const Outcome outcome = run_ballast(temp, {"lateral", kData + "/lateral_small.json", "--out", out_dir.string()});
+  INFO("stderr: " << outcome.err);
+  REQUIRE(outcome.exit_code == 0);
+  CHECK(outcome.out == (out_dir / "result.json").string() + "\n");
+  for (const char* phase : {"fill: t = ", "lower: t = ", "crib: t = ", "settle: t = ", "push: t = "})
+    CHECK_THAT(outcome.err, Catch::Contains(phase));
+  const json r = json::parse(read_text(out_dir / "result.json"));
+  CHECK(r["test"] == "lateral");
+  REQUIRE(r["resistance"].size() == 3);
+  CHECK(r["resistance"][1]["displacement"] == 0.002);
+  CHECK(r["resistance"][1]["force"].get<double>() > 0.0);
+  CHECK(r["plateau"].get<double>() > 0.0);
+  // The faces' shares add up to the plateau's force.
+  const json& share = r["share"];
+  const double parts = share["base"].get<double>() + share["cribs"].get<double>() + share["shoulder"].get<double>() +
+                       share["top"].get<double>();
+  CHECK(parts == Approx(r["plateau"].get<double>()).epsilon(1e-9));
+  CHECK(r["acceptance"]["met"] == false);  // 10 kN is a full-size sleeper's, not a 0.3 m one's
+  CHECK(r["bed"]["sleepers"] == 1);
+  CHECK_THAT(r["bed"]["cell"].get<std::string>(), Catch::Contains("track-panel"));
+  CHECK(r["bed"]["bulk_density"]["whole_bed"].get<double>() > 1000.0);
+  CHECK(r["curve"]["displacement"].size() == r["curve"]["lateral_force"].size());
+  CHECK(r["config_sha256"].get<std::string>().size() == 64);
+  CHECK(r["engine_version"].is_string());
+  CHECK(r["parameters"].contains("rolling_lever"));  // the conventions it ran under
+  // curve.csv: a header and one row per sample.
+  const std::string csv = read_text(out_dir / "curve.csv");
+  CHECK(csv.rfind("time_s,displacement_m,lateral_force_N", 0) == 0);
+  CHECK(static_cast<std::size_t>(std::count(csv.begin(), csv.end(), '\n')) == r["curve"]["time"].size() + 1);
+  // The bed's snapshot carries the sleeper's triangles, so it renders without an STL file.
+  const json bed = json::parse(read_text(out_dir / "snapshots/bed.json"));
+  CHECK(bed["walls"][5]["type"] == "mesh");
+  CHECK(bed["walls"][5]["triangles"].size() == 12);
+}
+
+TEST_CASE("ballast lateral refuses a bed whose sleepers leave no crib, naming the field", "[cli][lateral]") {
+  TempDir temp("lateral-bad");
+  const fs::path config = temp.path / "bad.json";
+  std::ofstream(config) << R"({"bed": {"sleeper_spacing": 0.2}})";
+  const Outcome outcome = run_ballast(temp, {"lateral", config.string(), "--out", (temp.path / "out").string()});
+  CHECK(outcome.exit_code == 2);
+  CHECK_THAT(outcome.err, Catch::Contains("/bed/sleeper_spacing"));
+  CHECK_FALSE(fs::exists(temp.path / "out" / "result.json"));
 }

@@ -28,7 +28,7 @@ struct RunningServer {
   int port = 0;
   std::thread http;
   RunningServer(const std::string& name, const std::string& web_dir)
-      : dir(name), service({dir.db(), dir.data(), 1}), api(service, {8u << 20, dir.data(), web_dir}) {
+      : dir(name), service({dir.db(), dir.data(), 1}), api(service, {8u << 20, dir.data(), web_dir, {}, false}) {
     port = api.bind("127.0.0.1", 0);
     service.start();
     http = std::thread([this] { api.listen(); });
