@@ -9,6 +9,7 @@ add_library(ballast_jobs
   job_types.cpp
   loop_stages.cpp
   pipeline_plan.cpp
+  lateral_runner.cpp
   repose_runner.cpp
   run_files.cpp
   run_table.cpp

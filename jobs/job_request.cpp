@@ -9,6 +9,7 @@
 #include "loop/candidates.hpp"
 #include "scene/measured_data.hpp"
 #include "scene/json_fields.hpp"
+#include "scene/lateral_config.hpp"
 #include "scene/repose_config.hpp"
 #include "stats/errors.hpp"
 #include "stats/lab_repose.hpp"
@@ -75,6 +76,17 @@ void build_repose(const json& repose, const std::filesystem::path& stl_dir) {
   }
 }
 
+/// A lateral config built whole at submission, as build_repose does for a repose config.
+void build_lateral(const json& lateral, const std::filesystem::path& stl_dir) {
+  try {
+    (void)scene::parse_lateral_config(lateral, stl_dir.string());
+  } catch (const scene::SceneFileError& error) {
+    throw RequestError("/lateral" + error.pointer(), error.reason());
+  } catch (const std::exception& error) {
+    throw RequestError("/lateral", error.what());
+  }
+}
+
 void check_repose(const json& repose) {
   check_file_names(repose, "/repose");
   // A config that names files is built by check_request_files, which knows the server's STL folder; opening
@@ -86,6 +98,9 @@ json parameters_of(const json& doc) {
   json parameters = kDefaultParameters;
   if (doc.contains("repose") && doc["repose"].contains("parameters")) {
     parameters = with_defaults(doc["repose"]["parameters"], parameters);
+  }
+  if (doc.contains("lateral") && doc["lateral"].contains("parameters")) {
+    parameters = with_defaults(doc["lateral"]["parameters"], parameters);
   }
   if (doc.contains("parameters")) parameters = with_defaults(doc["parameters"], parameters);
   return parameters;
@@ -162,11 +177,22 @@ JobRequest normalise_request(const json& doc) {
   r.parameters = parameters_of(doc);
   // The runs' parameters live in "parameters"; the shared repose config keeps the rest.
   r.repose.erase("parameters");
+  r.lateral = doc.value("lateral", json::object());
+  r.lateral.erase("parameters");
   check_repose(run_config(r, r.parameters, base_seed(r)));
 
   json full = {{"kind", kind_name(r.kind)}, {"name", r.name}, {"priority", r.priority}, {"repose", r.repose}};
   if (r.kind == JobKind::Repose) {
     full["parameters"] = r.parameters;
+  }
+  if (r.kind == JobKind::Lateral) {
+    const json config = lateral_run_config(r, r.parameters, base_seed(r));
+    check_file_names(config, "/lateral");
+    // As for a repose config: one that names files is built against the server's STL folder.
+    if (scene::repose_config_files(config).empty()) build_lateral(config, std::filesystem::path());
+    full.erase("repose");
+    full["parameters"] = r.parameters;
+    full["lateral"] = r.lateral;
   }
   if (r.kind == JobKind::Verification || r.kind == JobKind::Calibration) {
     if (doc.contains("lab") && doc.contains("target")) {
@@ -257,6 +283,13 @@ void check_request_files(const JobRequest& request, const std::filesystem::path&
     }
     if (names_files) build_data_set(request.full.at("data"), stl_dir);
   }
+  if (request.kind == JobKind::Lateral) {
+    const json lateral = lateral_run_config(request, request.parameters, base_seed(request));
+    if (scene::repose_config_files(lateral).empty()) return;
+    check_files_in(lateral, stl_dir, "/lateral");
+    build_lateral(lateral, stl_dir);
+    return;
+  }
   const json config = run_config(request, request.parameters, base_seed(request));
   if (scene::repose_config_files(config).empty()) return;
   check_files_in(config, stl_dir, "/repose");
@@ -277,6 +310,16 @@ json run_config(const JobRequest& request, const json& parameters, std::int64_t 
   return config;
 }
 
-std::int64_t base_seed(const JobRequest& request) { return request.repose.value("seed", std::int64_t{1}); }
+json lateral_run_config(const JobRequest& request, const json& parameters, std::int64_t seed) {
+  json config = request.lateral;
+  config["parameters"] = parameters;
+  config["seed"] = seed;
+  return config;
+}
+
+std::int64_t base_seed(const JobRequest& request) {
+  const json& config = request.kind == JobKind::Lateral ? request.lateral : request.repose;
+  return config.value("seed", std::int64_t{1});
+}
 
 }  // namespace ballast::jobs

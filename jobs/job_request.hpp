@@ -48,6 +48,7 @@ struct JobRequest {
   std::int64_t priority = 0;
   nlohmann::json full;    ///< every default filled in
   nlohmann::json repose;  ///< the repose config shared by every run
+  nlohmann::json lateral;  ///< a lateral job's test config (its runs' parameters and seed put in per run)
   nlohmann::json parameters;  ///< restitution, static_friction, rolling_friction (and rolling_model)
   std::vector<FactorSpec> factors;  ///< calibration
   TargetSpec target;                ///< verification and calibration
@@ -75,7 +76,10 @@ JobRequest stored_request(const std::string& full_json);
 /// The repose config of one run: the shared config with the run's parameters and seed.
 nlohmann::json run_config(const JobRequest& request, const nlohmann::json& parameters, std::int64_t seed);
 
-/// The seed of the shared repose config (its "seed", default 1).
+/// The lateral config of a lateral job's run: its config with the run's parameters and seed.
+nlohmann::json lateral_run_config(const JobRequest& request, const nlohmann::json& parameters, std::int64_t seed);
+
+/// The seed of the shared repose config (its "seed", default 1; a lateral job's, its lateral config's).
 std::int64_t base_seed(const JobRequest& request);
 
 }  // namespace ballast::jobs

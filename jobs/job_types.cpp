@@ -8,7 +8,7 @@
 namespace ballast::jobs {
 
 namespace {
-constexpr std::array<const char*, 4> kKinds = {"repose", "verification", "calibration", "loop"};
+constexpr std::array<const char*, 5> kKinds = {"repose", "verification", "calibration", "loop", "lateral"};
 constexpr std::array<const char*, 5> kStates = {"queued", "running", "succeeded", "failed", "cancelled"};
 
 template <typename E, std::size_t N>

@@ -8,13 +8,13 @@
 namespace ballast::jobs {
 
 /// What a job does.
-enum class JobKind : std::uint8_t { Repose, Verification, Calibration, Loop };
+enum class JobKind : std::uint8_t { Repose, Verification, Calibration, Loop, Lateral };
 /// Where a job is in its life; succeeded, failed and cancelled are final.
 enum class JobState : std::uint8_t { Queued, Running, Succeeded, Failed, Cancelled };
 /// Where a run (one DEM repose test) is.
 enum class RunState : std::uint8_t { Queued, Running, Succeeded, Failed, Cancelled };
 
-/// "repose", "verification", "calibration", "loop".
+/// "repose", "verification", "calibration", "loop", "lateral".
 const char* kind_name(JobKind kind);
 /// The kind of a name; nullopt for an unknown one.
 std::optional<JobKind> parse_kind(const std::string& name);

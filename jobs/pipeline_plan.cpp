@@ -50,6 +50,7 @@ std::string first_stage(JobKind kind) {
     case JobKind::Verification: return "verification";
     case JobKind::Calibration: return "design";
     case JobKind::Loop: return "predictions";
+    case JobKind::Lateral: return "single";
   }
   return "single";
 }
@@ -58,6 +59,11 @@ std::vector<RunPlan> first_stage_runs(const JobRequest& r) {
   const std::int64_t seed = base_seed(r);
   if (r.kind == JobKind::Repose) {
     return {{"single", r.parameters.dump(), seed, run_config(r, r.parameters, seed).dump(), "{}"}};
+  }
+  if (r.kind == JobKind::Lateral) {
+    // The run's input says which test it is, so a worker or a Slurm task needs no job to know (run_test).
+    const json input = {{"lateral", lateral_run_config(r, r.parameters, seed)}};
+    return {{"single", r.parameters.dump(), seed, input.dump(), "{}"}};
   }
   if (r.kind == JobKind::Verification) return verification_runs(r, r.parameters);
   if (r.kind == JobKind::Loop) return loop_prediction_runs(r);
@@ -93,7 +99,7 @@ std::vector<RunPlan> first_stage_runs(const JobRequest& r) {
 }
 
 std::int64_t planned_run_count(const JobRequest& r) {
-  if (r.kind == JobKind::Repose) return 1;
+  if (r.kind == JobKind::Repose || r.kind == JobKind::Lateral) return 1;
   if (r.kind == JobKind::Verification) return r.verification.repeats;
   if (r.kind == JobKind::Loop) return loop_planned_run_count(r);
   const std::int64_t design = static_cast<std::int64_t>(design_of(r).coded.rows()) *

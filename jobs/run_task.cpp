@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "engine/errors.hpp"
+#include "jobs/lateral_runner.hpp"
 #include "jobs/run_files.hpp"
 
 namespace ballast::jobs {
@@ -87,7 +88,7 @@ void run_task(const TaskOptions& options) {
     RunOutcome outcome;
     // As the service's workers do: whatever the run throws, but a stop, is a failed run with the reason.
     try {
-      outcome = run_repose(config, options.data_dir, run_id, options.stop, progress,
+      outcome = run_test(config, options.data_dir, run_id, options.stop, progress,
                            ReposeRunSettings{options.threads, options.checkpoint_interval});
     } catch (const engine::RunCancelled&) {
       throw;

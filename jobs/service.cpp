@@ -17,6 +17,7 @@
 #include "jobs/data_folder.hpp"
 #include "jobs/errors.hpp"
 #include "jobs/fault_points.hpp"
+#include "jobs/lateral_runner.hpp"
 #include "jobs/pipeline.hpp"
 #include "stats/errors.hpp"
 
@@ -220,7 +221,7 @@ void Service::execute(const RunRow& run) {
   // Whatever the run throws becomes a failed run with the reason; the worker goes on to the next.
   try {
     outcome =
-        run_repose(json::parse(run.input), options_.data_dir, run.id, flag.get(), [&](const RunProgress& p) {
+        run_test(json::parse(run.input), options_.data_dir, run.id, flag.get(), [&](const RunProgress& p) {
           std::lock_guard lock(runs_mutex_);
           running_[run.id].progress = p;
         }, ReposeRunSettings{threads_per_run_, options_.checkpoint_interval});
@@ -326,6 +327,10 @@ void Service::start_next_stage(const JobRow& job, const JobRequest& request, con
     const RunRow& run = runs.at(0);
     if (run.state != RunState::Succeeded) {
       store_.finish_job(job.id, JobState::Failed, "", "run " + std::to_string(run.id) + " " + state_name(run.state) + ": " + run.error);
+      return;
+    }
+    if (job.kind == JobKind::Lateral) {
+      store_.finish_job(job.id, JobState::Succeeded, lateral_job_result(run, store_.run_result(run.id)).dump(), "");
       return;
     }
     const json result = {{"run_id", run.id}, {"heap", run.heap},

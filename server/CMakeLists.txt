@@ -1,6 +1,6 @@
 # The HTTP edge of the job service: routes under /api/v1 (cpp-httplib), requests validated against
 # schemas/ (valijson through scene::SchemaValidator), errors as RFC 9457 problem+json, mapped in one place.
-set(SERVER_SCHEMAS job_request repose_job verification_job calibration_job loop_job)
+set(SERVER_SCHEMAS job_request repose_job verification_job calibration_job loop_job lateral_job)
 foreach(name ${SERVER_SCHEMAS})
   string(TOUPPER ${name} upper)
   set(file ${PROJECT_SOURCE_DIR}/schemas/${name}.schema.json)

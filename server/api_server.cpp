@@ -138,7 +138,7 @@ Reply list_jobs(Context& c, const httplib::Request& req) {
   }
   if (req.has_param("kind")) {
     q.kind = jobs::parse_kind(req.get_param_value("kind"));
-    if (!q.kind) bad_parameter("kind", "must be repose, verification or calibration");
+    if (!q.kind) bad_parameter("kind", "must be repose, verification, calibration, loop or lateral");
   }
   q.limit = whole_parameter(req, "limit", 50, 1, 500);
   q.offset = whole_parameter(req, "offset", 0, 0, std::int64_t{1} << 40);

@@ -23,7 +23,9 @@ const scene::SchemaValidator& validator(const std::string& name) {
   static const std::unique_ptr<scene::SchemaValidator> verification = compile("verification_job.schema.json");
   static const std::unique_ptr<scene::SchemaValidator> calibration = compile("calibration_job.schema.json");
   static const std::unique_ptr<scene::SchemaValidator> loop = compile("loop_job.schema.json");
+  static const std::unique_ptr<scene::SchemaValidator> lateral = compile("lateral_job.schema.json");
   if (name == "loop") return *loop;
+  if (name == "lateral") return *lateral;
   if (name == "repose") return *repose;
   if (name == "verification") return *verification;
   if (name == "calibration") return *calibration;

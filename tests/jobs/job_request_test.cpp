@@ -76,3 +76,25 @@ TEST_CASE("what a schema cannot check is refused with the pointer", "[jobs][requ
   CHECK(pointer_of({{"kind", "repose"}, {"repose", {{"shape", "no_such_stone"}}}}).rfind("/repose", 0) == 0);
   CHECK(pointer_of({{"kind", "calibration"}, {"verification", {{"repeats", 1}}}}) == "/verification/repeats");
 }
+
+TEST_CASE("a lateral request keeps its config, takes the job's parameters and names a bad field", "[jobs][request][lateral]") {
+  const JobRequest r = normalise_request({{"kind", "lateral"},
+                                          {"parameters", {{"static_friction", 0.6}}},
+                                          {"lateral", {{"seed", 4}, {"push", {{"speed", 0.002}}}}}});
+  CHECK(r.kind == JobKind::Lateral);
+  CHECK(r.full["lateral"]["push"]["speed"] == 0.002);
+  CHECK_FALSE(r.full.contains("repose"));
+  CHECK(base_seed(r) == 4);
+  const json config = lateral_run_config(r, r.parameters, 4);
+  CHECK(config["parameters"]["static_friction"] == 0.6);
+  CHECK(config["parameters"]["restitution"] == 0.72);  // the paper's optimum for what the job does not give
+  CHECK(planned_run_count(r) == 1);
+  CHECK(first_stage(JobKind::Lateral) == "single");
+  CHECK(stored_request(r.full.dump()).full == r.full);
+  try {
+    normalise_request({{"kind", "lateral"}, {"lateral", {{"bed", {{"sleeper_spacing", 0.3}}}}}});
+    FAIL("accepted a bed whose sleepers leave no crib");
+  } catch (const RequestError& e) {
+    CHECK(e.pointer() == "/lateral/bed/sleeper_spacing");
+  }
+}

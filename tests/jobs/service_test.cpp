@@ -128,3 +128,42 @@ TEST_CASE("cancel stops a running job within a second and drops its queued runs"
   CHECK_THROWS_AS(service.cancel(id), Conflict);
   CHECK(service.store().job(id)->state == JobState::Cancelled);
 }
+
+TEST_CASE("a lateral job pushes a small bed's sleeper on a worker and stores the curve", "[jobs][service][lateral]") {
+  ServiceDir dir("service-lateral");
+  Service service({dir.db(), dir.data(), 1});
+  service.start();
+  const std::int64_t id = service.submit(normalise_request(job_data("tiny_lateral_job.json")));
+  std::string phases;
+  REQUIRE(wait_for(
+      [&] {
+        for (const RunningRun& r : service.running_runs(id)) {
+          if (phases.find(r.progress.phase) == std::string::npos) phases += r.progress.phase + " ";
+        }
+        return is_final(service.store().job(id)->state);
+      },
+      180));
+  const JobRow job = *service.store().job(id);
+  INFO(job.error);
+  REQUIRE(job.state == JobState::Succeeded);
+  CHECK(job.kind == JobKind::Lateral);
+  const auto runs = service.store().runs_of(id);
+  REQUIRE(runs.size() == 1);
+  // The run's input names its test, so a Slurm task can run it without the job.
+  const json input = json::parse(runs[0].input);
+  REQUIRE(input.contains("lateral"));
+  CHECK(input["lateral"]["seed"] == 2);
+  CHECK(input["lateral"]["parameters"]["static_friction"] == 0.56);
+  const json result = json::parse(service.store().run_result(runs[0].id));
+  CHECK(result["test"] == "lateral");
+  CHECK(result["curve"]["lateral_force"].size() >= 15);
+  CHECK(std::filesystem::exists(std::filesystem::path(dir.data()) / result.at("result_folder").get<std::string>() /
+                                "curve.csv"));
+  const json summary = json::parse(job.result);
+  CHECK(summary["run_id"] == runs[0].id);
+  REQUIRE(summary["resistance"].size() == 2);
+  CHECK(summary["resistance"][1]["force"].get<double>() > 0.0);
+  CHECK(summary["plateau"].get<double>() > 0.0);
+  CHECK(summary["bed"]["bulk_density"].contains("surface_layer"));
+  CHECK_THAT(phases, Catch::Contains("push"));
+}

@@ -210,3 +210,32 @@ TEST_CASE("a tiny calibration end to end: 15 runs, a surface with its ANOVA, an 
     CHECK(fs::is_regular_file(folder / "snapshots" / "final.json"));
   }
 }
+
+TEST_CASE("a lateral job over HTTP: submitted as curl would, its curve at GET /runs/{id}", "[e2e][lateral]") {
+  test::ServiceDir dir("e2e-lateral");
+  test::ServerProcess server(dir.db(), dir.data(), (dir.path / "serve.log").string());
+  httplib::Client c("127.0.0.1", server.port());
+  c.set_read_timeout(30, 0);
+  // A bed whose sleepers leave no crib is refused at once, naming the field.
+  check_problem(c.Post("/api/v1/jobs", R"({"kind": "lateral", "lateral": {"bed": {"sleeper_spacing": 0.3}}})",
+                       "application/json"),
+                400, "/lateral/bed/sleeper_spacing");
+  check_problem(c.Post("/api/v1/jobs", R"({"kind": "lateral", "lateral": {"push": {"speed": -1}}})", "application/json"),
+                400, "/lateral/push/speed");
+  const auto posted = c.Post("/api/v1/jobs", test::job_data("tiny_lateral_job.json").dump(), "application/json");
+  REQUIRE(posted);
+  REQUIRE(posted->status == 201);
+  const std::string url = json::parse(posted->body).at("url");
+  const json job = wait_final(c, url, 240);
+  INFO(job.dump());
+  REQUIRE(job.at("state") == "succeeded");
+  CHECK(job.at("kind") == "lateral");
+  const json& result = job.at("result");
+  CHECK(result.at("plateau").get<double>() > 0.0);
+  const std::int64_t run_id = result.at("run_id");
+  const json run = get(c, "/api/v1/runs/" + std::to_string(run_id));
+  const json& curve = run.at("result").at("curve");
+  CHECK(curve.at("displacement").size() == curve.at("lateral_force").size());
+  CHECK(curve.at("displacement").size() >= 15);
+  CHECK(run.at("result").at("share").contains("shoulder"));
+}
