@@ -8,7 +8,8 @@
 //
 // Checks: the job list shows the job with its progress; the job page shows the 15 design runs, the ANOVA table
 // (Table 4) with the server's figures, a 3D surface and a contour plot, and heap pictures that loaded; the form,
-// submitted with a bad restitution, shows the server's error beside that field. Screenshots go to --artifacts.
+// submitted with a bad restitution, shows the server's error beside that field; a lateral job run live on a
+// server of its own shows its force-displacement curve and readings. Screenshots go to --artifacts.
 import { spawn } from 'node:child_process';
 import fs from 'node:fs';
 import { createRequire } from 'node:module';
@@ -87,11 +88,14 @@ fs.cpSync(fixtureData, data, { recursive: true });
 
 // ---- the server -------------------------------------------------------------------------------------------
 
-/** `ballast serve` on a free loopback port (--port 0), no workers: the fixture's job is finished. */
-function startServer() {
-  const log = fs.openSync(path.join(args.artifacts, 'serve.log'), 'w');
-  const child = spawn(args.ballast, ['serve', '--db', db, '--data', data, '--port', '0', '--workers', '0', '--web', path.resolve(args.web)],
-    { stdio: ['ignore', log, 'pipe'] });
+/**
+ * `ballast serve` on a free loopback port (--port 0); by default on the fixture's copy with no workers (its job
+ * is finished).
+ */
+function startServer({ dbFile = db, dataDir = data, workers = 0, logName = 'serve.log' } = {}) {
+  const log = fs.openSync(path.join(args.artifacts, logName), 'w');
+  const child = spawn(args.ballast, ['serve', '--db', dbFile, '--data', dataDir, '--port', '0', '--workers', String(workers),
+    '--web', path.resolve(args.web)], { stdio: ['ignore', log, 'pipe'] });
   return new Promise((resolve, reject) => {
     let text = '';
     const timer = setTimeout(() => { child.kill('SIGKILL'); reject(new Error(`ballast serve did not start in 20 s:\n${text}`)); }, 20000);
@@ -282,6 +286,43 @@ try {
     const after = await api('/jobs');
     assert(after.total === jobs.total, `${after.total} jobs, ${jobs.total} before`);
   });
+  // ---- a lateral job, run live on a server of its own with a worker ----------------------------------------
+  await check('a lateral job\'s page plots the force against the displacement with its readings and the bed', async () => {
+    const lateral = await startServer({ dbFile: path.join(work, 'lateral.db'), dataDir: path.join(work, 'lateral-data'), workers: 1,
+      logName: 'serve-lateral.log' });
+    try {
+      const request = fs.readFileSync(new URL('../data/jobs/tiny_lateral_job.json', import.meta.url), 'utf8');
+      const created = await (await fetch(`${lateral.base}/api/v1/jobs`, { method: 'POST', headers: { 'Content-Type': 'application/json' }, body: request })).json();
+      let job;
+      for (let waited = 0; waited < 240; waited += 1) {
+        job = await (await fetch(`${lateral.base}${created.url}`)).json();
+        if (['succeeded', 'failed', 'cancelled'].includes(job.state)) break;
+        await new Promise((resolve) => setTimeout(resolve, 1000));
+      }
+      assert(job.state === 'succeeded', `the lateral job ended ${job.state}: ${job.error}`);
+      await page.goto(`${lateral.base}/job.html?id=${job.id}`);
+      await page.waitForFunction(() => document.querySelector('#lateral-plot')?.data?.length >= 4, null, { timeout: 20000 });
+      const drawn = await page.evaluate(() => {
+        const traces = document.querySelector('#lateral-plot').data;
+        return { names: traces.map((t) => t.name), points: traces[0].x.length };
+      });
+      for (const name of ['total', 'base', 'cribs', 'shoulder', 'readings']) assert(drawn.names.includes(name), `no ${name} trace: ${drawn.names}`);
+      const run = await (await fetch(`${lateral.base}/api/v1/runs/${job.result.run_id}`)).json();
+      assert(drawn.points === run.result.curve.displacement.length, `${drawn.points} points, the curve has ${run.result.curve.displacement.length}`);
+      const readings = await page.locator('#lateral-readings tbody tr').count();
+      assert(readings === job.result.resistance.length + 1, `${readings} rows, expected the readings and the plateau`);
+      const bed = await page.locator('#lateral-bed').innerText();
+      assert(bed.includes('kg/m³') && bed.includes('shoulder'), `the bed facts read: ${bed}`);
+      assert(await page.locator('#angles-card').isHidden(), 'a lateral job shows the angle card');
+      const figure = await page.locator('[data-figure="resistance-2mm"] .value').innerText();
+      const at2 = job.result.resistance.find((r) => r.displacement === 0.002);
+      assert(figure === `${at2.force.toFixed(1)} N`, `the summary says ${figure}, the job ${at2.force}`);
+      await page.locator('#lateral-card').screenshot({ path: path.join(args.artifacts, 'job-lateral.png') });
+    } finally {
+      lateral.child.kill('SIGTERM');
+    }
+  });
+
   await check('no script errors and no failed requests on the pages', async () => {
     assert(pageErrors.length === 0, pageErrors.join('\n'));
   });

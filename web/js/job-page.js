@@ -3,7 +3,7 @@
 // Polls while the job runs.
 import { ApiError, FINAL_STATES, fetchWithToken, getJson, postJson, snapshotUrl } from './api.js';
 import { deg, duration, el, num, parameterLabel, progressBar, pValue, stateBadge, term, when } from './format.js';
-import { drawAngles, drawContour, drawSurface, havePlotly, haveWebGl, plotMessage, settingText } from './plots.js';
+import { drawAngles, drawContour, drawLateral, drawSurface, havePlotly, haveWebGl, plotMessage, settingText } from './plots.js';
 import { gridValues, verifiedPredictor } from './surface-model.js';
 
 const POLL_MS = 2000;
@@ -11,7 +11,7 @@ const PARAMETERS = ['restitution', 'static_friction', 'rolling_friction'];
 const $ = (selector) => document.querySelector(selector);
 const jobId = Number(new URLSearchParams(location.search).get('id'));
 
-const state = { job: null, runs: [], surface: null, model: null, heapRun: null, heapKey: '' };
+const state = { job: null, runs: [], surface: null, model: null, heapRun: null, heapKey: '', lateralRun: null };
 
 // ---- header and summary ---------------------------------------------------------------------------------
 
@@ -71,6 +71,11 @@ function renderSummary() {
     if (report.t_test) figures.push(figure('t test', `p = ${pValue(report.t_test.p)}`, report.t_test.p >= (report.equivalence?.alpha ?? 0.05) ? 'no significant difference' : 'significantly different'));
   }
   if (job.kind === 'repose' && job.result) figures.push(figure('Angle of repose', deg(job.result.angle_of_repose_deg), job.result.heap === false ? 'no heap' : null));
+  if (job.kind === 'lateral' && job.result) {
+    const at2 = job.result.resistance.find((r) => r.displacement === 0.002);
+    if (at2) figures.push(figure('Resistance at 2 mm', `${num(at2.force, 1)} N`, `line over ${num(at2.window[0] * 1000, 1)}–${num(at2.window[1] * 1000, 1)} mm`, { 'data-figure': 'resistance-2mm' }));
+    figures.push(figure('Plateau', `${num(job.result.plateau, 1)} N`, `mean from ${num(job.result.plateau_from ?? 0, 1)} mm`));
+  }
   $('#figures').replaceChildren(...figures);
   const status = job.result?.optimum_status ?? state.surface?.optimum?.status;
   const reached = state.surface?.optimum?.target_reached ?? true;
@@ -151,9 +156,11 @@ function renderRuns() {
 
 function renderAngles() {
   const node = $('#angles-plot');
-  // A loop's runs are conditions and candidates, not tries at one target: its card shows them instead.
-  $('#angles-card').hidden = state.job?.kind === 'loop';
-  if (state.job?.kind === 'loop') return;
+  // A loop's runs are conditions and candidates, not tries at one target: its card shows them instead; a
+  // lateral test measures no angle.
+  const noAngles = state.job?.kind === 'loop' || state.job?.kind === 'lateral';
+  $('#angles-card').hidden = noAngles;
+  if (noAngles) return;
   if (!havePlotly()) return plotMessage(node, 'plotly.js is missing: run scripts/setup (it installs web/node_modules).');
   if (!state.runs.length) return plotMessage(node, 'No runs yet.');
   drawAngles(node, state.runs, target());
@@ -332,6 +339,36 @@ function renderVerification() {
   $('#verification-verdict').replaceChildren(el('div', { class: `callout ${eq?.equivalent ? '' : 'warn'}` }, verdicts.join(' ')));
 }
 
+// ---- lateral: the sleeper pushed through its bed ---------------------------------------------------------
+
+async function renderLateral() {
+  const result = state.job?.kind === 'lateral' ? state.job.result : null;
+  $('#lateral-card').hidden = !result;
+  if (!result) return;
+  if (!state.lateralRun) state.lateralRun = await getJson(`/runs/${result.run_id}`);
+  const run = state.lateralRun.result;
+  const node = $('#lateral-plot');
+  if (!havePlotly()) plotMessage(node, 'plotly.js is missing: run scripts/setup (it installs web/node_modules).');
+  else drawLateral(node, run.curve, run.resistance);
+  const share = run.share;
+  const fraction = (f) => (f === null || f === undefined ? '–' : `${Math.round(f * 100)}%`);
+  $('#lateral-readings').replaceChildren(
+    el('thead', {}, el('tr', {}, el('th', {}, 'at'), el('th', { class: 'num' }, 'resistance'), el('th', { class: 'num' }, 'slope'))),
+    el('tbody', {}, ...run.resistance.map((r) => el('tr', {},
+      el('td', {}, `${num(r.displacement * 1000, 1)} mm`), el('td', { class: 'num' }, `${num(r.force, 1)} N`),
+      el('td', { class: 'num' }, `${num(r.slope / 1000, 2)} N/mm`))),
+    el('tr', {}, el('td', {}, 'plateau'), el('td', { class: 'num' }, `${num(run.plateau, 1)} N`), el('td', {}, ''))));
+  const density = run.bed.bulk_density;
+  const acceptance = run.acceptance;
+  const fact = (label, value) => el('tr', {}, el('th', {}, label), el('td', {}, value));
+  $('#lateral-bed').replaceChildren(el('tbody', {},
+    fact('Share over the plateau', `base ${fraction(share.base_fraction)} · cribs ${fraction(share.cribs_fraction)} · shoulder ${fraction(share.shoulder_fraction)}`),
+    fact('Surface layer', `${num(density.surface_layer, 0)} kg/m³ (target ${num(density.target_surface_layer, 0)})`),
+    fact('Whole bed', `${num(density.whole_bed, 0)} kg/m³ · ${run.bed.clump_count} clumps`),
+    fact('Acceptance at 2 mm', `${num(acceptance.resistance_at_2mm, 0)} N (${acceptance.source}): ${acceptance.met === null ? 'not read' : acceptance.met ? 'met' : 'not met'}`),
+    fact('Cell', run.bed.cell)));
+}
+
 // ---- loop: the model against measured data ---------------------------------------------------------------
 
 const OBSERVABLES = { angle_of_repose_deg: ['angle', '°', 1], height_m: ['H', 'cm', 100], mean_radius_m: ['mean L', 'cm', 100] };
@@ -402,9 +439,16 @@ function selectHeapRun(runId, scroll = false) {
 }
 
 function renderHeapOptions() {
+  // A lateral run keeps the bed ready to push and the bed after it, not a heap's moments.
+  const moments = $('#heap-time');
+  if (state.job?.kind === 'lateral' && !moments.querySelector('option[value="bed"]')) {
+    moments.replaceChildren(el('option', { value: 'bed' }, 'bed, ready to push'), el('option', { value: 'final', selected: '' }, 'after the push'));
+    moments.value = 'final';
+    $('#heaps-card h2').textContent = 'Bed';
+  }
   const runs = heapRuns();
   const select = $('#heap-run');
-  const options = runs.map((r) => el('option', { value: r.id }, `${runLabel(r)} · run #${r.id}${r.heap ? ` · ${deg(r.angle_of_repose_deg)}` : ' · no heap'}`));
+  const options = runs.map((r) => el('option', { value: r.id }, `${runLabel(r)} · run #${r.id}${state.job?.kind === 'lateral' ? '' : r.heap ? ` · ${deg(r.angle_of_repose_deg)}` : ' · no heap'}`));
   if (select.options.length !== options.length) select.replaceChildren(...options);
   if (state.heapRun === null && runs.length) {
     const first = runs.find((r) => r.stage === 'verification' && r.heap) ?? runs.find((r) => r.heap) ?? runs[0];
@@ -487,6 +531,7 @@ async function refresh() {
   renderSummary();
   renderVerification();
   renderLoop();
+  await renderLateral();
 }
 
 async function poll() {

@@ -159,3 +159,33 @@ export function settingText(setting) {
   const parts = Object.entries(setting.actual).map(([letter, value]) => `${letter} ${num(value, 3)}`);
   return `${parts.join(', ')} → ${deg(setting.predicted_deg)}`;
 }
+
+/**
+ * A lateral test's curve: the bed's resistance against the sleeper's displacement (mm), its split by the
+ * sleeper's faces (base, cribs, shoulder) dashed, and the readings as markers.
+ */
+export function drawLateral(node, curve, readings) {
+  const mm = curve.displacement.map((d) => d * 1000);
+  const line = (name, values, style) => ({
+    type: 'scatter', mode: 'lines', name, x: mm, y: values, line: style,
+    hovertemplate: `${name} %{y:.1f} N at %{x:.2f} mm<extra></extra>`,
+  });
+  const traces = [
+    line('total', curve.lateral_force, { color: '#1f5f99', width: 2.5 }),
+    line('base', curve.base, { color: '#d9730d', width: 1.4, dash: 'dash' }),
+    line('cribs', curve.cribs, { color: '#1e7b4f', width: 1.4, dash: 'dash' }),
+    line('shoulder', curve.shoulder, { color: '#8e44ad', width: 1.4, dash: 'dash' }),
+  ];
+  if (readings?.length) {
+    traces.push({
+      type: 'scatter', mode: 'markers', name: 'readings', x: readings.map((r) => r.displacement * 1000),
+      y: readings.map((r) => r.force), marker: { size: 10, color: '#e4572e', symbol: 'diamond', line: { color: '#fff', width: 1 } },
+      hovertemplate: 'at %{x:.1f} mm: %{y:.1f} N<extra></extra>',
+    });
+  }
+  window.Plotly.react(node, traces, {
+    font: FONT, margin: { l: 60, r: 20, t: 20, b: 50 }, height: 380, legend: { orientation: 'h', y: -0.2 },
+    xaxis: { title: { text: 'lateral displacement of the sleeper (mm)' }, zeroline: false },
+    yaxis: { title: { text: 'lateral resistance (N)' }, rangemode: 'tozero' },
+  }, CONFIG);
+}
