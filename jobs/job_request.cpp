@@ -185,14 +185,16 @@ JobRequest normalise_request(const json& doc) {
   if (r.kind == JobKind::Repose) {
     full["parameters"] = r.parameters;
   }
-  if (r.kind == JobKind::Lateral) {
+  if (r.kind == JobKind::Lateral || (r.kind == JobKind::Calibration && doc.contains("lateral"))) {
     const json config = lateral_run_config(r, r.parameters, base_seed(r));
     check_file_names(config, "/lateral");
     // As for a repose config: one that names files is built against the server's STL folder.
     if (scene::repose_config_files(config).empty()) build_lateral(config, std::filesystem::path());
+    full["lateral"] = r.lateral;
+  }
+  if (r.kind == JobKind::Lateral) {
     full.erase("repose");
     full["parameters"] = r.parameters;
-    full["lateral"] = r.lateral;
   }
   if (r.kind == JobKind::Verification || r.kind == JobKind::Calibration) {
     if (doc.contains("lab") && doc.contains("target")) {
@@ -283,13 +285,14 @@ void check_request_files(const JobRequest& request, const std::filesystem::path&
     }
     if (names_files) build_data_set(request.full.at("data"), stl_dir);
   }
-  if (request.kind == JobKind::Lateral) {
+  if (request.full.contains("lateral")) {
     const json lateral = lateral_run_config(request, request.parameters, base_seed(request));
-    if (scene::repose_config_files(lateral).empty()) return;
-    check_files_in(lateral, stl_dir, "/lateral");
-    build_lateral(lateral, stl_dir);
-    return;
+    if (!scene::repose_config_files(lateral).empty()) {
+      check_files_in(lateral, stl_dir, "/lateral");
+      build_lateral(lateral, stl_dir);
+    }
   }
+  if (request.kind == JobKind::Lateral) return;
   const json config = run_config(request, request.parameters, base_seed(request));
   if (scene::repose_config_files(config).empty()) return;
   check_files_in(config, stl_dir, "/repose");
@@ -320,6 +323,10 @@ json lateral_run_config(const JobRequest& request, const json& parameters, std::
 std::int64_t base_seed(const JobRequest& request) {
   const json& config = request.kind == JobKind::Lateral ? request.lateral : request.repose;
   return config.value("seed", std::int64_t{1});
+}
+
+bool ends_with_lateral(const JobRequest& request) {
+  return request.kind == JobKind::Calibration && request.full.contains("lateral");
 }
 
 }  // namespace ballast::jobs

@@ -79,6 +79,9 @@ nlohmann::json run_config(const JobRequest& request, const nlohmann::json& param
 /// The lateral config of a lateral job's run: its config with the run's parameters and seed.
 nlohmann::json lateral_run_config(const JobRequest& request, const nlohmann::json& parameters, std::int64_t seed);
 
+/// Whether a calibration ends with a lateral resistance test at its optimum (its request has "lateral").
+bool ends_with_lateral(const JobRequest& request);
+
 /// The seed of the shared repose config (its "seed", default 1; a lateral job's, its lateral config's).
 std::int64_t base_seed(const JobRequest& request);
 

@@ -36,6 +36,10 @@ CalibrationAnalysis analyse_design(const JobRequest& request, const std::vector<
 /// The verification runs at `parameters`: `repeats` seeds different from every design run's.
 std::vector<RunPlan> verification_runs(const JobRequest& request, const nlohmann::json& parameters);
 
+/// A calibration's last stage when its request asks for it: one lateral resistance test at `parameters`
+/// (the optimum), with its lateral config's seed.
+std::vector<RunPlan> lateral_stage_runs(const JobRequest& request, const nlohmann::json& parameters);
+
 /// The verification report: each angle, mean and sd, the t test against the lab (Welch against the lab
 /// angles when raw lab data were given, else one-sample against the target mean; its name is stated), the
 /// interval of the difference and TOST within the margin. Throws stats::InputError with fewer than 2 heaps.

@@ -61,9 +61,9 @@ std::vector<RunPlan> first_stage_runs(const JobRequest& r) {
     return {{"single", r.parameters.dump(), seed, run_config(r, r.parameters, seed).dump(), "{}"}};
   }
   if (r.kind == JobKind::Lateral) {
-    // The run's input says which test it is, so a worker or a Slurm task needs no job to know (run_test).
-    const json input = {{"lateral", lateral_run_config(r, r.parameters, seed)}};
-    return {{"single", r.parameters.dump(), seed, input.dump(), "{}"}};
+    RunPlan run = lateral_stage_runs(r, r.parameters).at(0);
+    run.stage = "single";
+    return {run};
   }
   if (r.kind == JobKind::Verification) return verification_runs(r, r.parameters);
   if (r.kind == JobKind::Loop) return loop_prediction_runs(r);
@@ -104,7 +104,14 @@ std::int64_t planned_run_count(const JobRequest& r) {
   if (r.kind == JobKind::Loop) return loop_planned_run_count(r);
   const std::int64_t design = static_cast<std::int64_t>(design_of(r).coded.rows()) *
                               r.full.at("design").at("replicates").get<std::int64_t>();
-  return design + r.verification.repeats;
+  return design + r.verification.repeats + (ends_with_lateral(r) ? 1 : 0);
+}
+
+std::vector<RunPlan> lateral_stage_runs(const JobRequest& r, const json& parameters) {
+  const std::int64_t seed = r.lateral.value("seed", std::int64_t{1});
+  // The run's input says which test it is, so a worker or a Slurm task needs no job to know (run_test).
+  const json input = {{"lateral", lateral_run_config(r, parameters, seed)}};
+  return {{"lateral", parameters.dump(), seed, input.dump(), "{}"}};
 }
 
 std::vector<RunPlan> verification_runs(const JobRequest& r, const json& parameters) {

@@ -344,14 +344,25 @@ void Service::start_next_stage(const JobRow& job, const JobRequest& request, con
     CalibrationAnalysis analysis = analyse_design(request, runs, engine::engine_version());
     analysis.surface.job_id = job.id;
     store_.save_surface(analysis.surface);
-    if (request.verification.repeats == 0) {
+    if (request.verification.repeats > 0) {
+      store_.add_stage(job.id, "verification", verification_runs(request, analysis.best_parameters));
+    } else if (ends_with_lateral(request)) {
+      store_.add_stage(job.id, "lateral", lateral_stage_runs(request, analysis.best_parameters));
+    } else {
       store_.finish_job(job.id, JobState::Succeeded, analysis.summary.dump(), "");
-      return;
     }
-    store_.add_stage(job.id, "verification", verification_runs(request, analysis.best_parameters));
     return;
   }
-  // Verification (its own job, or a calibration's last stage).
+  // The optimum verified by repose runs, then (when asked) by a lateral test, which ends the calibration.
+  if (job.stage == "verification" && ends_with_lateral(request)) {
+    (void)verification_report(request, runs);  // a verification that cannot be reported fails the job now
+    store_.add_stage(job.id, "lateral", lateral_stage_runs(request, json::parse(runs.at(0).parameters)));
+    return;
+  }
+  finish_verified(job, request, runs);
+}
+
+void Service::finish_verified(const JobRow& job, const JobRequest& request, const std::vector<RunRow>& runs) {
   json result = json::object();
   if (job.kind == JobKind::Calibration) {
     const auto surface = store_.surface(job.id);
@@ -360,7 +371,21 @@ void Service::start_next_stage(const JobRow& job, const JobRequest& request, con
     result = {{"optimum", optimum.at("best")}, {"optimum_status", optimum.at("status")},
               {"parameters", json::parse(runs.at(0).parameters)}};
   }
-  result["verification"] = verification_report(request, runs);
+  std::vector<RunRow> verification;
+  const std::vector<RunRow> all = job.stage == "verification" ? runs : store_.runs_of(job.id);
+  for (const RunRow& run : all) {
+    if (run.stage == "verification") verification.push_back(run);
+  }
+  if (!verification.empty()) result["verification"] = verification_report(request, verification);
+  if (job.stage == "lateral") {
+    const RunRow& run = runs.at(0);
+    if (run.state != RunState::Succeeded) {
+      store_.finish_job(job.id, JobState::Failed, "",
+                        "lateral stage: run " + std::to_string(run.id) + " " + state_name(run.state) + ": " + run.error);
+      return;
+    }
+    result["lateral"] = lateral_job_result(run, store_.run_result(run.id));
+  }
   store_.finish_job(job.id, JobState::Succeeded, result.dump(), "");
 }
 

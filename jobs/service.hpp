@@ -97,6 +97,8 @@ class Service {
   void record(const RunRow& run, const RunOutcome& outcome);
   void advance(std::int64_t job_id);
   void start_next_stage(const JobRow& job, const JobRequest& request, const std::vector<RunRow>& runs);
+  /// A verification's or a calibration's end: the optimum, the verification report and the lateral test.
+  void finish_verified(const JobRow& job, const JobRequest& request, const std::vector<RunRow>& runs);
 
   ServiceOptions options_;
   int threads_per_run_;

@@ -173,10 +173,10 @@ Reply job_runs_csv(Context& c, const httplib::Request& req) {
   jobs::Service& s = c.service;
   const jobs::JobRow job = job_or_404(s, id_of(req, "job"));
   const std::string stage = req.has_param("stage") ? req.get_param_value("stage") : "";
-  static const std::set<std::string> kStages = {"design", "verification", "single", "predictions", "sensitivities",
-                                                 "effect"};
+  static const std::set<std::string> kStages = {"design", "verification", "lateral", "single", "predictions",
+                                                 "sensitivities", "effect"};
   if (!stage.empty() && !kStages.count(stage)) {
-    const std::string known = "design, verification or single; a loop's predictions, sensitivities or effect";
+    const std::string known = "design, verification, lateral or single; a loop's predictions, sensitivities or effect";
     throw HttpError(400, "Bad query parameter", "stage: '" + stage + "' is not " + known,
                     json::array({{{"pointer", "stage"}, {"detail", known}}}));
   }

@@ -8,6 +8,7 @@
 
 #include "jobs/data_folder.hpp"
 #include "jobs/errors.hpp"
+#include "jobs/pipeline.hpp"
 #include "jobs_test_support.hpp"
 
 using namespace ballast::jobs;
@@ -166,4 +167,42 @@ TEST_CASE("a lateral job pushes a small bed's sleeper on a worker and stores the
   CHECK(summary["plateau"].get<double>() > 0.0);
   CHECK(summary["bed"]["bulk_density"].contains("surface_layer"));
   CHECK_THAT(phases, Catch::Contains("push"));
+}
+
+TEST_CASE("a calibration that asks for it ends with a lateral test at its verified optimum", "[jobs][service][lateral]") {
+  // One factor on three levels and two centre points keep it short: 5 design runs, 2 verification runs, then
+  // the lateral stage's one run at the optimum.
+  json request = job_data("tiny_calibration.json");
+  request["factors"] = json::array({{{"parameter", "static_friction"}, {"low", 0.5}, {"high", 0.9}}});
+  request["design"] = {{"type", "factorial"}, {"levels", 3}, {"center_points", 2}, {"seed", 1}};
+  request["selection"] = {{"candidates", "quadratic"}};
+  request["verification"] = {{"repeats", 2}};
+  request["lateral"] = job_data("tiny_lateral_job.json").at("lateral");
+  ServiceDir dir("service-calibration-lateral");
+  Service service({dir.db(), dir.data(), 2});
+  service.start();
+  const JobRequest normalised = normalise_request(request);
+  CHECK(ends_with_lateral(normalised));
+  CHECK(planned_run_count(normalised) == 5 + 2 + 1);
+  const std::int64_t id = service.submit(normalised);
+  REQUIRE(wait_for([&] { return is_final(service.store().job(id)->state); }, 400));
+  const JobRow job = *service.store().job(id);
+  INFO(job.error);
+  REQUIRE(job.state == JobState::Succeeded);
+  const auto runs = service.store().runs_of(id);
+  std::vector<RunRow> lateral, verification;
+  for (const RunRow& r : runs) {
+    if (r.stage == "lateral") lateral.push_back(r);
+    if (r.stage == "verification") verification.push_back(r);
+  }
+  REQUIRE(lateral.size() == 1);
+  REQUIRE(verification.size() == 2);
+  // The lateral test runs at the parameters the verification ran at: the optimum.
+  CHECK(json::parse(lateral[0].parameters) == json::parse(verification[0].parameters));
+  CHECK(json::parse(lateral[0].input).at("lateral").at("parameters") == json::parse(verification[0].parameters));
+  const json result = json::parse(job.result);
+  CHECK(result.contains("optimum"));
+  CHECK(result.at("verification").at("n") == 2);
+  CHECK(result.at("lateral").at("run_id") == lateral[0].id);
+  CHECK(result.at("lateral").at("plateau").get<double>() > 0.0);
 }

@@ -342,7 +342,8 @@ function renderVerification() {
 // ---- lateral: the sleeper pushed through its bed ---------------------------------------------------------
 
 async function renderLateral() {
-  const result = state.job?.kind === 'lateral' ? state.job.result : null;
+  // A lateral job's result, or the lateral test a calibration ended with at its optimum.
+  const result = state.job?.kind === 'lateral' ? state.job.result : state.job?.result?.lateral ?? null;
   $('#lateral-card').hidden = !result;
   if (!result) return;
   if (!state.lateralRun) state.lateralRun = await getJson(`/runs/${result.run_id}`);
