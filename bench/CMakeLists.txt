@@ -18,3 +18,7 @@ target_link_libraries(ballast_bench_load PRIVATE nlohmann_json::nlohmann_json Pk
 target_compile_definitions(ballast_bench_load PRIVATE BALLAST_EXE="$<TARGET_FILE:ballast>"
                                                       BALLAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(ballast_bench_load ballast)
+# The lateral resistance test at several bed sizes (issue 19's performance figures).
+add_executable(ballast_bench_lateral lateral.cpp)
+target_link_libraries(ballast_bench_lateral PRIVATE ballast_scene)
+target_compile_definitions(ballast_bench_lateral PRIVATE BALLAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -18,7 +18,7 @@ namespace ballast::engine {
 template <class Io>
 void state_fields(Io& io, LateralSample& s) {
   io(s.time), io(s.displacement), io(s.lateral_force), io(s.vertical_force), io(s.uplift), io(s.rotation);
-  io(s.base), io(s.cribs), io(s.shoulder), io(s.top), io(s.neighbours);
+  io(s.base), io(s.cribs), io(s.shoulder), io(s.top), io(s.neighbours), io(s.applied_load);
 }
 template <class Io>
 void state_fields(Io& io, BedDensity& d) {
@@ -62,6 +62,15 @@ void check(const LateralTest& t) {
   positive(p.reading_window, "push/reading_window");
   if (p.sample_interval * 4.0 > p.distance)
     throw SceneError("push/sample_interval: the push must hold at least 4 samples");
+  if (p.control == PushControl::Force) {
+    if ((p.load_rate > 0.0) == !p.load_steps.empty())
+      throw SceneError("push/load_rate: force control needs exactly one of load_rate (> 0) and load_steps");
+    if (!(p.load_rate >= 0.0) || !std::isfinite(p.load_rate)) throw SceneError("push/load_rate: must be >= 0");
+    for (double step : p.load_steps) {
+      if (!std::isfinite(step)) throw SceneError("push/load_steps: must be finite");
+    }
+    positive(p.step_hold, "push/step_hold");
+  }
   if (!(p.plateau_fraction > 0.0 && p.plateau_fraction <= 1.0))
     throw SceneError("push/plateau_fraction: must be in (0, 1]");
   for (double d : p.readings) {
@@ -591,10 +600,36 @@ class LateralRun {
     r_.push_start_time = sim_->time();
     p_.start_offset = sim_->wall_displacement(middle_);
     p_.start_turn = sim_->wall_turn(middle_);
-    sim_->set_wall_velocity(middle_, Vec3(t_.push.speed, 0, sim_->wall_velocity(middle_).z()));
+    if (t_.push.control == PushControl::Displacement) {
+      sim_->set_wall_velocity(middle_, Vec3(t_.push.speed, 0, sim_->wall_velocity(middle_).z()));
+    } else {
+      apply_push_control();
+    }
     p_.sum = LateralSample{};
     p_.looks = 0;
     p_.phase = Phase::Push;
+  }
+
+  // Force control: the sleeper is free along the push, under the jack's load (its weight and the contacts as
+  // before). Not part of the simulation's saved state, so a resumed push sets it again.
+  void apply_push_control() {
+    if (t_.push.control != PushControl::Force) return;
+    sim_->set_free_axes(middle_, {true, false, true});
+    sim_->set_wall_load(middle_, Vec3(applied_load(), 0, 0));
+  }
+
+  // The jack's load now: the ramp, or the step under way (the last one held on).
+  double applied_load() const {
+    const double since = sim_->time() - r_.push_start_time;
+    if (t_.push.load_rate > 0.0) return t_.push.load_rate * since;
+    const auto step = static_cast<std::size_t>(since / t_.push.step_hold);
+    return t_.push.load_steps[std::min(step, t_.push.load_steps.size() - 1)];
+  }
+
+  // Under force control the load steps end the push after the last one's hold.
+  bool load_schedule_done() const {
+    if (t_.push.control != PushControl::Force || t_.push.load_steps.empty()) return false;
+    return sim_->time() - r_.push_start_time >= t_.push.step_hold * static_cast<double>(t_.push.load_steps.size()) - 1e-12;
   }
 
   // One look at the pushed sleeper and its neighbours, added to the sample under way.
@@ -621,11 +656,13 @@ class LateralRun {
       const std::size_t wall = kLateralFirstSleeperWall + static_cast<std::size_t>(k);
       if (wall != middle_) s.neighbours += -loads[wall].force.x();
     }
+    if (t_.push.control == PushControl::Force) s.applied_load += applied_load();
     ++p_.looks;
   }
 
   void push_stretch() {
     const double stretch = t_.push.sample_interval / t_.push.speed / kLooksPerSample;
+    if (t_.push.control == PushControl::Force) sim_->set_wall_load(middle_, Vec3(applied_load(), 0, 0));
     advance(stretch);
     look();
     report(LateralPhase::Push);
@@ -634,17 +671,23 @@ class LateralRun {
     const double n = static_cast<double>(p_.looks);
     s.time = sim_->time();
     for (double* v : {&s.displacement, &s.lateral_force, &s.vertical_force, &s.uplift, &s.base, &s.cribs,
-                      &s.shoulder, &s.top, &s.neighbours})
+                      &s.shoulder, &s.top, &s.neighbours, &s.applied_load})
       *v /= n;
     s.rotation /= n;
     r_.curve.push_back(s);
     p_.sum = LateralSample{};
     p_.looks = 0;
     // The push ends when the sleeper has moved the whole distance (to rounding of the stretches).
-    if (sim_->wall_displacement(middle_).x() - p_.start_offset.x() >= t_.push.distance * (1.0 - 1e-9)) p_.phase = Phase::Done;
+    if (sim_->wall_displacement(middle_).x() - p_.start_offset.x() >= t_.push.distance * (1.0 - 1e-9) ||
+        load_schedule_done())
+      p_.phase = Phase::Done;
   }
 
   void finish() {
+    if (t_.push.control == PushControl::Force) {
+      sim_->set_free_axes(middle_, {false, false, true});
+      sim_->set_wall_load(middle_, Vec3::Zero());
+    }
     sim_->set_wall_velocity(middle_, Vec3::Zero());
     r_.readings = lateral_readings(r_.curve, t_.push);
     r_.plateau = lateral_plateau(r_.curve, t_.push, r_.plateau_from);
@@ -692,7 +735,8 @@ class LateralRun {
         if (p_.phase == Phase::Crib) rain_.emplace(scene_, crib_fill_spec());
         if (filling()) rain_->load(io);
         sim_->load_state(in, bytes);
-        apply_phase_friction();  // the scene's friction is not part of the saved state
+        apply_phase_friction();  // the scene's friction and the push's control are not part of the saved state
+        if (p_.phase == Phase::Push) apply_push_control();
       });
       if (resumed) ++r_.checkpoint_resumes;
     } catch (const SceneError& error) {

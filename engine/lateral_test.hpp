@@ -48,10 +48,19 @@ struct BedSpec {
   double side_slope = 1.75;       ///< horizontal run per unit of height of the side slopes (1:1.75)
 };
 
+/// How the push is driven: the sleeper moved at a constant speed, or loaded as a jack loads it.
+enum class PushControl : std::uint8_t { Displacement, Force };
+
 /// How the sleeper is pushed and how the curve is read.
 struct PushSpec {
-  double speed = 0.001;      ///< m/s
-  double distance = 0.01;    ///< m
+  PushControl control = PushControl::Displacement;
+  double speed = 0.001;      ///< m/s; under force control it only sets the sampling period (sample_interval / speed)
+  double distance = 0.01;    ///< m; the push ends when the sleeper has moved this far
+  /// Force control: a load rising at load_rate (N/s), or load steps (N) each held step_hold s (the push then
+  /// also ends after the last step's hold). Exactly one of the two.
+  double load_rate = 0.0;
+  std::vector<double> load_steps;
+  double step_hold = 1.0;  ///< s
   double sample_interval = 0.0001;  ///< m of push between samples of the curve (each the mean over its stretch)
   std::vector<double> readings{0.001, 0.002, 0.005, 0.01};  ///< displacements (m) at which the resistance is read
   double reading_window = 0.001;  ///< m: each reading is a straight-line fit over this width, centred (one-sided at the ends)
@@ -125,6 +134,8 @@ struct LateralSample {
   double base = 0.0, cribs = 0.0, shoulder = 0.0, top = 0.0;
   /// The lateral force on the neighbour sleepers (their x reaction; their x is held), N.
   double neighbours = 0.0;
+  /// N: the load applied to the sleeper along x under force control (0 under displacement control).
+  double applied_load = 0.0;
 };
 
 /// The resistance read at one displacement: a straight line fitted to the samples within the window.

@@ -1118,6 +1118,19 @@ void Simulation::set_wall_load(std::size_t wall, const Vec3& load) {
   if (!load.allFinite()) throw SceneError("set_wall_load: the load must be finite");
   impl_->walls[wall].body->load = load;
 }
+void Simulation::set_free_axes(std::size_t wall, const std::array<bool, 3>& free_axes) {
+  Impl& s = *impl_;
+  if (wall >= s.walls.size()) throw SceneError("set_free_axes: no wall " + std::to_string(wall));
+  if (!s.walls[wall].body) throw SceneError("set_free_axes: wall " + std::to_string(wall) + " is not a rigid body");
+  const bool any = std::any_of(free_axes.begin(), free_axes.end(), [](bool f) { return f; });
+  if (any && !(s.walls[wall].body->mass > 0.0))
+    throw SceneError("set_free_axes: wall " + std::to_string(wall) + " needs a positive mass to move freely");
+  s.walls[wall].body->free_axes = free_axes;
+  s.free_walls = std::any_of(s.walls.begin(), s.walls.end(), [](const WallSpec& w) {
+    return w.body && (w.body->free_rotation || std::any_of(w.body->free_axes.begin(), w.body->free_axes.end(),
+                                                           [](bool f) { return f; }));
+  });
+}
 void Simulation::set_static_friction(std::uint32_t material_a, std::uint32_t material_b, double friction) {
   Impl& s = *impl_;
   if (material_a >= s.material_count || material_b >= s.material_count)

@@ -107,6 +107,10 @@ class Simulation {
   /// under force control, load steps held a while. Throws SceneError for a wall without a body or a
   /// non-finite load.
   void set_wall_load(std::size_t wall, const Vec3& load);
+  /// Changes which world axes of a rigid-body wall move under its loads (the others keep the velocity they
+  /// have then) from the next step on: a push under displacement control turned to force control. Not part
+  /// of the saved state, as set_static_friction. Throws SceneError for a wall without a body.
+  void set_free_axes(std::size_t wall, const std::array<bool, 3>& free_axes);
   /// Changes the static friction of a pair of materials from the next step on: a fill packed denser at a
   /// lowered friction, then the calibrated one restored. The saved state does not hold it (the scene does),
   /// so a caller that resumes from a checkpoint sets it again. Throws SceneError for an unknown material, a

@@ -105,6 +105,13 @@ void read_bed_and_push(const json& doc, engine::LateralTest& t) {
   if (push.contains("readings")) t.push.readings = push.at("readings").get<std::vector<double>>();
   read_optional(push, "reading_window", t.push.reading_window);
   read_optional(push, "plateau_fraction", t.push.plateau_fraction);
+  if (push.value("control", std::string("displacement")) == "force") t.push.control = engine::PushControl::Force;
+  read_optional(push, "load_rate", t.push.load_rate);
+  if (push.contains("load_steps")) t.push.load_steps = push.at("load_steps").get<std::vector<double>>();
+  read_optional(push, "step_hold", t.push.step_hold);
+  const bool force_fields = push.contains("load_rate") || push.contains("load_steps") || push.contains("step_hold");
+  if (force_fields && t.push.control != engine::PushControl::Force)
+    throw SceneFileError("/push/control", "load_rate, load_steps and step_hold need \"control\": \"force\"");
 }
 
 /// The engine names the field it refuses ("bed/sleeper_spacing: ..."); point at it in the document.

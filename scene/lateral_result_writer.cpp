@@ -59,7 +59,7 @@ json curve_json(const engine::LateralResult& r) {
   json c = {{"time", json::array()},   {"displacement", json::array()}, {"lateral_force", json::array()},
             {"vertical_force", json::array()}, {"uplift", json::array()}, {"rotation", json::array()},
             {"base", json::array()},   {"cribs", json::array()},  {"shoulder", json::array()},
-            {"top", json::array()},    {"neighbours", json::array()}};
+            {"top", json::array()},    {"neighbours", json::array()}, {"applied_load", json::array()}};
   for (const engine::LateralSample& s : r.curve) {
     c["time"].push_back(s.time);
     c["displacement"].push_back(s.displacement);
@@ -72,6 +72,7 @@ json curve_json(const engine::LateralResult& r) {
     c["shoulder"].push_back(s.shoulder);
     c["top"].push_back(s.top);
     c["neighbours"].push_back(s.neighbours);
+    c["applied_load"].push_back(s.applied_load);
   }
   c["units"] = {{"time", "s"}, {"displacement", "m"}, {"forces", "N"}, {"uplift", "m"}, {"rotation", "rad (rotation vector)"}};
   return c;
@@ -155,7 +156,11 @@ json lateral_result_to_json(const engine::LateralResult& r, const LateralConfig&
       {"share", share_json(r)},
       {"curve", curve_json(r)},
       {"push",
-       {{"speed", t.push.speed},
+       {{"control", t.push.control == engine::PushControl::Force ? "force" : "displacement"},
+        {"load_rate", t.push.load_rate},
+        {"load_steps", t.push.load_steps},
+        {"step_hold", t.push.step_hold},
+        {"speed", t.push.speed},
         {"distance", t.push.distance},
         {"sample_interval", t.push.sample_interval},
         {"reading_window", t.push.reading_window},
@@ -202,12 +207,12 @@ json lateral_result_to_json(const engine::LateralResult& r, const LateralConfig&
 std::string lateral_curve_csv(const engine::LateralResult& r) {
   std::string csv =
       "time_s,displacement_m,lateral_force_N,vertical_force_N,uplift_m,rotation_x_rad,rotation_y_rad,rotation_z_rad,"
-      "base_N,cribs_N,shoulder_N,top_N,neighbours_N\n";
+      "base_N,cribs_N,shoulder_N,top_N,neighbours_N,applied_load_N\n";
   char cell[32];
   for (const engine::LateralSample& s : r.curve) {
     const double values[] = {s.time, s.displacement, s.lateral_force, s.vertical_force, s.uplift,
                              s.rotation.x(), s.rotation.y(), s.rotation.z(), s.base, s.cribs, s.shoulder, s.top,
-                             s.neighbours};
+                             s.neighbours, s.applied_load};
     for (std::size_t k = 0; k < std::size(values); ++k) {
       std::snprintf(cell, sizeof cell, "%.17g", values[k]);
       csv.append(cell);

@@ -202,3 +202,43 @@ TEST_CASE("a lateral test stopped and resumed from its checkpoint gives the same
   CHECK_FALSE(std::filesystem::exists(file));
 }
 
+
+TEST_CASE("a force-controlled push holds below the bed's resistance and moves the sleeper once past it",
+          "[lateral][slow]") {
+  // The reference: the resistance under displacement control (about 40 N for this bed at seed 1).
+  LateralTest moved = tiny_bed();
+  moved.push.distance = 0.002;
+  moved.push.readings = {0.002};
+  const double resistance = run_lateral_test(moved).plateau;
+  REQUIRE(resistance > 10.0);
+
+  // A jack's load rising at 100 N/s: quasi-statically the sleeper stays put while the load is below the
+  // resistance, and moves once the load passes it (a 3 kg sleeper under a few newtons of excess covers 1 mm in
+  // some 50 ms, while the load rises 5 N).
+  LateralTest ramp = moved;
+  ramp.push.control = PushControl::Force;
+  ramp.push.load_rate = 100.0;
+  const LateralResult r = run_lateral_test(ramp);
+  REQUIRE(r.curve.size() >= 10);
+  const LateralSample* at_1mm = nullptr;
+  for (const LateralSample& s : r.curve) {
+    if (s.applied_load < 0.5 * resistance) CHECK(s.displacement < 2e-4);
+    if (!at_1mm && s.displacement >= 0.001) at_1mm = &s;
+  }
+  REQUIRE(at_1mm != nullptr);
+  INFO("displacement-control plateau " << resistance << " N, load at 1 mm " << at_1mm->applied_load << " N");
+  CHECK(at_1mm->applied_load > 0.7 * resistance);
+  CHECK(at_1mm->applied_load < 1.6 * resistance);
+  CHECK(r.curve.back().displacement >= 0.002 * 0.9);
+
+  // Load steps held below the resistance: the sleeper barely moves, and the push ends after the last hold.
+  LateralTest steps = moved;
+  steps.push.control = PushControl::Force;
+  steps.push.load_steps = {0.25 * resistance, 0.5 * resistance};
+  steps.push.step_hold = 0.05;
+  const LateralResult held = run_lateral_test(steps);
+  REQUIRE_FALSE(held.curve.empty());
+  CHECK(held.curve.back().displacement < 2e-4);
+  CHECK(held.curve.back().time - held.push_start_time == Approx(0.1).margin(0.011));
+  CHECK(held.curve.back().applied_load == Approx(0.5 * resistance).epsilon(1e-9));
+}

@@ -77,4 +77,14 @@ TEST_CASE("bad lateral configs are refused with the field named", "[scene][later
   CHECK_THAT(refusal({{"sleeper", {{"stl", "no_such.stl"}}}}), Catch::StartsWith("/sleeper/stl:"));
   CHECK_THAT(refusal({{"sleeper", {{"material", "ballast"}}}}), Catch::StartsWith("/sleeper/material:"));
   CHECK_THAT(refusal({{"bed", {{"sleeperz", 3}}}}), Catch::Contains("sleeperz"));
+  // Force control takes a ramp or steps, and only force control takes them.
+  CHECK_THAT(refusal({{"push", {{"load_rate", 100}}}}), Catch::StartsWith("/push/control:"));
+  CHECK_THAT(refusal({{"push", {{"control", "force"}}}}), Catch::StartsWith("/push/load_rate:"));
+  CHECK_THAT(refusal({{"push", {{"control", "force"}, {"load_rate", 100}, {"load_steps", {1000}}}}}),
+             Catch::StartsWith("/push/load_rate:"));
+  const scene::LateralConfig jack = scene::parse_lateral_config(
+      json{{"push", {{"control", "force"}, {"load_steps", {2000, 4000}}, {"step_hold", 2}}}}, kData);
+  CHECK(jack.test.push.control == engine::PushControl::Force);
+  CHECK(jack.test.push.load_steps == std::vector<double>{2000, 4000});
+  CHECK(jack.test.push.step_hold == 2.0);
 }
