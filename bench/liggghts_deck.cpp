@@ -103,12 +103,6 @@ double batch_fall_time(const engine::FillSpec& fill, double largest, double grav
   return (-v0 + std::sqrt(v0 * v0 + 2.0 * gravity * fall)) / gravity;
 }
 
-double largest_size(const engine::Grading& g) {
-  double largest = 0.0;
-  for (const auto& band : g.bands) largest = std::max(largest, band.largest);
-  return largest;
-}
-
 long steps_for(double duration, double dt) { return static_cast<long>(std::ceil(duration / dt - 1e-9)); }
 
 void write_materials(std::ostream& d, const engine::ReposeTest& t) {
@@ -192,7 +186,7 @@ void write_measures(std::ostream& d, double tube_radius) {
 // one (a `pre no` run there crashes LIGGGHTS 3.8 in Neighbor::decide).
 void write_fill(std::ostream& d, const engine::ReposeTest& t, const engine::Scene& scene,
                 const DeckSettings& s, const std::vector<std::uint64_t>& batch_primes) {
-  const double dt = *scene.time.time_step, largest = largest_size(t.grading);
+  const double dt = *scene.time.time_step, largest = engine::largest_size(t.grading);
   const double radius = 0.5 * t.cylinder_diameter;
   const long fall_steps = steps_for(batch_fall_time(*scene.fill, largest, -scene.gravity.z()), dt);
   const long check_steps = steps_for(kCheckInterval, dt);
@@ -346,7 +340,7 @@ SizeClasses size_classes(const engine::Grading& grading) {
 }
 
 double ballast_batch_solid_fraction(const engine::ReposeTest& t, int batches) {
-  const double radius = 0.5 * t.cylinder_diameter, slab = 2.0 * largest_size(t.grading);
+  const double radius = 0.5 * t.cylinder_diameter, slab = 2.0 * engine::largest_size(t.grading);
   const double pi = std::numbers::pi;
   const std::vector<double> sizes =
       engine::sample_sizes(t.grading, 200000, t.materials[engine::kReposeBallast].density * pi / 6.0, t.seed);
@@ -383,7 +377,7 @@ std::string liggghts_deck(const engine::ReposeTest& t, const DeckSettings& s) {
   const engine::Scene scene = engine::repose_scene(t);
   const double dt = *scene.time.time_step;
   const double g = scene.gravity.norm();
-  const double fall_time = batch_fall_time(*scene.fill, largest_size(t.grading), -scene.gravity.z());
+  const double fall_time = batch_fall_time(*scene.fill, engine::largest_size(t.grading), -scene.gravity.z());
   const std::size_t classes = size_classes(t.grading).sizes.size();
   const std::vector<std::uint64_t> primes =
       seed_primes(s.seed, classes + 1 + static_cast<std::size_t>(t.max_fill_time / fall_time) + 2);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <sstream>
 
@@ -142,6 +143,28 @@ std::vector<double> passing_percent(const Grading& grading, const std::vector<do
     for (double& p : passing) p *= 100.0 / total;
   }
   return passing;
+}
+
+double smallest_size(const Grading& g) {
+  double s = std::numeric_limits<double>::max();
+  for (const auto& band : g.bands) s = std::min(s, band.smallest);
+  return s;
+}
+
+double largest_size(const Grading& g) {
+  double s = 0.0;
+  for (const auto& band : g.bands) s = std::max(s, band.largest);
+  return s;
+}
+
+double particles_per_solid_volume(const Grading& g) {
+  double per_volume = 0.0;
+  for (const Grading::Band& band : g.bands) {
+    const double a = band.smallest, b = band.largest;
+    const double inverse_cube = b > a ? (1.0 / (a * a) - 1.0 / (b * b)) / (2.0 * (b - a)) : 1.0 / (a * a * a);
+    per_volume += band.mass_fraction * 6.0 / M_PI * inverse_cube;
+  }
+  return per_volume;
 }
 
 }  // namespace ballast::engine

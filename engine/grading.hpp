@@ -43,6 +43,15 @@ Grading special_grade_ballast();
 std::vector<double> sample_sizes(const Grading& grading, std::size_t count, double mass_per_cubed_size,
                                  std::uint64_t seed);
 
+/// The smallest and the largest size any band holds (m).
+double smallest_size(const Grading& grading);
+double largest_size(const Grading& grading);
+
+/// Spheres of the grading's sizes per unit of their solid volume (1/m^3), by mass as sample_sizes draws
+/// them: sum over bands of f_k E_k[1 / v(d)], v(d) = pi d^3 / 6, with d spread evenly by mass over [a, b]
+/// (E[1/d^3] = (1/a^2 - 1/b^2) / (2 (b - a))) or d = a for a discrete class. For limits on a test's size.
+double particles_per_solid_volume(const Grading& grading);
+
 /// The target curve: percent of mass passing each of the grading's sieves, from its bands.
 std::vector<double> target_passing_percent(const Grading& grading);
 

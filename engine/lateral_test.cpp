@@ -93,24 +93,6 @@ void check(const LateralTest& t) {
   if (t.threads < 1) throw SceneError("threads: must be >= 1");
 }
 
-double largest_size(const Grading& g) {
-  double s = 0.0;
-  for (const auto& band : g.bands) s = std::max(s, band.largest);
-  return s;
-}
-
-double active_mass(const ParticleArrays& b) {
-  double mass = 0.0;
-  for (std::size_t i = 0; i < b.size(); ++i) {
-    if (b.active[i]) mass += b.mass[i];
-  }
-  return mass;
-}
-
-std::size_t active_count(const std::vector<std::uint8_t>& active) {
-  return static_cast<std::size_t>(std::count(active.begin(), active.end(), std::uint8_t{1}));
-}
-
 // The sleeper's mesh in its own frame, and its extent there.
 TriangleMesh own_sleeper_mesh(const SleeperSpec& s) { return s.mesh ? *s.mesh : sleeper_prism(s); }
 
@@ -185,13 +167,7 @@ double expected_bed_particles(const LateralTest& t) {
   const BedGeometry g = bed_geometry(t);
   const double area = 2.0 * (g.top_half_width * g.shoulder_top + 0.5 * t.bed.side_slope * g.shoulder_top * g.shoulder_top);
   const double volume = area * g.cell_length - t.bed.sleepers * sleeper_volume(t.sleeper);
-  double per_volume = 0.0;  // particles per unit solid volume, as expected_fill_particles
-  for (const Grading::Band& band : t.grading.bands) {
-    const double a = band.smallest, b = band.largest;
-    const double inverse_cube = b > a ? (1.0 / (a * a) - 1.0 / (b * b)) / (2.0 * (b - a)) : 1.0 / (a * a * a);
-    per_volume += band.mass_fraction * 6.0 / M_PI * inverse_cube;
-  }
-  return 0.6 * volume * per_volume;
+  return 0.6 * volume * particles_per_solid_volume(t.grading);  // a packing fraction of 0.6, as the repose test
 }
 
 Scene lateral_scene(const LateralTest& t) {

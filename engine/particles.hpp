@@ -50,4 +50,20 @@ struct SphereArrays {
   std::size_t size() const { return position.size(); }
 };
 
+/// How many of the flags are set (the active bodies or spheres).
+inline std::size_t active_count(const std::vector<std::uint8_t>& active) {
+  std::size_t n = 0;
+  for (std::uint8_t a : active) n += a != 0;
+  return n;
+}
+
+/// The mass of the active bodies, kg.
+inline double active_mass(const ParticleArrays& bodies) {
+  double mass = 0.0;
+  for (std::size_t i = 0; i < bodies.size(); ++i) {
+    if (bodies.active[i]) mass += bodies.mass[i];
+  }
+  return mass;
+}
+
 }  // namespace ballast::engine

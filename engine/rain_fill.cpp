@@ -62,18 +62,6 @@ bool random_spot(const FillRegion& r, double margin, std::mt19937_64& rng, doubl
   return true;
 }
 
-double smallest_size(const Grading& g) {
-  double s = std::numeric_limits<double>::max();
-  for (const auto& band : g.bands) s = std::min(s, band.smallest);
-  return s;
-}
-
-double largest_size(const Grading& g) {
-  double s = 0.0;
-  for (const auto& band : g.bands) s = std::max(s, band.largest);
-  return s;
-}
-
 }  // namespace
 
 FillShape fill_shape(const Scene& scene, const FillSpec& fill) {

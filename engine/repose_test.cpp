@@ -46,18 +46,6 @@ void check(const ReposeTest& t) {
   }
 }
 
-double active_mass(const ParticleArrays& b) {
-  double mass = 0.0;
-  for (std::size_t i = 0; i < b.size(); ++i) {
-    if (b.active[i]) mass += b.mass[i];
-  }
-  return mass;
-}
-
-std::size_t active_count(const std::vector<std::uint8_t>& active) {
-  return static_cast<std::size_t>(std::count(active.begin(), active.end(), std::uint8_t{1}));
-}
-
 // The highest sphere top inside the cylinder's (lifted) reach: the cylinder is clear once its lower rim is
 // above it.
 double highest_top_under_cylinder(const SphereArrays& s, double cylinder_radius) {
@@ -94,15 +82,7 @@ std::size_t moving_bodies(const Simulation& sim, double speed) {
 double expected_fill_particles(const ReposeTest& t) {
   constexpr double kPackingFraction = 0.6;
   const double volume = M_PI * 0.25 * t.cylinder_diameter * t.cylinder_diameter * t.cylinder_height;
-  // Particles per unit of solid volume: sum of f_k E_k[1 / v(d)], v(d) = pi d^3 / 6, with d uniform over
-  // [a, b] in band k (E[1/d^3] = (1/a^2 - 1/b^2) / (2 (b - a))) or d = a for a discrete class.
-  double per_volume = 0.0;
-  for (const Grading::Band& band : t.grading.bands) {
-    const double a = band.smallest, b = band.largest;
-    const double inverse_cube = b > a ? (1.0 / (a * a) - 1.0 / (b * b)) / (2.0 * (b - a)) : 1.0 / (a * a * a);
-    per_volume += band.mass_fraction * 6.0 / M_PI * inverse_cube;
-  }
-  return kPackingFraction * volume * per_volume;
+  return kPackingFraction * volume * particles_per_solid_volume(t.grading);
 }
 
 Scene repose_scene(const ReposeTest& t) {
