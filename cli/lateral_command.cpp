@@ -68,7 +68,7 @@ int lateral_command(const std::vector<std::string>& args) {
             << static_cast<long>(engine::expected_bed_particles(test)) << " particles of " << file.config.shape
             << ", pushed " << test.push.distance * 1000.0 << " mm at " << test.push.speed * 1000.0 << " mm/s, E = "
             << test.materials[engine::kLateralBallast].youngs_modulus << " Pa, seed " << test.seed << "\n";
-  const std::size_t pushed = engine::kLateralFirstSleeperWall + static_cast<std::size_t>(test.bed.sleepers / 2);
+  const std::size_t pushed = engine::lateral_sleeper_wall(test, test.bed.sleepers / 2);
   LateralProgressReporter progress(test.push.distance / test.push.speed / 10.0, pushed);
   const engine::LateralResult result = engine::run_lateral_test(test, std::ref(progress));
   scene::write_lateral_result(options.out_dir, result, file.config, file.bytes, sha);

@@ -16,6 +16,7 @@ add_library(ballast_engine
   run_scene.cpp
   sharing_policy.cpp
   simulation.cpp
+  periodic_box.cpp
   simulation_state.cpp
   stl.cpp
   thread_pool.cpp

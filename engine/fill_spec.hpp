@@ -35,6 +35,10 @@ struct FillSpec {
   /// m: no batch is inserted lower than this height, so that it clears walls standing in the region (the
   /// sleepers of a bed); by default batches start half a stone above the highest particle.
   double insert_above = -1e300;
+  /// m: no particle is inserted reaching above this height, so that batches keep clear of walls parked
+  /// over the region (the sleepers waiting above a bed's base layer). While the slab would reach it, the
+  /// fill waits for the particles in flight to come down instead of inserting.
+  double insert_below = 1e300;
 };
 
 /// What a fill produced.

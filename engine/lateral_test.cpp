@@ -93,6 +93,32 @@ void check(const LateralTest& t) {
   if (t.threads < 1) throw SceneError("threads: must be >= 1");
 }
 
+// The largest stone's bounding diameter: its sieve size for a sphere, more for a clump (a stone passes a
+// sieve about as wide as its intermediate dimension, and is longer than that).
+double largest_stone_reach(const LateralTest& t) {
+  const double size = largest_size(t.grading);
+  if (t.clump_template == kLoneSphere) return size;
+  const auto& spheres = t.templates.at(static_cast<std::size_t>(t.clump_template)).spheres;
+  const MassProperties mass = union_mass_properties(spheres);
+  double reach = 0.0;
+  for (const TemplateSphere& ts : spheres) reach = std::max(reach, (ts.centre - mass.centre_of_mass).norm() + ts.radius);
+  return 2.0 * reach * size / sieve_size(spheres, mass);
+}
+
+// A periodic cell's faces run through the middle of the cribs at its ends, and the engine keeps every wall a
+// stone's bounding diameter plus the Verlet skin from them (periodic_box.cpp); checked here, before anything
+// runs, against the bed's own fields. The skin is at most a quarter of the smallest stone's size.
+void check_periodic_cribs(const LateralTest& t, double sleeper_width) {
+  const double needed = largest_stone_reach(t) + 0.25 * smallest_size(t.grading);
+  const double half_crib = 0.5 * (t.bed.sleeper_spacing - sleeper_width);
+  if (half_crib >= needed) return;
+  std::ostringstream m;
+  m << "bed/sleeper_spacing: a periodic cell's ends run through the middle of its end cribs, which must then be "
+    << 2.0 * needed << " m wide or more (twice the largest stone's reach and the skin) so that no stone touches a "
+    << "sleeper across them; " << t.bed.sleeper_spacing << " m leaves " << 2.0 * half_crib << " m";
+  throw SceneError(m.str());
+}
+
 // The sleeper's mesh in its own frame, and its extent there.
 TriangleMesh own_sleeper_mesh(const SleeperSpec& s) { return s.mesh ? *s.mesh : sleeper_prism(s); }
 
@@ -149,6 +175,12 @@ SleeperFace sleeper_face(const Vec3& n) {
   return std::abs(u.x()) >= std::abs(u.y()) ? SleeperFace::Shoulder : SleeperFace::Cribs;
 }
 
+const char* cell_ends_name(CellEnds ends) { return ends == CellEnds::Periodic ? "periodic" : "mirror"; }
+
+std::size_t lateral_sleeper_wall(const LateralTest& t, int k) {
+  return (t.bed.ends == CellEnds::Periodic ? 3u : 5u) + static_cast<std::size_t>(k);
+}
+
 BedGeometry bed_geometry(const LateralTest& t) {
   const Extent e = extent_of(own_sleeper_mesh(t.sleeper));
   const double length = e.high.x() - e.low.x(), height = e.high.z() - e.low.z();
@@ -187,6 +219,7 @@ Scene lateral_scene(const LateralTest& t) {
       << " m) are narrower than the largest stone (" << largest << " m)";
     throw SceneError(m.str());
   }
+  if (t.bed.ends == CellEnds::Periodic) check_periodic_cribs(t, e.high.y() - e.low.y());
   const double expected = expected_bed_particles(t);
   if (!(expected <= t.max_particles)) {
     std::ostringstream m;
@@ -210,11 +243,14 @@ Scene lateral_scene(const LateralTest& t) {
     return w;
   };
   const double half_length = 0.5 * g.cell_length;
+  const bool periodic = t.bed.ends == CellEnds::Periodic;
   s.walls.push_back(plane(kLateralSubgrade, Vec3::Zero(), Vec3::UnitZ()));
   s.walls.push_back(plane(kLateralMould, Vec3(-g.bottom_half_width, 0, 0), Vec3::UnitX()));
   s.walls.push_back(plane(kLateralMould, Vec3(g.bottom_half_width, 0, 0), -Vec3::UnitX()));
-  s.walls.push_back(plane(kLateralMould, Vec3(0, -half_length, 0), Vec3::UnitY()));
-  s.walls.push_back(plane(kLateralMould, Vec3(0, half_length, 0), -Vec3::UnitY()));
+  if (!periodic) {
+    s.walls.push_back(plane(kLateralMould, Vec3(0, -half_length, 0), Vec3::UnitY()));
+    s.walls.push_back(plane(kLateralMould, Vec3(0, half_length, 0), -Vec3::UnitY()));
+  }
 
   // The sleepers wait above the base fill's highest insertion (its slab is two largest stones deep, above
   // the bed plus half a stone), carried by a load equal to their weight until they are lowered.
@@ -237,9 +273,11 @@ Scene lateral_scene(const LateralTest& t) {
   }
 
   // Stones that roll off the shoulders' slopes beyond the moulds are lost (counted), not a reason to stop.
-  s.domain.min = Vec3(-g.bottom_half_width - 1.0, -half_length - 0.5, -0.2);
-  s.domain.max = Vec3(g.bottom_half_width + 1.0, half_length + 0.5, park + e.high.z() + 1.0);
+  const double end_margin = periodic ? 0.0 : 0.5;  // a periodic box's length along y is the period
+  s.domain.min = Vec3(-g.bottom_half_width - 1.0, -half_length - end_margin, -0.2);
+  s.domain.max = Vec3(g.bottom_half_width + 1.0, half_length + end_margin, park + e.high.z() + 1.0);
   s.domain.max_lost_fraction = 0.05;
+  if (periodic) s.domain.periodic_axis = 1;
 
   FillSpec fill;
   fill.region.shape = FillRegion::Shape::Box;
@@ -249,6 +287,7 @@ Scene lateral_scene(const LateralTest& t) {
   fill.clump_template = t.clump_template;
   fill.grading = t.grading;
   fill.target_height = g.sleeper_base + largest;  // levelled to the sleepers' base afterwards
+  fill.insert_below = park + e.low.z() - 0.5 * largest;  // clear of the parked sleepers, whatever bounces high
   fill.seed = t.seed;
   fill.settle_kinetic_energy = t.fill_settle_kinetic_energy;
   fill.max_duration = t.max_fill_time;
@@ -318,7 +357,7 @@ class LateralRun {
       const Vec3 n = (own.vertices[tri[1]] - own.vertices[tri[0]]).cross(own.vertices[tri[2]] - own.vertices[tri[0]]);
       faces_.push_back(sleeper_face(n));
     }
-    middle_ = kLateralFirstSleeperWall + static_cast<std::size_t>(t.bed.sleepers / 2);
+    middle_ = lateral_sleeper_wall(t, t.bed.sleepers / 2);
     calibrated_friction_ = ballast_friction_in_scene();
     start_over();
   }
@@ -417,7 +456,7 @@ class LateralRun {
         top = std::max(top, x.z() + s.radius[i]);
       }
     }
-    return base_height(kLateralFirstSleeperWall + k) - top;
+    return base_height(lateral_sleeper_wall(t_, static_cast<int>(k))) - top;
   }
 
   double base_height(std::size_t wall) const {
@@ -431,7 +470,7 @@ class LateralRun {
     bool all_seated = true;
     for (std::size_t k = 0; k < p_.seated.size(); ++k) {
       if (p_.seated[k]) continue;
-      const std::size_t wall = kLateralFirstSleeperWall + k;
+      const std::size_t wall = lateral_sleeper_wall(t_, static_cast<int>(k));
       const double gap = gap_under(k);
       if (gap <= close) {
         sim_->set_wall_velocity(wall, Vec3::Zero());
@@ -459,6 +498,7 @@ class LateralRun {
     FillSpec fill = *scene_.fill;
     fill.target_height = p_.shoulder_top + largest_size(t_.grading);  // trimmed to the profile afterwards
     fill.insert_above = p_.crib_insert_above;
+    fill.insert_below = FillSpec{}.insert_below;  // the sleepers are down now
     fill.seed = t_.seed * 0x9E3779B97F4A7C15ull + 0x5851F42D4C957F2Dull;  // draws of their own
     fill.max_duration = p_.crib_fill_deadline;
     return fill;
@@ -472,7 +512,7 @@ class LateralRun {
     // Batches start half a stone above the highest sleeper's top, clear of every sleeper.
     double highest_base = 0.0;
     for (int k = 0; k < t_.bed.sleepers; ++k)
-      highest_base = std::max(highest_base, base_height(kLateralFirstSleeperWall + static_cast<std::size_t>(k)));
+      highest_base = std::max(highest_base, base_height(lateral_sleeper_wall(t_, k)));
     p_.crib_insert_above = highest_base + sleeper_height + 0.5 * largest_size(t_.grading);
     p_.counted = sim_->steps();
     rain_.emplace(scene_, crib_fill_spec());
@@ -566,7 +606,7 @@ class LateralRun {
     r_.sleeper_base_height = base;
     r_.sleeper_load.clear();
     for (int k = 0; k < t_.bed.sleepers; ++k)
-      r_.sleeper_load.push_back(sim_->wall_loads()[kLateralFirstSleeperWall + static_cast<std::size_t>(k)].force.z());
+      r_.sleeper_load.push_back(sim_->wall_loads()[lateral_sleeper_wall(t_, k)].force.z());
   }
 
   // 5. Push the middle sleeper along x at the push speed; it stays free to lift and tilt.
@@ -629,7 +669,7 @@ class LateralRun {
       }
     }
     for (int k = 0; k < t_.bed.sleepers; ++k) {
-      const std::size_t wall = kLateralFirstSleeperWall + static_cast<std::size_t>(k);
+      const std::size_t wall = lateral_sleeper_wall(t_, k);
       if (wall != middle_) s.neighbours += -loads[wall].force.x();
     }
     if (t_.push.control == PushControl::Force) s.applied_load += applied_load();
@@ -753,7 +793,7 @@ class LateralRun {
   BedGeometry geometry_;
   Extent extent_;
   std::vector<SleeperFace> faces_;  // per triangle of the sleeper's mesh
-  std::size_t middle_ = kLateralFirstSleeperWall;
+  std::size_t middle_ = 0;
   double calibrated_friction_ = 0.0;
   double scene_base_ = 0.0;  // z of the sleepers' base in the scene (parked)
   std::unique_ptr<Simulation> sim_;

@@ -4,7 +4,8 @@
 /// while free to lift and tilt, and the force the bed opposes to it against its displacement.
 ///
 /// Axes: x along the sleepers (the push), y along the track, z up; the subgrade is the plane z = 0 and the
-/// cell spans y in [-length/2, length/2] between two frictionless end planes (mirror boundaries).
+/// cell spans y in [-length/2, length/2], between two frictionless end planes (mirror boundaries) or
+/// periodic along y (CellEnds).
 #include <array>
 #include <atomic>
 #include <cstdint>
@@ -23,9 +24,9 @@ namespace ballast::engine {
 
 /// Material indices of a lateral test's materials.
 inline constexpr std::uint32_t kLateralBallast = 0, kLateralSubgrade = 1, kLateralSleeper = 2, kLateralMould = 3;
-/// Wall indices: the subgrade, the two side moulds (x < 0, x > 0), the two end planes (y < 0, y > 0), then
-/// the sleepers in y order.
-inline constexpr std::size_t kLateralSubgradeWall = 0, kLateralFirstSleeperWall = 5;
+/// Wall indices: the subgrade, the two side moulds (x < 0, x > 0), the two end planes (y < 0, y > 0) of a
+/// mirrored cell, then the sleepers in y order (lateral_sleeper_wall).
+inline constexpr std::size_t kLateralSubgradeWall = 0;
 
 /// A sleeper: a prism of trapezoidal cross-section along x, or a closed mesh in the same frame (long axis x,
 /// base at z = 0, centred on x = y = 0).
@@ -38,8 +39,17 @@ struct SleeperSpec {
   std::optional<TriangleMesh> mesh;  ///< replaces the prism when given
 };
 
+/// What bounds the cell along the track. Mirror: two frictionless end planes, so the cell's sleepers and
+/// their mirror images make the track (with three in the cell, the pushed one is every third of a track
+/// whose two others are held). Periodic: the cell repeats along y, the ballast continuous through its ends
+/// (with three in the cell, every third sleeper of an endless track is pushed). With one sleeper in the
+/// cell either way every sleeper moves with it: a track-panel test, its result per sleeper.
+enum class CellEnds : std::uint8_t { Mirror, Periodic };
+const char* cell_ends_name(CellEnds ends);
+
 /// The bed's cross-section and the cell's length along the track.
 struct BedSpec {
+  CellEnds ends = CellEnds::Mirror;
   int sleepers = 3;               ///< in the cell; the middle one is pushed (1 or an odd number)
   double sleeper_spacing = 0.6;   ///< m, centre to centre along y; the cell is sleepers x spacing long
   double depth_under_sleeper = 0.35;  ///< m of ballast between the subgrade and the sleeper's base
@@ -182,6 +192,9 @@ struct LateralResult {
   std::vector<ParticleSnapshot> snapshots;
   ParticleArrays final_particles;
 };
+
+/// The wall of sleeper k (0 .. sleepers - 1, in y order) in the test's scene.
+std::size_t lateral_sleeper_wall(const LateralTest& test, int k);
 
 /// The scene before the fills: subgrade, moulds, end planes and the sleepers parked above the bed. Throws
 /// SceneError naming the bad setting.

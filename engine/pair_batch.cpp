@@ -70,11 +70,10 @@ void touching_pairs_batch(const PairBatchArrays& a, const std::uint32_t* pairs, 
       const std::uint32_t p = pairs[start + std::min(l, filled - 1)];
       const std::uint32_t i = a.first[p], j = a.second[p];
       const std::uint32_t bi = a.body[i], bj = a.body[j];
-      const Vec3& xi = a.position[i];
-      const Vec3& xj = a.position[j];
-      in.dx[l] = xi.x() - xj.x();
-      in.dy[l] = xi.y() - xj.y();
-      in.dz[l] = xi.z() - xj.z();
+      const Vec3 d = pair_separation(a, p);
+      in.dx[l] = d.x();
+      in.dy[l] = d.y();
+      in.dz[l] = d.z();
       in.radius_i[l] = a.radius[i];
       in.radius_j[l] = a.radius[j];
       in.effective_radius[l] = a.effective_radius[p];

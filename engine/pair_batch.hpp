@@ -46,14 +46,25 @@ struct PairBatchArrays {
   const PairParameters* table = nullptr;
   std::size_t materials = 0;
   double dt = 0.0;
+  // A periodic box: per pair, the image of `second` that touches `first` (PairList::image); null otherwise.
+  const std::int8_t* image = nullptr;
+  int periodic_axis = 0;
+  double period = 0.0;  ///< m
 };
+
+/// Pair p's separation: its first sphere's centre minus the nearest image of its second's.
+[[gnu::always_inline]] inline Vec3 pair_separation(const PairBatchArrays& a, std::uint32_t p) {
+  Vec3 d = a.position[a.first[p]] - a.position[a.second[p]];
+  if (a.image) d[a.periodic_axis] += a.image[p] * a.period;
+  return d;
+}
 
 /// The contact of one touching pair, p, by the per-contact laws (any rolling model): its force, both
 /// torques and histories, as the batch computes them. Returns the overlap. The pair list holds active
 /// spheres only, and p's spheres overlap.
 [[gnu::always_inline]] inline double touching_pair_contact(const PairBatchArrays& a, std::uint32_t p) {
   const std::uint32_t i = a.first[p], j = a.second[p];
-  const Vec3 d = a.position[i] - a.position[j];
+  const Vec3 d = pair_separation(a, p);
   const double radius_i = a.radius[i], radius_j = a.radius[j];
   const double distance = std::sqrt(d.squaredNorm());
   const std::uint32_t bi = a.body[i], bj = a.body[j];

@@ -163,18 +163,25 @@ bool RainFill::advance(Simulation& sim) {
 
 void RainFill::insert_batch(Simulation& sim) {
   const FillSpec& fill = fill_;
-  if (sim.time() > fill.max_duration) {
-    std::ostringstream s;
-    s << "fill: the target was not reached within " << fill.max_duration << " s (inserted " << inserted_mass_
-      << " kg in " << inserted_sizes_.size() << " particles): is the region closed at its bottom?";
-    throw SimulationError(s.str());
-  }
   const ParticleArrays& bodies = sim.particles();
   double top = base_;
   for (std::size_t b = 0; b < bodies.size(); ++b) {
     if (bodies.active[b]) top = std::max(top, bodies.position[b].z() + bodies.radius[b]);
   }
   const double slab_bottom = std::max(top + gap_, fill.insert_above);
+  const double slab_height = std::min(slab_height_, fill.insert_below - slab_bottom);
+  if (sim.time() > fill.max_duration) {
+    std::ostringstream s;
+    s << "fill: the target was not reached within " << fill.max_duration << " s (inserted " << inserted_mass_
+      << " kg in " << inserted_sizes_.size() << " particles): ";
+    if (slab_height < slab_height_) {
+      s << "the highest particle's top (" << top << " m) leaves too little room under the ceiling at "
+        << fill.insert_below << " m for the next one";
+    } else {
+      s << "is the region closed at its bottom?";
+    }
+    throw SimulationError(s.str());
+  }
   bool inserting = true;
   std::vector<ParticleSpec> batch;
   std::vector<double> batch_bound;
@@ -184,9 +191,10 @@ void RainFill::insert_batch(Simulation& sim) {
     bool placed = false;
     ParticleSpec p;
     for (int attempt = 0; attempt < 40 && !placed; ++attempt) {
+      if (slab_height < slab_height_ && slab_height < 2.0 * bound) break;  // under the ceiling: this size waits
       double x = 0.0, y = 0.0;
       if (!random_spot(fill.region, bound, placement_, x, y)) break;
-      const double z = slab_bottom + bound + (slab_height_ - 2.0 * bound) * unit_uniform(placement_);
+      const double z = slab_bottom + bound + (slab_height - 2.0 * bound) * unit_uniform(placement_);
       const Vec3 at(x, y, z);
       placed = std::none_of(batch.begin(), batch.end(), [&](const ParticleSpec& q) {
         return (q.position - at).norm() < bound + batch_bound[static_cast<std::size_t>(&q - batch.data())];
@@ -215,8 +223,8 @@ void RainFill::insert_batch(Simulation& sim) {
       break;
     }
   }
-  if (batch.empty()) throw SceneError("fill/region: too narrow for the largest particle of the grading");
-  sim.add_particles(batch);
+  if (batch.empty() && slab_height >= slab_height_) throw SceneError("fill/region: too narrow for the largest particle of the grading");
+  if (!batch.empty()) sim.add_particles(batch);
   sim.advance_to(sim.time() + fall_time_);
   if (fill.target_height > 0.0) {
     // The bed's height: the highest top among particles that have come to rest on it.

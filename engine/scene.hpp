@@ -83,6 +83,14 @@ struct Domain {
   Vec3 min = Vec3::Constant(-1.0);
   Vec3 max = Vec3::Constant(1.0);
   double max_lost_fraction = 0.05;  ///< a run stops once more than this fraction is lost
+  /// 0, 1 or 2: the box is periodic along world x, y or z, with period max - min along it; a body that
+  /// leaves through one face enters through the other and touches bodies across it (minimum image). A wall
+  /// must then be clear of the two faces or unchanged along the axis (a plane whose normal is across it).
+  /// kNotPeriodic: every face bounds the box.
+  int periodic_axis = kNotPeriodic;
+  static constexpr int kNotPeriodic = -1;
+  bool periodic() const { return periodic_axis != kNotPeriodic; }
+  double period() const { return periodic() ? max[periodic_axis] - min[periodic_axis] : 0.0; }
 };
 
 /// Run length and time stepping.

@@ -98,6 +98,10 @@ void Simulation::Impl::setup(const Scene& scene) {
   for (const ClumpTemplate& t : templates) {
     if (t.spheres.empty()) throw SceneError("templates/" + t.name + ": a template needs at least one sphere");
     template_mass.push_back(union_mass_properties(t.spheres));
+    double reach = 0.0;
+    for (const TemplateSphere& ts : t.spheres)
+      reach = std::max(reach, (ts.centre - template_mass.back().centre_of_mass).norm() + ts.radius);
+    template_reach.push_back(reach);
   }
   rayleigh = std::numeric_limits<double>::max();
   check_interactions(scene.particles);
@@ -136,6 +140,7 @@ void Simulation::Impl::setup(const Scene& scene) {
     }
   }
 
+  setup_periodic();
   wall_loads.assign(walls.size(), WallLoad{});
   rebuild_neighbors();
   compute_forces(false);
@@ -336,8 +341,14 @@ std::vector<std::uint32_t> Simulation::Impl::reorder_bodies() {
 void Simulation::Impl::rebuild_neighbors() {
   PairHistories old{std::move(pairs.first), std::move(pairs.second), std::move(pair_tangential),
                     std::move(pair_rolling), std::move(pair_touching)};
+  if (periodic) {
+    // A wall that moves (a sleeper pushed, a lid lowered) may have come near the periodic faces.
+    const std::string problem = periodic_box_problem(largest_body_diameter());
+    if (!problem.empty()) throw SimulationError(problem + " (at t = " + std::to_string(time) + " s)");
+    wrap_into_period();
+  }
   if (spatial_order) old = renumbered(std::move(old), reorder_bodies());
-  build_pair_list(spheres, skin, *pool, pairs);
+  build_pair_list(spheres, skin, *pool, pairs, periodic ? &*periodic : nullptr);
   ++rebuilds;
 
   // Carry each surviving pair's history over: both lists are sorted by (first, second).
@@ -481,6 +492,11 @@ void Simulation::Impl::compute_forces(bool finish_step, bool drift_next) {
   arrays.table = pair_table.data();
   arrays.materials = material_count;
   arrays.dt = dt;
+  if (periodic) {
+    arrays.image = pairs.image.data();
+    arrays.periodic_axis = periodic->axis;
+    arrays.period = periodic->length;
+  }
   pool->for_each_chunk(pair_chunks, pair_count, [&](std::size_t chunk) {
     // Plain local pointers: the stores to the byte flags below may alias any object as far as the compiler
     // knows, so reading through the vectors would reload every base address after each of them.
@@ -507,7 +523,7 @@ void Simulation::Impl::compute_forces(bool finish_step, bool drift_next) {
     for (std::size_t p = pair_chunk_start[chunk]; p < end; ++p) {
       const std::uint32_t i = a.first[p], j = a.second[p];
       const double contact_distance = a.radius[i] + a.radius[j];
-      if ((a.position[i] - a.position[j]).squaredNorm() >= contact_distance * contact_distance) {
+      if (pair_separation(a, static_cast<std::uint32_t>(p)).squaredNorm() >= contact_distance * contact_distance) {
         // Many candidate pairs are apart; touch their history only when a contact has just ended, so an
         // apart pair costs its two positions and radii and nothing more.
         if (touching[p]) {
@@ -856,8 +872,8 @@ Simulation::Impl::DriftKit Simulation::Impl::drift_kit() {
   ParticleArrays& B = bodies;
   return {dt,
           0.5 * dt,
-          domain.min,
-          domain.max,
+          keep_low,
+          keep_high,
           B.active.data(),
           B.clump_template.data(),
           inverse_mass.data(),
@@ -988,7 +1004,7 @@ void Simulation::Impl::finish_drift() {
     const std::size_t lost_before = lost.size();
     for (std::size_t b = 0; b < n; ++b) {
       const Vec3& x = B.position[b];
-      if (B.active[b] && ((x.array() < domain.min.array()).any() || (x.array() > domain.max.array()).any())) {
+      if (B.active[b] && ((x.array() < keep_low.array()).any() || (x.array() > keep_high.array()).any())) {
         B.active[b] = 0;
         lost.push_back({B.id[b], time, x});
         for (std::uint32_t s = B.first_sphere[b]; s < B.first_sphere[b] + B.sphere_count[b]; ++s) {
@@ -1026,6 +1042,13 @@ void Simulation::step() {
 void Simulation::add_particles(const std::vector<ParticleSpec>& added) {
   Impl& s = *impl_;
   s.check_interactions(added);
+  if (s.periodic) {
+    // Refused before anything is added: the simulation stays as it was.
+    double largest = s.largest_body_diameter();
+    for (const ParticleSpec& p : added) largest = std::max(largest, 2.0 * s.bounding_radius(p));
+    const std::string problem = s.periodic_box_problem(largest);
+    if (!problem.empty()) throw SceneError(problem);
+  }
   ++s.changes;
   const double rayleigh_before = s.rayleigh;
   s.append_bodies(added);

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 #include <variant>
 #include <vector>
@@ -74,6 +75,11 @@ struct Simulation::Impl {
   // Settings.
   Vec3 gravity;
   Domain domain;
+  // A body is lost once its centre leaves this box: the domain's, unbounded along a periodic axis (bodies
+  // are wrapped back at each neighbour-list rebuild, so they stray no farther than the skin).
+  Vec3 keep_low, keep_high;
+  std::optional<PeriodicAxis> periodic;  // the neighbour search's view of a periodic domain
+  std::vector<std::array<double, 2>> mesh_extent;  // periodic boxes: each mesh's span along the axis, its own frame
   GuardSettings guards;
   std::unique_ptr<ThreadPool> pool;
   // How the body chunks split among the threads in each of a step's loops: pairs and bodies (which also
@@ -212,6 +218,13 @@ struct Simulation::Impl {
 
   std::vector<ClumpTemplate> templates;
   std::vector<MassProperties> template_mass;  // unit density and scale
+  std::vector<double> template_reach;         // farthest sphere surface from the centre of mass, unit scale (m)
+  /// About the radius of the sphere about its centre of mass that holds a body to be added (0 for a bad one).
+  double bounding_radius(const ParticleSpec& p) const {
+    if (p.clump_template == kLoneSphere) return p.radius;
+    const auto t = static_cast<std::size_t>(p.clump_template);
+    return p.clump_template >= 0 && t < template_reach.size() ? template_reach[t] * p.scale : 0.0;
+  }
   std::vector<Material> materials;
 
   void setup(const Scene& scene);
@@ -219,6 +232,10 @@ struct Simulation::Impl {
   void append_bodies(const std::vector<ParticleSpec>& added);
   void place_spheres(std::size_t body);
   void rebuild_neighbors();
+  void setup_periodic();
+  std::string periodic_box_problem(double largest_diameter) const;
+  double largest_body_diameter() const;
+  void wrap_into_period();
   std::vector<std::uint32_t> reorder_bodies();
   /// Settings and base pointers for drifting bodies, taken once per chunk of work: the loops store doubles,
   /// which the compiler must otherwise assume may change dt or the domain's corners.

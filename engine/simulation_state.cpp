@@ -33,7 +33,8 @@ void state_fields(Io& io, ChunkTally& t) {
 namespace {
 
 constexpr char kMagic[] = "ballast simulation state";
-constexpr std::uint32_t kFormat = 3;  // 2: rigid-body walls' accelerations, loads and turns; 3: wall contact forces
+// 2: rigid-body walls' accelerations, loads and turns; 3: wall contact forces; 4: periodic images of the pairs
+constexpr std::uint32_t kFormat = 4;
 
 // What must match between the saving and the restoring simulation: the scene's settings that the state
 // does not carry. A checkpoint of another scene is refused by name.
@@ -47,10 +48,12 @@ void scene_fingerprint(Io& io, Inside& s) {
     io.expect(static_cast<std::uint64_t>(s.walls.size()), "the number of walls");
     io.expect(static_cast<std::uint64_t>(s.templates.size()), "the number of clump templates");
     io.expect(s.gravity, "gravity");
+    io.expect(static_cast<std::int64_t>(s.domain.periodic_axis), "the periodic axis");
+    io.expect(s.domain.period(), "the period");
   } else {
     io(s.dt), io(s.skin), io(static_cast<std::uint64_t>(s.material_count));
     io(static_cast<std::uint64_t>(s.walls.size())), io(static_cast<std::uint64_t>(s.templates.size()));
-    io(s.gravity);
+    io(s.gravity), io(static_cast<std::int64_t>(s.domain.periodic_axis)), io(s.domain.period());
   }
 }
 
@@ -111,7 +114,12 @@ void check_indices(const Inside& s) {
     if (!(B.radius[b] > 0.0) || !std::isfinite(B.radius[b])) damaged("body " + std::to_string(b) + "'s size");
     largest = std::max(largest, B.radius[b]);
   }
-  const Vec3 low = s.domain.min - Vec3::Constant(largest), high = s.domain.max + Vec3::Constant(largest);
+  Vec3 low = s.domain.min - Vec3::Constant(largest), high = s.domain.max + Vec3::Constant(largest);
+  if (s.periodic) {
+    // Along a periodic axis a body may stray beyond the box by up to the skin before the next rebuild wraps it.
+    low[s.periodic->axis] -= s.skin;
+    high[s.periodic->axis] += s.skin;
+  }
   for (std::size_t k = 0; k < ns; ++k) {
     if (S.body[k] >= nb || S.material[k] >= s.material_count) damaged("sphere " + std::to_string(k));
     if (!(S.radius[k] > 0.0) || !std::isfinite(S.radius[k])) damaged("sphere " + std::to_string(k) + "'s radius");
@@ -136,6 +144,10 @@ void check_indices(const Inside& s) {
   if (P.second.size() != np) damaged("the pair list");
   for (std::size_t p = 0; p < np; ++p) {
     if (P.first[p] >= ns || P.second[p] >= ns) damaged("pair " + std::to_string(p));
+  }
+  if (P.image.size() != (s.periodic ? np : 0)) damaged("the pair list's periodic images");
+  for (const std::int8_t image : P.image) {
+    if (image < -2 || image > 2) damaged("the pair list's periodic images");
   }
   check_offsets(P.particle_start, P.particle_entries.size(), "the pair list's offsets");
   for (const std::uint32_t entry : P.particle_entries) {

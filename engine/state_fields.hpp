@@ -27,7 +27,7 @@ void state_fields(Io& io, WallLoad& w) {
 }
 template <class Io>
 void state_fields(Io& io, PairList& p) {
-  io(p.first), io(p.second), io(p.particle_start), io(p.particle_entries);
+  io(p.first), io(p.second), io(p.particle_start), io(p.particle_entries), io(p.image);
 }
 template <class Io>
 void state_fields(Io& io, ParticleArrays& b) {

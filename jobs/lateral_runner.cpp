@@ -76,7 +76,7 @@ RunOutcome run_lateral(const json& config, const std::filesystem::path& data_dir
     test.checkpoint_interval = settings.checkpoint_interval;
     test.checkpoint_key = sha;
   }
-  const std::size_t pushed = engine::kLateralFirstSleeperWall + static_cast<std::size_t>(test.bed.sleepers / 2);
+  const std::size_t pushed = engine::lateral_sleeper_wall(test, test.bed.sleepers / 2);
   double origin = 0.0;
   engine::LateralPhase last = engine::LateralPhase::Fill;
   const auto report = [&](engine::LateralPhase phase, const engine::Simulation& sim) {

@@ -93,6 +93,7 @@ void read_sleeper(const json& doc, const std::string& base_dir, LateralConfig& c
 void read_bed_and_push(const json& doc, engine::LateralTest& t) {
   const json& bed = object_or_empty(doc, "bed");
   t.bed.sleepers = bed.value("sleepers", t.bed.sleepers);
+  if (bed.value("ends", "mirror") == "periodic") t.bed.ends = engine::CellEnds::Periodic;
   read_optional(bed, "sleeper_spacing", t.bed.sleeper_spacing);
   read_optional(bed, "depth_under_sleeper", t.bed.depth_under_sleeper);
   read_optional(bed, "shoulder_width", t.bed.shoulder_width);

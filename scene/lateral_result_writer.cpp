@@ -12,15 +12,24 @@ using nlohmann::json;
 
 namespace {
 
-std::string cell_description(int sleepers) {
-  if (sleepers == 1) {
+std::string cell_description(const engine::BedSpec& bed) {
+  const std::string n = std::to_string(bed.sleepers);
+  if (bed.ends == engine::CellEnds::Periodic) {
+    if (bed.sleepers == 1) {
+      return "one sleeper in a cell periodic along the track: every sleeper of an endless track moves together "
+             "(a track-panel test), and the forces are per sleeper";
+    }
+    return n + " sleepers in a cell periodic along the track, the ballast continuous through its ends: the middle "
+               "one is pushed while its neighbours are held along the push and free to settle, so one sleeper in "
+               "every " + n + " of an endless track is pushed";
+  }
+  if (bed.sleepers == 1) {
     return "one sleeper between frictionless end planes, which mirror it: every sleeper of the track moves "
            "together (a track-panel test), and the forces are per sleeper";
   }
-  return std::to_string(sleepers) +
-         " sleepers between frictionless end planes, which mirror the cell: the middle one is pushed while its "
-         "neighbours are held along the push and free to settle, as one sleeper in every " +
-         std::to_string(sleepers) + " of an endless track would be";
+  return n + " sleepers between frictionless end planes, which mirror the cell: the middle one is pushed while its "
+             "neighbours are held along the push and free to settle, as one sleeper in every " + n +
+         " of an endless track would be";
 }
 
 // The mean of one field over the plateau's samples.
@@ -102,7 +111,8 @@ json bed_json(const engine::LateralResult& r, const LateralConfig& config) {
   const engine::LateralTest& t = config.test;
   const engine::BedDensity& d = r.density;
   return {
-      {"cell", cell_description(t.bed.sleepers)},
+      {"cell", cell_description(t.bed)},
+      {"ends", engine::cell_ends_name(t.bed.ends)},
       {"sleepers", t.bed.sleepers},
       {"sleeper_spacing", t.bed.sleeper_spacing},
       {"depth_under_sleeper", t.bed.depth_under_sleeper},

@@ -185,6 +185,7 @@ engine::Domain read_domain(const json& item) {
     throw SceneFileError("/domain/max", "must exceed /domain/min in every component");
   }
   read_optional(item, "max_lost_fraction", domain.max_lost_fraction);
+  if (item.contains("periodic")) domain.periodic_axis = item.at("periodic").get<std::string>().at(0) - 'x';
   return domain;
 }
 

@@ -14,24 +14,12 @@
 #include "engine/rain_fill.hpp"
 #include "engine/repose_test.hpp"
 #include "repose_scenes.hpp"
+#include "state_checks.hpp"
 
 using namespace ballast::engine;
-using ballast::test::small_test;
+using namespace ballast::test;
 
 namespace {
-
-// Bit-for-bit equality of the bodies' state (== on doubles: equal values, which for finite doubles are
-// equal bits but for +-0).
-bool same_bodies(const ParticleArrays& a, const ParticleArrays& b) {
-  if (a.size() != b.size()) return false;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    if (a.position[i] != b.position[i] || a.velocity[i] != b.velocity[i] ||
-        a.angular_velocity[i] != b.angular_velocity[i] ||
-        a.orientation[i].coeffs() != b.orientation[i].coeffs() || a.active[i] != b.active[i])
-      return false;
-  }
-  return true;
-}
 
 // A fill under way: clumps falling in batches onto those at rest, in contact with the floor and the tube.
 struct FillUnderWay {
@@ -43,17 +31,6 @@ struct FillUnderWay {
     for (int stretch = 0; stretch < 4; ++stretch) rain.advance(sim);
   }
 };
-
-std::string saved(const Simulation& sim) {
-  std::ostringstream out;
-  sim.save_state(out);
-  return out.str();
-}
-
-void load(Simulation& sim, const std::string& bytes) {
-  std::istringstream in(bytes);
-  sim.load_state(in, bytes.size());
-}
 
 // Runs the test, stopping it (as a killed server would) once the simulated time passes `stop_at`; returns
 // false if it completed first. The progress callback runs on the stepping thread, so the next step stops.
@@ -69,15 +46,6 @@ bool run_until_stopped(const ReposeTest& t, double stop_at) {
     return true;
   }
   return false;
-}
-
-std::filesystem::path scratch_file(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / "ballast-checkpoint-tests";
-  std::filesystem::create_directories(dir);
-  const auto file = dir / name;
-  std::filesystem::remove(file);
-  std::filesystem::remove(file.string() + ".refused");
-  return file;
 }
 
 }  // namespace

@@ -8,9 +8,11 @@
 
 #include "engine/errors.hpp"
 #include "engine/lateral_test.hpp"
+#include "state_checks.hpp"
 
 using namespace ballast::engine;
 using Catch::Matchers::Contains;
+using ballast::test::scratch_file;
 
 namespace {
 
@@ -50,15 +52,6 @@ LateralTest tiny_bed(int sleepers = 1) {
   t.static_kinetic_energy = 1e-3;
   t.max_settle_time = 5.0;
   return t;
-}
-
-std::filesystem::path scratch_file(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / "ballast-lateral-tests";
-  std::filesystem::create_directories(dir);
-  const auto file = dir / name;
-  std::filesystem::remove(file);
-  std::filesystem::remove(file.string() + ".refused");
-  return file;
 }
 
 }  // namespace
@@ -120,6 +113,10 @@ TEST_CASE("bad beds are refused with the field named", "[lateral]") {
   LateralTest huge = tiny_bed();
   huge.max_particles = 100;
   CHECK_THROWS_WITH(lateral_scene(huge), Contains("max_particles"));
+  LateralTest tight = tiny_bed();
+  tight.bed.ends = CellEnds::Periodic;
+  tight.bed.sleeper_spacing = 0.13;  // 2.5 cm either side of the sleeper: a 25 mm stone and its 5 mm skin need 3
+  CHECK_THROWS_WITH(lateral_scene(tight), Contains("bed/sleeper_spacing") && Contains("periodic"));
   LateralTest unsettled = tiny_bed();
   unsettled.static_kinetic_energy = 1e-12;  // a bed never that still
   unsettled.max_settle_time = 0.05;
@@ -168,6 +165,35 @@ TEST_CASE("a tiny bed resists the push with a curve that rises and levels off", 
   CHECK(r.readings[1].samples >= 3);
   CHECK(r.density.whole_bed > 1000.0);
   CHECK(r.density.whole_bed < 2600.0);
+}
+
+TEST_CASE("a tiny bed in a periodic cell has no end walls, holds its sleeper up and resists the push",
+          "[lateral][periodic][slow]") {
+  LateralTest t = tiny_bed();
+  t.bed.ends = CellEnds::Periodic;
+  t.bed.sleeper_spacing = 0.16;
+  t.push.distance = 0.002;
+  t.push.sample_interval = 0.00005;
+  t.push.readings = {0.001, 0.002};
+  const Scene scene = lateral_scene(t);
+  REQUIRE(scene.walls.size() == 4);  // subgrade, two side moulds, the sleeper: no end planes
+  CHECK(lateral_sleeper_wall(t, 0) == 3);
+  CHECK(scene.domain.periodic_axis == 1);
+  CHECK(scene.domain.period() == Approx(0.16));
+  const LateralResult r = run_lateral_test(t);
+  INFO("bodies " << r.body_count << ", bed density " << r.density.whole_bed << " kg/m^3, plateau " << r.plateau);
+  REQUIRE(r.body_count > 200);
+  // Statics, as in the mirrored cell: the bed carries the sleeper's weight (3 kg x 9.81 = 29.43 N).
+  CHECK(r.sleeper_load[0] == Approx(t.sleeper.mass * 9.81).epsilon(0.05));
+  // Stones pass through the cell's ends rather than stand against them: none is lost that way.
+  for (const ParticleSnapshot& snap : r.snapshots) {
+    for (std::size_t b = 0; b < snap.particles.size(); ++b) {
+      if (snap.particles.active[b]) CHECK(std::abs(snap.particles.position[b].y()) < 0.08 + 0.01);
+    }
+  }
+  CHECK(r.plateau > 0.0);
+  CHECK(r.curve.front().lateral_force < 0.8 * r.plateau);
+  CHECK(r.curve.back().cribs != 0.0);
 }
 
 TEST_CASE("a lateral test stopped and resumed from its checkpoint gives the same curve, bit for bit",

@@ -80,3 +80,43 @@ TEST_CASE("clumps rained into a tube to a target mass settle without tripping th
   CHECK(r.kinetic_energy_per_mass <= fill.settle_kinetic_energy);
   CHECK(sim.lost_particles().empty());
 }
+
+TEST_CASE("a fill under a ceiling inserts nothing reaching above it, and waits until it can",
+          "[fill]") {
+  // A lid 50 mm over the floor, facing down, in a fill to 25 mm of 10-16 mm spheres: the slab (two largest
+  // stones deep, from half a stone above the highest particle) would reach past it once the bed is 10 mm
+  // deep, while a 16 mm sphere fits under it until the bed is 26 mm deep.
+  const double radius = 0.06, lid = 0.05;
+  engine::Scene scene = tube_scene(radius);
+  engine::WallSpec cover;
+  cover.shape = engine::PlaneShape{Vec3(0, 0, lid), -Vec3::UnitZ()};
+  scene.walls.push_back(cover);
+  engine::FillSpec fill = tube_fill(radius);
+  fill.target_height = 0.025;
+  fill.insert_below = lid;
+  engine::prepare_fill_scene(scene, fill);
+  engine::Simulation sim(scene);
+  const engine::FillResult r = engine::rain_fill(sim, scene, fill);
+  CHECK(r.fill_height >= 0.025);
+  CHECK(sim.lost_particles().empty());
+  const auto& p = sim.particles();
+  for (std::size_t b = 0; b < p.size(); ++b) CHECK(p.position[b].z() + p.radius[b] <= lid + 1e-3);
+
+  // Without the ceiling the same fill inserts particles through the lid (the overlap guard stops it) or
+  // above it, where they stay.
+  engine::Scene open = tube_scene(radius);
+  open.walls.push_back(cover);
+  engine::FillSpec no_ceiling = tube_fill(radius);
+  no_ceiling.target_height = 0.025;
+  engine::prepare_fill_scene(open, no_ceiling);
+  engine::Simulation unbounded(open);
+  bool passed_the_lid = false;
+  try {
+    engine::rain_fill(unbounded, open, no_ceiling);
+    for (std::size_t b = 0; b < unbounded.particles().size(); ++b)
+      passed_the_lid = passed_the_lid || unbounded.particles().position[b].z() > lid;
+  } catch (const std::exception&) {
+    passed_the_lid = true;
+  }
+  CHECK(passed_the_lid);
+}
