@@ -34,7 +34,8 @@ the contact lever, E = 5.45e8 Pa).
   --no-checkpoint            write none
 Exit codes: 0 done, 2 bad config, 3 the simulation stopped on a guard, 1 other.
 )"},
-    {"lateral", R"(usage: ballast lateral CONFIG.json [--out DIR] [--checkpoint-interval S | --no-checkpoint]
+    {"lateral", R"(usage: ballast lateral CONFIG.json [--out DIR] [--measured FILE]
+                       [--checkpoint-interval S | --no-checkpoint]
 
 The lateral resistance test of a ballasted bed (seed paper 6.2): rain the bed in between moulds over a rigid
 subgrade, level it, lower the sleepers onto it under their weight, rain in the cribs and shoulders and dress
@@ -47,6 +48,10 @@ clumps with their stones' mass, parameters 0.72 / 0.56 / 0.27, E = 5.45e8 Pa, pu
   --out DIR                  result folder (default ./result): config.json, result.json (the curve, the
                              resistance at 1, 2, 5 and 10 mm, the plateau, the share of base, cribs and
                              shoulder, the bed's density), curve.csv, snapshots/ (bed, final)
+  --measured FILE            measured rounds (schemas/measured_data.schema.json, tests of kind "lateral":
+                             displacement and force, with units) set beside the curve in result.json's
+                             `measured`: per round the RMSE over the common displacements and the
+                             resistance at 2 mm; read before the run, so a bad file is refused at once
   --checkpoint-interval S    write DIR/checkpoint.bin every S s of wall time (default 300); a run killed part
                              way and started again with the same config and --out resumes there, to the bit
   --no-checkpoint            write none

@@ -11,8 +11,11 @@
 #include "cli/commands.hpp"
 #include "cli/test_run_options.hpp"
 #include "engine/lateral_test.hpp"
+#include "loop/lateral_rounds.hpp"
+#include "scene/json_fields.hpp"
 #include "scene/lateral_config.hpp"
 #include "scene/lateral_result_writer.hpp"
+#include "scene/measured_data.hpp"
 #include "scene/sha256.hpp"
 
 namespace ballast::cli {
@@ -58,6 +61,15 @@ int lateral_command(const std::vector<std::string>& args) {
   }
   engine::LateralTest& test = file.config.test;
   const std::string sha = scene::sha256_hex(file.bytes);
+  // Read before the hours of the run, so that a bad file is refused at once.
+  std::optional<scene::MeasuredRounds> rounds;
+  if (options.measured_path) {
+    try {
+      rounds = scene::read_measured_rounds(*options.measured_path);
+    } catch (const scene::SceneFileError& error) {
+      throw SceneInputError("measured data " + *options.measured_path + ": " + error.what());
+    }
+  }
   // A run killed part way resumes when started again with the same --out (and the same config).
   if (options.checkpoints) {
     test.checkpoint_file = prepare_checkpoint(options);
@@ -71,7 +83,20 @@ int lateral_command(const std::vector<std::string>& args) {
   const std::size_t pushed = engine::lateral_sleeper_wall(test, test.bed.sleepers / 2);
   LateralProgressReporter progress(test.push.distance / test.push.speed / 10.0, pushed);
   const engine::LateralResult result = engine::run_lateral_test(test, std::ref(progress));
-  scene::write_lateral_result(options.out_dir, result, file.config, file.bytes, sha);
+  nlohmann::json measured;
+  if (rounds) {
+    const std::vector<loop::RoundComparison> comparisons =
+        loop::compare_rounds(result, *rounds, scene::parse_json_bytes(file.bytes));
+    measured = loop::rounds_json(*rounds, comparisons);
+    for (const loop::RoundComparison& c : comparisons) {
+      std::cerr << "measured round " << c.label << ": " << c.points << " readings compared";
+      if (c.rmse_n) std::cerr << ", RMSE " << *c.rmse_n << " N";
+      if (c.measured_at_2mm_n) std::cerr << ", " << *c.measured_at_2mm_n << " N at 2 mm";
+      if (!c.differing_fields.empty()) std::cerr << " (declares other " << c.differing_fields.front() << ")";
+      std::cerr << "\n";
+    }
+  }
+  scene::write_lateral_result(options.out_dir, result, file.config, file.bytes, sha, measured);
   for (const engine::LateralReading& r : result.readings)
     std::cerr << "resistance at " << r.displacement * 1000.0 << " mm: " << r.force << " N\n";
   std::cerr << "plateau " << result.plateau << " N; bed " << result.body_count << " particles, surface layer "

@@ -20,6 +20,9 @@ TestRunOptions parse_test_run_options(const std::vector<std::string>& args, cons
       if (*o.checkpoint_interval < 0.0) throw UsageError("--checkpoint-interval: must be >= 0 s");
     } else if (args[i] == "--no-checkpoint") {
       o.checkpoints = false;
+    } else if (args[i] == "--measured" && command == "lateral") {
+      if (i + 1 == args.size()) throw UsageError("--measured needs a measured data file");
+      o.measured_path = args[++i];
     } else if (!args[i].empty() && args[i][0] == '-') {
       throw UsageError("unknown option '" + args[i] + "' for " + command);
     } else if (config_path) {

@@ -76,6 +76,15 @@ void build_repose(const json& repose, const std::filesystem::path& stl_dir) {
   }
 }
 
+/// Measured lateral rounds checked whole at submission, as `ballast lateral --measured` reads them.
+void build_measured_rounds(const json& measured, const std::filesystem::path& stl_dir) {
+  try {
+    (void)scene::parse_measured_rounds(measured, stl_dir.string());
+  } catch (const scene::SceneFileError& error) {
+    throw RequestError("/measured" + error.pointer(), error.reason());
+  }
+}
+
 /// A lateral config built whole at submission, as build_repose does for a repose config.
 void build_lateral(const json& lateral, const std::filesystem::path& stl_dir) {
   try {
@@ -106,16 +115,29 @@ json parameters_of(const json& doc) {
   return parameters;
 }
 
-// The parts of a measured data set that hold repose config fields, with their pointers in the request.
-std::vector<std::pair<json, std::string>> data_set_configs(const json& data) {
+// The parts of a measured data set that hold config fields (repose or lateral), with their pointers in the
+// request, whose field `at` holds the set ("/data", "/measured").
+std::vector<std::pair<json, std::string>> data_set_configs(const json& data, const std::string& at) {
   std::vector<std::pair<json, std::string>> parts;
-  if (data.contains("declared")) parts.emplace_back(data["declared"], "/data/declared");
+  if (data.contains("declared")) parts.emplace_back(data["declared"], at + "/declared");
   const json tests = data.value("tests", json::array());
   for (std::size_t i = 0; i < tests.size(); ++i) {
     if (tests[i].contains("conditions"))
-      parts.emplace_back(tests[i]["conditions"], "/data/tests/" + std::to_string(i) + "/conditions");
+      parts.emplace_back(tests[i]["conditions"], at + "/tests/" + std::to_string(i) + "/conditions");
   }
   return parts;
+}
+
+// Checks the STL names of a data set's configs for form; whether any names a file, so that the set is built
+// by check_request_files, which knows the server's STL folder (opening them from the working folder could
+// read any file).
+bool checked_file_names(const json& data, const std::string& at) {
+  bool names_files = false;
+  for (const auto& [config, pointer] : data_set_configs(data, at)) {
+    check_file_names(config, pointer);
+    names_files = names_files || !scene::repose_config_files(config).empty();
+  }
+  return names_files;
 }
 
 void build_data_set(const json& data, const std::filesystem::path& stl_dir) {
@@ -135,14 +157,7 @@ void normalise_loop(const json& doc, JobRequest& r, json& full) {
   if (doc.contains("calibration_job")) full["calibration_job"] = doc["calibration_job"];  // resolved at submission
   if (doc.contains("calibration")) full["calibration"] = doc["calibration"];  // where a resolved model came from
   const json data = doc.at("data");
-  // STL names are checked for form here; a data set that names stones is built by check_request_files,
-  // which knows the server's STL folder (opening them from the working folder could read any file).
-  bool names_files = false;
-  for (const auto& [config, pointer] : data_set_configs(data)) {
-    check_file_names(config, pointer);
-    names_files = names_files || !scene::repose_config_files(config).empty();
-  }
-  if (!names_files) build_data_set(data, "");
+  if (!checked_file_names(data, "/data")) build_data_set(data, "");
   const auto knob_list = [&](const char* field) {
     json list = doc.value(field, json::array());
     for (std::size_t i = 0; i < list.size(); ++i) {
@@ -191,6 +206,13 @@ JobRequest normalise_request(const json& doc) {
     // As for a repose config: one that names files is built against the server's STL folder.
     if (scene::repose_config_files(config).empty()) build_lateral(config, std::filesystem::path());
     full["lateral"] = r.lateral;
+    if (doc.contains("measured")) {
+      r.measured = doc.at("measured");
+      if (!checked_file_names(r.measured, "/measured")) build_measured_rounds(r.measured, std::filesystem::path());
+      full["measured"] = r.measured;
+    }
+  } else if (doc.contains("measured")) {
+    throw RequestError("/measured", "measured lateral rounds need a lateral test to compare with ('lateral')");
   }
   if (r.kind == JobKind::Lateral) {
     full.erase("repose");
@@ -279,7 +301,7 @@ JobRequest normalise_request(const json& doc) {
 void check_request_files(const JobRequest& request, const std::filesystem::path& stl_dir) {
   if (request.kind == JobKind::Loop) {
     bool names_files = false;
-    for (const auto& [config, pointer] : data_set_configs(request.full.at("data"))) {
+    for (const auto& [config, pointer] : data_set_configs(request.full.at("data"), "/data")) {
       check_files_in(config, stl_dir, pointer);
       names_files = names_files || !scene::repose_config_files(config).empty();
     }
@@ -291,6 +313,14 @@ void check_request_files(const JobRequest& request, const std::filesystem::path&
       check_files_in(lateral, stl_dir, "/lateral");
       build_lateral(lateral, stl_dir);
     }
+  }
+  if (!request.measured.is_null()) {
+    bool names_files = false;
+    for (const auto& [config, pointer] : data_set_configs(request.measured, "/measured")) {
+      check_files_in(config, stl_dir, pointer);
+      names_files = names_files || !scene::repose_config_files(config).empty();
+    }
+    if (names_files) build_measured_rounds(request.measured, stl_dir);
   }
   if (request.kind == JobKind::Lateral) return;
   const json config = run_config(request, request.parameters, base_seed(request));

@@ -49,6 +49,9 @@ struct JobRequest {
   nlohmann::json full;    ///< every default filled in
   nlohmann::json repose;  ///< the repose config shared by every run
   nlohmann::json lateral;  ///< a lateral job's test config (its runs' parameters and seed put in per run)
+  /// Measured lateral rounds (a measured data set of kind `lateral` tests, as given, checked) that the
+  /// lateral run's curve is set beside; null without.
+  nlohmann::json measured;
   nlohmann::json parameters;  ///< restitution, static_friction, rolling_friction (and rolling_model)
   std::vector<FactorSpec> factors;  ///< calibration
   TargetSpec target;                ///< verification and calibration

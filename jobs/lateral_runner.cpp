@@ -1,14 +1,17 @@
 #include "jobs/lateral_runner.hpp"
 
 #include <algorithm>
+#include <optional>
 
 #include "engine/errors.hpp"
 #include "engine/lateral_test.hpp"
 #include "jobs/data_folder.hpp"
 #include "jobs/errors.hpp"
+#include "loop/lateral_rounds.hpp"
 #include "scene/json_fields.hpp"
 #include "scene/lateral_config.hpp"
 #include "scene/lateral_result_writer.hpp"
+#include "scene/measured_data.hpp"
 #include "scene/repose_config.hpp"
 #include "scene/sha256.hpp"
 
@@ -44,7 +47,8 @@ RunProgress lateral_progress(engine::LateralPhase phase, const engine::Simulatio
 
 }  // namespace
 
-RunOutcome run_lateral(const json& config, const std::filesystem::path& data_dir, std::int64_t run_id,
+RunOutcome run_lateral(const json& config, const json& measured, const std::filesystem::path& data_dir,
+                       std::int64_t run_id,
                        const std::atomic<bool>* stop, const std::function<void(const RunProgress&)>& progress,
                        const ReposeRunSettings& settings) {
   const std::filesystem::path stl_dir = stl_folder(data_dir);
@@ -53,6 +57,7 @@ RunOutcome run_lateral(const json& config, const std::filesystem::path& data_dir
   json written = config;
   std::string bytes;
   scene::LateralConfig parsed;
+  std::optional<scene::MeasuredRounds> rounds;
   try {
     check_files_in(config, stl_dir, "");
     for (const scene::NamedFile& file : scene::repose_config_files(config)) {
@@ -60,6 +65,7 @@ RunOutcome run_lateral(const json& config, const std::filesystem::path& data_dir
     }
     bytes = written.dump(2);
     parsed = scene::parse_lateral_config(config, stl_dir.string());
+    if (!measured.is_null()) rounds = scene::parse_measured_rounds(measured, stl_dir.string());
   } catch (const RequestError& error) {
     return failed(std::string("lateral config: ") + error.what());
   } catch (const scene::SceneFileError& error) {
@@ -95,8 +101,11 @@ RunOutcome run_lateral(const json& config, const std::filesystem::path& data_dir
     return failed(std::string("scene: ") + error.what());
   }
   std::filesystem::create_directories(run_dir);
-  scene::write_lateral_result(run_dir.string(), result, parsed, bytes, sha);
+  json compared;
+  if (rounds) compared = loop::rounds_json(*rounds, loop::compare_rounds(result, *rounds, config));
+  scene::write_lateral_result(run_dir.string(), result, parsed, bytes, sha, compared);
   json stored = scene::lateral_result_to_json(result, parsed, sha);
+  if (rounds) stored["measured"] = std::move(compared);
   stored["result_folder"] = run_folder_name(run_id);
   RunOutcome outcome;
   outcome.state = RunState::Succeeded;
@@ -109,6 +118,7 @@ json lateral_job_result(const RunRow& run, const std::string& run_result) {
   const json r = json::parse(run_result);
   json out = {{"run_id", run.id}, {"parameters", json::parse(run.parameters)}, {"seed", run.seed}};
   for (const char* key : {"resistance", "plateau", "share", "acceptance", "result_folder"}) out[key] = r.at(key);
+  if (r.contains("measured")) out["measured"] = r.at("measured");
   const json& bed = r.at("bed");
   out["bed"] = {{"cell", bed.at("cell")}, {"clump_count", bed.at("clump_count")},
                 {"bulk_density", bed.at("bulk_density")}};
@@ -119,8 +129,11 @@ RunOutcome run_test(const json& input, const std::filesystem::path& data_dir, st
                     const std::atomic<bool>* stop, const std::function<void(const RunProgress&)>& progress,
                     const ReposeRunSettings& settings) {
   // A repose config has no "lateral" field (its schema allows none), so the envelope cannot be mistaken.
-  if (input.is_object() && input.size() == 1 && input.contains("lateral"))
-    return run_lateral(input.at("lateral"), data_dir, run_id, stop, progress, settings);
+  if (input.is_object() && input.contains("lateral") &&
+      input.size() == (input.contains("measured") ? 2u : 1u)) {
+    return run_lateral(input.at("lateral"), input.value("measured", json()), data_dir, run_id, stop, progress,
+                       settings);
+  }
   return run_repose(input, data_dir, run_id, stop, progress, settings);
 }
 

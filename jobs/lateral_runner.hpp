@@ -14,8 +14,10 @@ namespace ballast::jobs {
 /// Runs the lateral test of `config` (a lateral CONFIG.json object, its STL names relative to DATA/stl/) and
 /// writes DATA/runs/RUN_ID/ (config.json, result.json, curve.csv, snapshots/); the outcome's result is
 /// result.json with "result_folder". Progress: the preparation counts as the first 30% (by its phases), the
-/// push as the rest (by the displacement). Failures are outcomes, as for run_repose.
-RunOutcome run_lateral(const nlohmann::json& config, const std::filesystem::path& data_dir, std::int64_t run_id,
+/// push as the rest (by the displacement). Failures are outcomes, as for run_repose. `measured`, unless null,
+/// is a measured data set of lateral rounds set beside the curve (result.json's `measured`).
+RunOutcome run_lateral(const nlohmann::json& config, const nlohmann::json& measured,
+                       const std::filesystem::path& data_dir, std::int64_t run_id,
                        const std::atomic<bool>* stop, const std::function<void(const RunProgress&)>& progress,
                        const ReposeRunSettings& settings = {});
 
@@ -24,7 +26,8 @@ RunOutcome run_lateral(const nlohmann::json& config, const std::filesystem::path
 /// run's result, GET /runs/{id}).
 nlohmann::json lateral_job_result(const RunRow& run, const std::string& run_result);
 
-/// A run's input as stored: a repose config, or {"lateral": CONFIG} for a lateral run; runs the right test.
+/// A run's input as stored: a repose config, or {"lateral": CONFIG} (with "measured": ROUNDS when the job
+/// has them) for a lateral run; runs the right test.
 RunOutcome run_test(const nlohmann::json& input, const std::filesystem::path& data_dir, std::int64_t run_id,
                     const std::atomic<bool>* stop, const std::function<void(const RunProgress&)>& progress,
                     const ReposeRunSettings& settings = {});

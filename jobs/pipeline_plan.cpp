@@ -110,7 +110,8 @@ std::int64_t planned_run_count(const JobRequest& r) {
 std::vector<RunPlan> lateral_stage_runs(const JobRequest& r, const json& parameters) {
   const std::int64_t seed = r.lateral.value("seed", std::int64_t{1});
   // The run's input says which test it is, so a worker or a Slurm task needs no job to know (run_test).
-  const json input = {{"lateral", lateral_run_config(r, parameters, seed)}};
+  json input = {{"lateral", lateral_run_config(r, parameters, seed)}};
+  if (!r.measured.is_null()) input["measured"] = r.measured;
   return {{"lateral", parameters.dump(), seed, input.dump(), "{}"}};
 }
 

@@ -4,6 +4,7 @@
 add_library(ballast_loop
   candidates.cpp
   comparison.cpp
+  lateral_rounds.cpp
   observables.cpp
   predictions.cpp
   report_json.cpp

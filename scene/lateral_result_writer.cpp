@@ -233,12 +233,14 @@ std::string lateral_curve_csv(const engine::LateralResult& r) {
 }
 
 void write_lateral_result(const std::string& dir, const engine::LateralResult& result, const LateralConfig& config,
-                          const std::string& config_bytes, const std::string& config_sha256) {
+                          const std::string& config_bytes, const std::string& config_sha256, const json& measured) {
   // result.json goes last: once it exists, the folder is complete.
   write_file_atomically(dir, "config.json", config_bytes);
   write_snapshots(dir, result.snapshots, config.test.templates, engine::lateral_scene(config.test).walls);
   write_file_atomically(dir, "curve.csv", lateral_curve_csv(result));
-  write_json_file(dir, "result.json", lateral_result_to_json(result, config, config_sha256));
+  json out = lateral_result_to_json(result, config, config_sha256);
+  if (!measured.is_null()) out["measured"] = measured;
+  write_json_file(dir, "result.json", out);
 }
 
 }  // namespace ballast::scene

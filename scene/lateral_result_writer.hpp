@@ -16,8 +16,10 @@ nlohmann::json lateral_result_to_json(const engine::LateralResult& result, const
 std::string lateral_curve_csv(const engine::LateralResult& result);
 
 /// Writes DIR/config.json, DIR/snapshots/<label>.json, DIR/curve.csv and then DIR/result.json, each
-/// complete or absent. Throws std::runtime_error when the folder cannot be written.
+/// complete or absent; `measured`, unless null, goes into result.json as its `measured` block (the rounds
+/// set beside the curve, loop/lateral_rounds.hpp). Throws std::runtime_error when the folder cannot be written.
 void write_lateral_result(const std::string& dir, const engine::LateralResult& result, const LateralConfig& config,
-                          const std::string& config_bytes, const std::string& config_sha256);
+                          const std::string& config_bytes, const std::string& config_sha256,
+                          const nlohmann::json& measured = nullptr);
 
 }  // namespace ballast::scene

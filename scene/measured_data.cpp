@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "scene/json_fields.hpp"
+#include "scene/lateral_config.hpp"
 #include "scene/repose_config.hpp"
 #include "scene/schemas.hpp"
 
@@ -88,6 +89,11 @@ MeasuredDataSet parse_measured_data(const json& doc, const std::string& base_dir
   const json& tests = doc.at("tests");
   for (std::size_t entry = 0; entry < tests.size(); ++entry) {
     const json& test = tests[entry];
+    if (test.value("kind", "repose") == "lateral") {
+      throw SceneFileError("/tests/" + std::to_string(entry) + "/kind",
+                           "a lateral round: the loop reads repose tests (`ballast lateral --measured` compares "
+                           "lateral rounds with a simulated curve)");
+    }
     json config = declared;
     if (test.contains("conditions")) config.merge_patch(test.at("conditions"));
     MeasuredHeap heap;
@@ -146,13 +152,54 @@ MeasuredDataSet parse_measured_data(const json& doc, const std::string& base_dir
 }
 
 MeasuredDataSet read_measured_data(const std::string& path) {
-  json doc;
-  try {
-    doc = json::parse(read_bytes(path));
-  } catch (const json::exception& error) {
-    throw SceneFileError("", std::string("not valid JSON: ") + error.what());
+  return parse_measured_data(parse_json_bytes(read_bytes(path)), std::filesystem::path(path).parent_path().string());
+}
+
+MeasuredRounds parse_measured_rounds(const json& doc, const std::string& base_dir) {
+  static const SchemaValidator validator(measured_data_schema_text());
+  validator.validate(doc);
+  MeasuredRounds set;
+  set.source = doc.value("source", "");
+  set.units = doc.at("units").get<std::string>();
+  if (!doc.contains("force_units")) throw SceneFileError("/force_units", "required for lateral rounds (N or kN)");
+  set.force_units = doc.at("force_units").get<std::string>();
+  const double metres = unit_metres(set.units), newtons = set.force_units == "kN" ? 1000.0 : 1.0;
+  const json declared = doc.value("declared", json::object());
+  const json& tests = doc.at("tests");
+  for (std::size_t entry = 0; entry < tests.size(); ++entry) {
+    const json& test = tests[entry];
+    const std::string at = "/tests/" + std::to_string(entry);
+    if (test.value("kind", "repose") != "lateral")
+      throw SceneFileError(at + "/kind", "a repose test: only lateral rounds are compared with a lateral curve");
+    MeasuredRound round;
+    round.entry = entry;
+    round.label = test.value("test", static_cast<int>(entry) + 1);
+    round.condition = test.value("condition", "");
+    round.notes = test.value("notes", "");
+    round.config = declared;
+    if (test.contains("conditions")) round.config.merge_patch(test.at("conditions"));
+    for (const json& d : test.at("displacement")) round.displacement_m.push_back(d.get<double>() * metres);
+    for (const json& f : test.at("force")) round.force_n.push_back(f.get<double>() * newtons);
+    if (round.force_n.size() != round.displacement_m.size()) {
+      throw SceneFileError(at + "/force", std::to_string(round.force_n.size()) + " forces for " +
+                                              std::to_string(round.displacement_m.size()) + " displacements");
+    }
+    for (std::size_t k = 1; k < round.displacement_m.size(); ++k) {
+      if (!(round.displacement_m[k] > round.displacement_m[k - 1]))
+        throw SceneFileError(at + "/displacement/" + std::to_string(k), "must exceed the one before (rising)");
+    }
+    try {
+      (void)parse_lateral_config(round.config, base_dir);
+    } catch (const SceneFileError& error) {
+      refuse_condition(error, doc, entry);
+    }
+    set.rounds.push_back(std::move(round));
   }
-  return parse_measured_data(doc, std::filesystem::path(path).parent_path().string());
+  return set;
+}
+
+MeasuredRounds read_measured_rounds(const std::string& path) {
+  return parse_measured_rounds(parse_json_bytes(read_bytes(path)), std::filesystem::path(path).parent_path().string());
 }
 
 }  // namespace ballast::scene

@@ -36,6 +36,25 @@ struct MeasuredDataSet {
   nlohmann::json synthetic;           ///< ballast synth's record, or null; not for the loop to read
 };
 
+/// One lateral resistance round (kind `lateral`): a sleeper pushed along its length, in SI units.
+struct MeasuredRound {
+  int label = 0;          ///< the round's number as the laboratory labels it
+  std::size_t entry = 0;  ///< its index in the file's `tests`
+  std::string condition;  ///< the round's `condition`, or ""
+  /// The round's conditions as a whole lateral config patch: `declared` with its `conditions` merged over it.
+  nlohmann::json config;
+  std::vector<double> displacement_m;  ///< rising
+  std::vector<double> force_n;         ///< per sleeper
+  std::string notes;
+};
+
+/// The lateral rounds of a measured data set.
+struct MeasuredRounds {
+  std::string source;
+  std::string units, force_units;  ///< as the file gives them; the rounds hold metres and newtons
+  std::vector<MeasuredRound> rounds;
+};
+
 /// Validates `doc` against the schema, groups its tests by their merged conditions and checks each
 /// condition's config as a repose config (STL paths relative to `base_dir`) and against its tests (the
 /// number of directions). Throws SceneFileError at the offending value: "/tests/3/conditions/cylinder/
@@ -44,6 +63,13 @@ MeasuredDataSet parse_measured_data(const nlohmann::json& doc, const std::string
 
 /// Reads and parses a file; STL paths are relative to its folder. Throws SceneFileError.
 MeasuredDataSet read_measured_data(const std::string& path);
+
+/// The lateral rounds of a data set: validated against the schema, each round's displacements rising, its
+/// forces as many, `force_units` given, and each round's conditions a valid lateral config (STL paths
+/// relative to `base_dir`). Repose tests in the file are refused (the loop reads those). Throws
+/// SceneFileError at the offending value.
+MeasuredRounds parse_measured_rounds(const nlohmann::json& doc, const std::string& base_dir);
+MeasuredRounds read_measured_rounds(const std::string& path);
 
 /// The numeric fields of a repose config as JSON pointers ("/cylinder/lift_speed") with their values, for
 /// finding what varies from one condition to the next.

@@ -98,3 +98,29 @@ TEST_CASE("a lateral request keeps its config, takes the job's parameters and na
     CHECK(e.pointer() == "/lateral/bed/sleeper_spacing");
   }
 }
+
+TEST_CASE("a lateral request's measured rounds are checked at submission and go into its run's input",
+          "[jobs][request][lateral]") {
+  const json rounds = {{"units", "mm"},
+                       {"force_units", "kN"},
+                       {"tests", {{{"kind", "lateral"}, {"displacement", {0.5, 2.0}}, {"force", {4.0, 8.5}}}}}};
+  const JobRequest r = normalise_request({{"kind", "lateral"}, {"lateral", json::object()}, {"measured", rounds}});
+  CHECK(r.full.at("measured") == rounds);
+  CHECK(stored_request(r.full.dump()).measured == rounds);
+  const json input = json::parse(lateral_stage_runs(r, r.parameters).at(0).input);
+  CHECK(input.at("measured") == rounds);
+  json falling = rounds;
+  falling["tests"][0]["displacement"] = {2.0, 0.5};
+  try {
+    normalise_request({{"kind", "lateral"}, {"lateral", json::object()}, {"measured", falling}});
+    FAIL("accepted a round whose displacements fall");
+  } catch (const RequestError& e) {
+    CHECK(e.pointer() == "/measured/tests/0/displacement/1");
+  }
+  try {
+    normalise_request({{"kind", "repose"}, {"measured", rounds}});
+    FAIL("accepted rounds without a lateral test");
+  } catch (const RequestError& e) {
+    CHECK(e.pointer() == "/measured");
+  }
+}

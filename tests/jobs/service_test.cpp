@@ -134,7 +134,12 @@ TEST_CASE("a lateral job pushes a small bed's sleeper on a worker and stores the
   ServiceDir dir("service-lateral");
   Service service({dir.db(), dir.data(), 1});
   service.start();
-  const std::int64_t id = service.submit(normalise_request(job_data("tiny_lateral_job.json")));
+  json request = job_data("tiny_lateral_job.json");
+  // A round to set beside the curve (made up for the test, in mm and N): compared over 0.5-2 mm, the curve's span.
+  request["measured"] = {{"units", "mm"},
+                         {"force_units", "N"},
+                         {"tests", {{{"kind", "lateral"}, {"displacement", {0.5, 1.0, 2.0, 3.0}}, {"force", {20, 30, 40, 45}}}}}};
+  const std::int64_t id = service.submit(normalise_request(request));
   std::string phases;
   REQUIRE(wait_for(
       [&] {
@@ -167,6 +172,13 @@ TEST_CASE("a lateral job pushes a small bed's sleeper on a worker and stores the
   CHECK(summary["plateau"].get<double>() > 0.0);
   CHECK(summary["bed"]["bulk_density"].contains("surface_layer"));
   CHECK_THAT(phases, Catch::Contains("push"));
+  // The round beside the curve: its three readings within the 2 mm push, not the one at 3 mm.
+  REQUIRE(summary.contains("measured"));
+  const json& round = summary["measured"]["rounds"].at(0);
+  CHECK(round["points_compared"] == 3);
+  CHECK(round["rmse"].get<double>() >= 0.0);
+  CHECK(round["resistance_at_2mm"]["measured"].get<double>() == Approx(40.0));
+  CHECK(result["measured"] == summary["measured"]);
 }
 
 TEST_CASE("a calibration that asks for it ends with a lateral test at its verified optimum", "[jobs][service][lateral]") {

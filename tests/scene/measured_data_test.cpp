@@ -91,3 +91,69 @@ TEST_CASE("a bad measured data set is refused at the field", "[measured]") {
   negative["tests"][0]["L"][1] = 0.0;
   CHECK_THAT(refusal(negative), Catch::StartsWith("/tests/0/L/1"));
 }
+
+namespace {
+
+json two_rounds() {
+  return {{"units", "mm"},
+          {"force_units", "kN"},
+          {"source", "test rounds"},
+          {"declared", {{"push", {{"speed", 0.001}}}}},
+          {"tests",
+           {{{"kind", "lateral"}, {"test", 1}, {"displacement", {0.0, 1.0, 2.0, 4.0}}, {"force", {0.0, 6.5, 8.0, 9.1}}},
+            {{"kind", "lateral"},
+             {"conditions", {{"push", {{"control", "force"}, {"load_steps", {2000, 4000}}}}}},
+             {"notes", "jacked in steps"},
+             {"displacement", {0.5, 1.5}},
+             {"force", {2.0, 4.0}}}}}};
+}
+
+std::string rounds_refusal(const json& doc) {
+  try {
+    parse_measured_rounds(doc, ".");
+  } catch (const SceneFileError& error) {
+    return error.what();
+  }
+  return "accepted";
+}
+
+}  // namespace
+
+TEST_CASE("lateral rounds are read in metres and newtons with their conditions", "[measured][lateral]") {
+  const MeasuredRounds set = parse_measured_rounds(two_rounds(), ".");
+  REQUIRE(set.rounds.size() == 2);
+  CHECK(set.units == "mm");
+  CHECK(set.force_units == "kN");
+  CHECK(set.rounds[0].label == 1);
+  CHECK(set.rounds[0].displacement_m[2] == Approx(0.002));
+  CHECK(set.rounds[0].force_n[2] == Approx(8000.0));
+  CHECK(set.rounds[1].label == 2);  // its position, from 1
+  CHECK(set.rounds[1].notes == "jacked in steps");
+  CHECK(set.rounds[1].config.at("push").at("control") == "force");
+  CHECK(set.rounds[1].config.at("push").at("speed") == 0.001);  // declared, merged under its own
+}
+
+TEST_CASE("bad lateral rounds are refused at the field", "[measured][lateral]") {
+  json no_units = two_rounds();
+  no_units.erase("force_units");
+  CHECK_THAT(rounds_refusal(no_units), Catch::Contains("/force_units"));
+  json falling = two_rounds();
+  falling["tests"][0]["displacement"] = {0.0, 1.0, 1.0, 4.0};
+  CHECK_THAT(rounds_refusal(falling), Catch::Contains("/tests/0/displacement/2") && Catch::Contains("rising"));
+  json short_force = two_rounds();
+  short_force["tests"][0]["force"] = {0.0, 6.5};
+  CHECK_THAT(rounds_refusal(short_force), Catch::Contains("/tests/0/force") && Catch::Contains("2 forces for 4"));
+  json bad_condition = two_rounds();
+  bad_condition["tests"][1]["conditions"]["push"]["step_hold"] = -1;
+  CHECK_THAT(rounds_refusal(bad_condition), Catch::Contains("/tests/1/conditions/push/step_hold"));
+  json heap_field = two_rounds();
+  heap_field["tests"][0]["H"] = 30;  // a round has no heap height
+  CHECK_THAT(rounds_refusal(heap_field), Catch::Contains("/tests/0"));
+  json mixed = two_rounds();
+  mixed["tests"].push_back({{"H", 30.0}, {"L", {36.0, 37.0}}});
+  CHECK_THAT(rounds_refusal(mixed), Catch::Contains("/tests/2/kind") && Catch::Contains("repose test"));
+  // And the loop, which reads heaps, refuses a round by name.
+  json heaps = three_speeds();
+  heaps["tests"].push_back(two_rounds()["tests"][0]);
+  CHECK_THAT(refusal(heaps), Catch::Contains("/tests/6/kind") && Catch::Contains("lateral round"));
+}

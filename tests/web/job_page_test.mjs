@@ -291,8 +291,10 @@ try {
     const lateral = await startServer({ dbFile: path.join(work, 'lateral.db'), dataDir: path.join(work, 'lateral-data'), workers: 1,
       logName: 'serve-lateral.log' });
     try {
-      const request = fs.readFileSync(new URL('../data/jobs/tiny_lateral_job.json', import.meta.url), 'utf8');
-      const created = await (await fetch(`${lateral.base}/api/v1/jobs`, { method: 'POST', headers: { 'Content-Type': 'application/json' }, body: request })).json();
+      const request = JSON.parse(fs.readFileSync(new URL('../data/jobs/tiny_lateral_job.json', import.meta.url), 'utf8'));
+      // A round made up for the test, to be drawn beside the curve.
+      request.measured = { units: 'mm', force_units: 'N', tests: [{ kind: 'lateral', test: 7, displacement: [0.5, 1, 2], force: [20, 30, 40] }] };
+      const created = await (await fetch(`${lateral.base}/api/v1/jobs`, { method: 'POST', headers: { 'Content-Type': 'application/json' }, body: JSON.stringify(request) })).json();
       let job;
       for (let waited = 0; waited < 240; waited += 1) {
         job = await (await fetch(`${lateral.base}${created.url}`)).json();
@@ -306,13 +308,14 @@ try {
         const traces = document.querySelector('#lateral-plot').data;
         return { names: traces.map((t) => t.name), points: traces[0].x.length };
       });
-      for (const name of ['total', 'base', 'cribs', 'shoulder', 'readings']) assert(drawn.names.includes(name), `no ${name} trace: ${drawn.names}`);
+      for (const name of ['total', 'base', 'cribs', 'shoulder', 'readings', 'measured round 7']) assert(drawn.names.includes(name), `no ${name} trace: ${drawn.names}`);
       const run = await (await fetch(`${lateral.base}/api/v1/runs/${job.result.run_id}`)).json();
       assert(drawn.points === run.result.curve.displacement.length, `${drawn.points} points, the curve has ${run.result.curve.displacement.length}`);
       const readings = await page.locator('#lateral-readings tbody tr').count();
       assert(readings === job.result.resistance.length + 1, `${readings} rows, expected the readings and the plateau`);
       const bed = await page.locator('#lateral-bed').innerText();
       assert(bed.includes('kg/m³') && bed.includes('shoulder'), `the bed facts read: ${bed}`);
+      assert(bed.toLowerCase().includes('measured round 7') && bed.includes('RMSE'), `the bed facts do not give the round: ${bed}`);
       assert(await page.locator('#angles-card').isHidden(), 'a lateral job shows the angle card');
       const figure = await page.locator('[data-figure="resistance-2mm"] .value').innerText();
       const at2 = job.result.resistance.find((r) => r.displacement === 0.002);

@@ -350,7 +350,7 @@ async function renderLateral() {
   const run = state.lateralRun.result;
   const node = $('#lateral-plot');
   if (!havePlotly()) plotMessage(node, 'plotly.js is missing: run scripts/setup (it installs web/node_modules).');
-  else drawLateral(node, run.curve, run.resistance);
+  else drawLateral(node, run.curve, run.resistance, run.measured?.rounds ?? []);
   const share = run.share;
   const fraction = (f) => (f === null || f === undefined ? '–' : `${Math.round(f * 100)}%`);
   $('#lateral-readings').replaceChildren(
@@ -367,7 +367,19 @@ async function renderLateral() {
     fact('Surface layer', `${num(density.surface_layer, 0)} kg/m³ (target ${num(density.target_surface_layer, 0)})`),
     fact('Whole bed', `${num(density.whole_bed, 0)} kg/m³ · ${run.bed.clump_count} clumps`),
     fact('Acceptance at 2 mm', `${num(acceptance.resistance_at_2mm, 0)} N (${acceptance.source}): ${acceptance.met === null ? 'not read' : acceptance.met ? 'met' : 'not met'}`),
-    fact('Cell', run.bed.cell)));
+    fact('Cell', run.bed.cell),
+    ...(run.measured?.rounds ?? []).map((r) => fact(`Measured round ${r.test}`, roundSummary(r)))));
+}
+
+/** A measured round against the curve: its RMSE over the common stretch and the resistance at 2 mm. */
+function roundSummary(round) {
+  const parts = [];
+  if (round.rmse === null) parts.push('no reading within the simulated curve');
+  else parts.push(`RMSE ${num(round.rmse, 1)} N over ${round.points_compared} readings (${num(round.compared_from * 1000, 1)}–${num(round.compared_to * 1000, 1)} mm)`);
+  const at2 = round.resistance_at_2mm;
+  if (at2.measured !== null) parts.push(`at 2 mm ${num(at2.measured, 0)} N measured, ${num(at2.simulated, 0)} N simulated`);
+  if (round.differing_fields?.length) parts.push(`declares other ${round.differing_fields.join(', ')}`);
+  return parts.join(' · ');
 }
 
 // ---- loop: the model against measured data ---------------------------------------------------------------

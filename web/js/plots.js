@@ -162,9 +162,10 @@ export function settingText(setting) {
 
 /**
  * A lateral test's curve: the bed's resistance against the sleeper's displacement (mm), its split by the
- * sleeper's faces (base, cribs, shoulder) dashed, and the readings as markers.
+ * sleeper's faces (base, cribs, shoulder) dashed, the readings as markers, and measured rounds (result.json's
+ * `measured.rounds`, in m and N) as grey lines with their points.
  */
-export function drawLateral(node, curve, readings) {
+export function drawLateral(node, curve, readings, rounds = []) {
   const mm = curve.displacement.map((d) => d * 1000);
   const line = (name, values, style) => ({
     type: 'scatter', mode: 'lines', name, x: mm, y: values, line: style,
@@ -176,6 +177,12 @@ export function drawLateral(node, curve, readings) {
     line('cribs', curve.cribs, { color: '#1e7b4f', width: 1.4, dash: 'dash' }),
     line('shoulder', curve.shoulder, { color: '#8e44ad', width: 1.4, dash: 'dash' }),
   ];
+  const greys = ['#555', '#888', '#aaa', '#333'];
+  rounds.forEach((round, i) => traces.push({
+    type: 'scatter', mode: 'lines+markers', name: `measured round ${round.test}`, x: round.displacement.map((d) => d * 1000),
+    y: round.force, line: { color: greys[i % greys.length], width: 1.6, dash: 'dot' }, marker: { size: 6, color: greys[i % greys.length] },
+    hovertemplate: `round ${round.test}: %{y:.1f} N at %{x:.2f} mm<extra></extra>`,
+  }));
   if (readings?.length) {
     traces.push({
       type: 'scatter', mode: 'markers', name: 'readings', x: readings.map((r) => r.displacement * 1000),
