@@ -29,7 +29,7 @@ add_library(ballast_scene
   ${CMAKE_CURRENT_BINARY_DIR}/schemas.cpp
 )
 target_include_directories(ballast_scene PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(ballast_scene PUBLIC ballast_engine nlohmann_json::nlohmann_json PRIVATE valijson)
+target_link_libraries(ballast_scene PUBLIC ballast_engine nlohmann_json::nlohmann_json PRIVATE ballast_stats valijson)
 # GCC 12 reports a false -Wrestrict inside valijson's inlined std::string::replace (GCC bug 105329).
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   set_source_files_properties(json_fields.cpp PROPERTIES COMPILE_OPTIONS -Wno-restrict)

@@ -10,6 +10,7 @@
 #include "scene/lateral_config.hpp"
 #include "scene/repose_config.hpp"
 #include "scene/schemas.hpp"
+#include "stats/lab_repose.hpp"
 
 namespace ballast::scene {
 
@@ -110,16 +111,10 @@ MeasuredDataSet parse_measured_data(const json& doc, const std::string& base_dir
                                config.at("directions").dump() + " directions");
     }
     if (test.contains("L_bar")) {
-      double sum = 0.0;
-      for (double l : heap.radii_m) sum += l;
-      const double printed = test.at("L_bar").get<double>() * metres;
-      if (std::abs(printed - sum / static_cast<double>(directions)) > 0.005 * metres) {
-        std::ostringstream w;
-        w << "test " << heap.label << ": the printed L_bar " << test.at("L_bar").get<double>() << " "
-          << set.units << " is not the mean of L (" << sum / static_cast<double>(directions) / metres
-          << "); the mean of L is used";
-        set.warnings.push_back(w.str());
-      }
+      // Printed to two decimals of the file's unit: a difference beyond rounding is a misprint.
+      if (auto warning = stats::printed_mean_mismatch(heap.label, test.at("L_bar").get<double>() * metres,
+                                                      heap.radii_m, 0.005 * metres, {set.units, metres}))
+        set.warnings.push_back(std::move(*warning));
     }
     const std::string key = config.dump();
     auto found = by_config.find(key);

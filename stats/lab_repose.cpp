@@ -23,6 +23,20 @@ double repose_angle_deg(double height_m, const std::vector<double>& radii_m) {
   return std::atan(static_cast<double>(radii_m.size()) * height_m / sum) * 180.0 / std::numbers::pi;  // Eq. (2)
 }
 
+std::optional<std::string> printed_mean_mismatch(int label, double printed_m, const std::vector<double>& radii_m,
+                                                 double tolerance_m, const LengthUnit& unit) {
+  double sum = 0.0;
+  for (double l : radii_m) sum += l;
+  const double mean = sum / static_cast<double>(radii_m.size());
+  if (!(std::fabs(printed_m - mean) > tolerance_m)) return std::nullopt;
+  char text[300];
+  std::snprintf(text, sizeof text,
+                "test %d: the printed L_bar %.6g %s is not the mean of its L values (%.6g %s); the angle uses the "
+                "L values (Eq. 2)",
+                label, printed_m / unit.metres, unit.name.c_str(), mean / unit.metres, unit.name.c_str());
+  return std::string(text);
+}
+
 ReposeSummary summarise_repose_tests(const std::vector<ReposeHeap>& tests, double printed_tolerance_m,
                                      const LengthUnit& unit) {
   if (tests.size() < 2) throw InputError("tests: at least 2 tests are needed for a standard deviation");
@@ -42,16 +56,9 @@ ReposeSummary summarise_repose_tests(const std::vector<ReposeHeap>& tests, doubl
     summary.mean_radius_m.push_back(sum / n);
     if (heap.printed_mean_radius_m) {
       check_length(*heap.printed_mean_radius_m, name + "/L_bar");
-      if (std::fabs(*heap.printed_mean_radius_m - sum / n) > printed_tolerance_m) {
-        char text[300];
-        std::snprintf(
-            text, sizeof text,
-            "test %zu: the printed L_bar %.6g %s is not the mean of its L values (%.6g %s); the angle "
-            "uses the L values (Eq. 2)",
-            t + 1, *heap.printed_mean_radius_m / unit.metres, unit.name.c_str(), sum / n / unit.metres,
-            unit.name.c_str());
-        summary.warnings.emplace_back(text);
-      }
+      if (auto warning = printed_mean_mismatch(static_cast<int>(t + 1), *heap.printed_mean_radius_m, heap.radii_m,
+                                               printed_tolerance_m, unit))
+        summary.warnings.push_back(std::move(*warning));
     }
   }
   summary.n = tests.size();

@@ -36,6 +36,11 @@ struct LengthUnit {
 /// One heap's angle, alpha = arctan(n H / sum L_i) (Eq. 2), in degrees, for positive H and L_i (unchecked).
 double repose_angle_deg(double height_m, const std::vector<double>& radii_m);
 
+/// The warning for a printed mean radius (L_bar) that differs from the mean of the radii by more than
+/// `tolerance_m`, quoted in `unit` and naming the test by `label`; none when they agree.
+std::optional<std::string> printed_mean_mismatch(int label, double printed_m, const std::vector<double>& radii_m,
+                                                 double tolerance_m, const LengthUnit& unit);
+
 /// The statistics of Eqs. (2)-(7). A printed mean radius that differs from the mean of the radii by more
 /// than `printed_tolerance_m` is reported in `warnings`, quoted in `unit` (the angle always uses the radii).
 /// Throws InputError, naming the test (1-based), for fewer than 2 tests, a test without radii, or a height or
