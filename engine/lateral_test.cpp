@@ -358,6 +358,7 @@ class LateralRun {
       faces_.push_back(sleeper_face(n));
     }
     middle_ = lateral_sleeper_wall(t, t.bed.sleepers / 2);
+    scene_base_ = extent_of(std::get<MeshShape>(scene_.walls[middle_].shape).mesh).low.z();
     calibrated_friction_ = ballast_friction_in_scene();
     start_over();
   }
@@ -767,9 +768,6 @@ class LateralRun {
     rain_.emplace(scene_, *scene_.fill);
     p_ = Protocol{};
     p_.counted = sim_->steps();
-    scene_base_ = std::get<MeshShape>(scene_.walls[middle_].shape).mesh.vertices.empty()
-                      ? 0.0
-                      : extent_of(std::get<MeshShape>(scene_.walls[middle_].shape).mesh).low.z();
     apply_phase_friction();
   }
 

@@ -107,6 +107,28 @@ json acceptance_json(const engine::LateralResult& r, const LateralConfig& config
   return out;
 }
 
+// The prism's dimensions, or for an STL sleeper its own extent (in its frame: x along it, y across, z up)
+// and volume, which the prism's fields do not describe.
+json sleeper_json(const LateralConfig& config) {
+  const engine::SleeperSpec& s = config.test.sleeper;
+  if (!s.mesh) {
+    return {{"shape", config.sleeper}, {"length", s.length}, {"base_width", s.base_width},
+            {"top_width", s.top_width}, {"height", s.height}, {"mass", s.mass}};
+  }
+  engine::Vec3 low = engine::Vec3::Constant(1e300), high = engine::Vec3::Constant(-1e300);
+  for (const engine::Vec3& v : s.mesh->vertices) {
+    low = low.cwiseMin(v);
+    high = high.cwiseMax(v);
+  }
+  return {{"shape", config.sleeper},
+          {"length", high.x() - low.x()},
+          {"width", high.y() - low.y()},
+          {"height", high.z() - low.z()},
+          {"volume", engine::mesh_mass_properties(*s.mesh, s.mass).volume},
+          {"triangles", s.mesh->triangles.size()},
+          {"mass", s.mass}};
+}
+
 json bed_json(const engine::LateralResult& r, const LateralConfig& config) {
   const engine::LateralTest& t = config.test;
   const engine::BedDensity& d = r.density;
@@ -177,13 +199,7 @@ json lateral_result_to_json(const engine::LateralResult& r, const LateralConfig&
         {"start_time", r.push_start_time},
         {"bed_kinetic_energy_at_start", r.final_settle_kinetic_energy}}},
       {"bed", bed_json(r, config)},
-      {"sleeper",
-       {{"shape", config.sleeper},
-        {"length", t.sleeper.length},
-        {"base_width", t.sleeper.base_width},
-        {"top_width", t.sleeper.top_width},
-        {"height", t.sleeper.height},
-        {"mass", t.sleeper.mass}}},
+      {"sleeper", sleeper_json(config)},
       {"parameters", parameters_json(t.interactions.at(0))},
       {"youngs_modulus", t.materials.at(engine::kLateralBallast).youngs_modulus},
       {"materials", materials_json(t.materials)},

@@ -3,6 +3,7 @@
 
 #include "scene/json_fields.hpp"
 #include "scene/lateral_config.hpp"
+#include "scene/lateral_result_writer.hpp"
 
 using namespace ballast;
 using nlohmann::json;
@@ -87,4 +88,18 @@ TEST_CASE("bad lateral configs are refused with the field named", "[scene][later
   CHECK(jack.test.push.control == engine::PushControl::Force);
   CHECK(jack.test.push.load_steps == std::vector<double>{2000, 4000});
   CHECK(jack.test.push.step_hold == 2.0);
+}
+
+TEST_CASE("an STL sleeper is reported by its own extent and volume, not the prism's fields", "[scene][lateral]") {
+  // tests/data/sleeper.stl: a closed box 0.25 x 0.2 x 0.1 m, so 0.005 m^3.
+  const scene::LateralConfig c =
+      scene::parse_lateral_config({{"sleeper", {{"stl", "sleeper.stl"}, {"mass", 12.0}}}}, kData);
+  const json sleeper = scene::lateral_result_to_json(engine::LateralResult{}, c, "0")["sleeper"];
+  CHECK(sleeper["length"].get<double>() == Approx(0.25));
+  CHECK(sleeper["width"].get<double>() == Approx(0.2));
+  CHECK(sleeper["height"].get<double>() == Approx(0.1));
+  CHECK(sleeper["volume"].get<double>() == Approx(0.005).epsilon(1e-9));
+  CHECK(sleeper["triangles"] == 12);
+  CHECK(sleeper["mass"] == 12.0);
+  CHECK_FALSE(sleeper.contains("base_width"));
 }
