@@ -41,17 +41,22 @@ Vec3 momentum(const ParticleArrays& p) {
   return sum;
 }
 
+// Adds material 1, frictionless against the ballast, for walls that must carry no tangential load.
+void add_frictionless_material(Scene& s, double youngs_modulus) {
+  s.materials.push_back({"frictionless", 2600.0, youngs_modulus, 0.24});
+  Interaction frictionless = s.interactions[0];
+  frictionless.material_b = 1;
+  frictionless.static_friction = 0.0;
+  s.interactions.push_back(frictionless);
+}
+
 // A layer of lone spheres (radii 4-6 mm, seeded) rained from a grid onto a floor between two frictionless
 // side walls at x = +-0.05 m; periodic along y over [-0.05, 0.05].
 Scene periodic_layer() {
   Scene s = one_material_scene(0.3, 0.5, 0.0);
   s.gravity = Vec3(0.0, 0.0, -9.81);
   s.materials[0].youngs_modulus = 5.45e8;
-  s.materials.push_back({"glass", 2600.0, 5.45e8, 0.24});
-  Interaction slippery = s.interactions[0];
-  slippery.material_b = 1;
-  slippery.static_friction = 0.0;
-  s.interactions.push_back(slippery);
+  add_frictionless_material(s, 5.45e8);
   s.domain.min = Vec3(-0.06, -0.05, -0.05);
   s.domain.max = Vec3(0.06, 0.05, 0.3);
   s.domain.periodic_axis = 1;
@@ -149,11 +154,7 @@ TEST_CASE("a sphere knocks a clump that stands across the periodic faces, with m
           "[engine][periodic][clump]") {
   Scene s = one_material_scene(0.5, 0.3, 0.0);
   s.gravity = Vec3(0.0, 0.0, -9.81);
-  s.materials.push_back({"ice", 2600.0, 5.45e10, 0.24});
-  Interaction frictionless = s.interactions[0];
-  frictionless.material_b = 1;
-  frictionless.static_friction = 0.0;
-  s.interactions.push_back(frictionless);
+  add_frictionless_material(s, 5.45e10);
   s.domain.min = Vec3(-0.1, -0.05, -0.05);
   s.domain.max = Vec3(0.1, 0.05, 0.2);
   s.domain.periodic_axis = 1;
