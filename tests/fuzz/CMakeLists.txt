@@ -1,8 +1,33 @@
 # Fuzz targets (libFuzzer) for the readers of untrusted input: scene files, repose configs, measured data
-# sets, STL files and simulation states (checkpoints). In the ordinary build each target replays its committed corpus under CTest; with
-# -DBALLAST_FUZZ=ON (clang, scripts/fuzz) the same files build as libFuzzer binaries with AddressSanitizer
-# and UndefinedBehaviorSanitizer.
-set(BALLAST_FUZZ_TARGETS scene repose_config measured_data stl state)
+# sets, STL files, simulation states (checkpoints) and the service's job requests. In the ordinary build each
+# target replays its committed corpus under CTest; with -DBALLAST_FUZZ=ON (clang, scripts/fuzz) the same
+# files build as libFuzzer binaries with AddressSanitizer and UndefinedBehaviorSanitizer.
+set(BALLAST_FUZZ_TARGETS scene repose_config measured_data stl state request)
+
+# The request target takes from server/ and jobs/ only the files request validation is made of, not their
+# libraries, which would bring cpp-httplib, SQLite, zlib and the renderer into the fuzz build. The schemas it
+# validates against are compiled in as server/CMakeLists.txt does it, from the same template: every
+# schemas/NAME.schema.json is read into NAME_SCHEMA (upper case), openapi.json into OPENAPI_DOCUMENT.
+file(GLOB request_schemas CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/schemas/*.schema.json)
+foreach(file ${request_schemas})
+  get_filename_component(name ${file} NAME)
+  string(REPLACE ".schema.json" "" name ${name})
+  string(TOUPPER ${name} upper)
+  file(READ ${file} ${upper}_SCHEMA)
+endforeach()
+file(READ ${PROJECT_SOURCE_DIR}/schemas/openapi.json OPENAPI_DOCUMENT)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/schemas/openapi.json
+                                                             ${PROJECT_SOURCE_DIR}/server/schemas.cpp.in)
+configure_file(${PROJECT_SOURCE_DIR}/server/schemas.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/request_schemas.cpp @ONLY)
+set(fuzz_request_sources
+  ${PROJECT_SOURCE_DIR}/server/request_validation.cpp
+  ${PROJECT_SOURCE_DIR}/server/problem.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/request_schemas.cpp
+  ${PROJECT_SOURCE_DIR}/jobs/job_request.cpp
+  ${PROJECT_SOURCE_DIR}/jobs/job_types.cpp
+  ${PROJECT_SOURCE_DIR}/jobs/data_folder.cpp
+)
+
 foreach(target ${BALLAST_FUZZ_TARGETS})
   if(BALLAST_FUZZ)
     add_executable(fuzz_${target} fuzz_${target}.cpp)
@@ -15,3 +40,4 @@ foreach(target ${BALLAST_FUZZ_TARGETS})
   endif()
   target_link_libraries(fuzz_${target} PRIVATE ballast_scene ballast_loop)
 endforeach()
+target_sources(fuzz_request PRIVATE ${fuzz_request_sources})
