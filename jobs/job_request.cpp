@@ -120,7 +120,10 @@ json parameters_of(const json& doc) {
 std::vector<std::pair<json, std::string>> data_set_configs(const json& data, const std::string& at) {
   std::vector<std::pair<json, std::string>> parts;
   if (data.contains("declared")) parts.emplace_back(data["declared"], at + "/declared");
+  // Read before the data set's schema is checked (build_data_set): 'tests' may be anything here, and
+  // operator[] on a number or a string would throw json's type_error, a 500.
   const json tests = data.value("tests", json::array());
+  if (!tests.is_array()) return parts;
   for (std::size_t i = 0; i < tests.size(); ++i) {
     if (tests[i].contains("conditions"))
       parts.emplace_back(tests[i]["conditions"], at + "/tests/" + std::to_string(i) + "/conditions");
