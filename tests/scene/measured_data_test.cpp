@@ -157,3 +157,11 @@ TEST_CASE("bad lateral rounds are refused at the field", "[measured][lateral]") 
   heaps["tests"].push_back(two_rounds()["tests"][0]);
   CHECK_THAT(refusal(heaps), Catch::Contains("/tests/6/kind") && Catch::Contains("lateral round"));
 }
+
+TEST_CASE("the example rounds file reads as one lateral round", "[measured][lateral]") {
+  const MeasuredRounds set =
+      read_measured_rounds(std::string(BALLAST_TEST_DATA) + "/../../examples/lateral_rounds_small.json");
+  REQUIRE(set.rounds.size() == 1);
+  CHECK(set.rounds[0].config.at("push").at("speed") == 0.002);
+  CHECK(set.rounds[0].displacement_m.front() == Approx(0.0005));
+}
