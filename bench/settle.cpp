@@ -1,7 +1,8 @@
 // Settling benchmark: a fixed random pack of polydisperse spheres (Hertz-Mindlin with rolling friction)
 // falls into a box for a fixed number of steps. Prints sphere-steps per second and contacts per sphere for
 // 1 and 2 threads, with the box made of planes and again of triangle meshes (wall contacts must cost no
-// more than particle contacts).
+// more than particle contacts), and with the box periodic along y instead of walled there (the periodic
+// images must cost the pair loop next to nothing).
 //
 //   ballast_bench_settle [--spheres N] [--steps N] [--warmup N]
 #include <algorithm>
@@ -67,11 +68,19 @@ ParticleArrays prepare_pack(const Options& o) {
   return sim.particles();
 }
 
-void measure(const Options& o, const ParticleArrays& pack, bool mesh_walls) {
+enum class Box { Planes, Meshes, PeriodicY };
+
+void measure(const Options& o, const ParticleArrays& pack, Box box) {
   double single_rate = 0.0;
   for (int threads : {1, 2}) {
     Scene scene = base_scene();
-    add_box(scene, kHalfWidth, kHeight, mesh_walls);
+    add_box(scene, kHalfWidth, kHeight, box == Box::Meshes);
+    if (box == Box::PeriodicY) {
+      scene.walls.resize(3);  // the floor and the x walls; y repeats every 2 kHalfWidth
+      scene.domain.periodic_axis = 1;
+      scene.domain.min.y() = -kHalfWidth;
+      scene.domain.max.y() = kHalfWidth;
+    }
     for (std::size_t i = 0; i < pack.size(); ++i) {
       ParticleSpec p;
       p.radius = pack.radius[i];
@@ -91,7 +100,7 @@ void measure(const Options& o, const ParticleArrays& pack, bool mesh_walls) {
     if (threads == 1) single_rate = rate;
     std::printf("%-5s walls  threads %d  %7.2f s  %6.2f M sphere-steps/s  contacts/sphere %.2f  candidate pairs/sphere "
                 "%.2f  steps/rebuild %.0f  speed-up %.2f\n",
-                mesh_walls ? "mesh" : "plane", threads, seconds, rate / 1e6,
+                box == Box::Meshes ? "mesh" : box == Box::Planes ? "plane" : "per-y", threads, seconds, rate / 1e6,
                 static_cast<double>(sim.contact_count()) / static_cast<double>(pack.size()),
                 static_cast<double>(sim.candidate_pairs()) / static_cast<double>(pack.size()),
                 o.steps / static_cast<double>(std::max<std::uint64_t>(1, sim.neighbor_rebuilds() - rebuilds_before)),
@@ -107,7 +116,8 @@ int main(int argc, char** argv) {
   std::printf("settle benchmark: %ld spheres, %ld warm-up + %ld timed steps, Hertz-Mindlin + CDT rolling friction\n",
               o.spheres, o.warmup, o.steps);
   const ParticleArrays pack = prepare_pack(o);
-  measure(o, pack, false);
-  measure(o, pack, true);
+  measure(o, pack, Box::Planes);
+  measure(o, pack, Box::Meshes);
+  measure(o, pack, Box::PeriodicY);
   return 0;
 }
