@@ -290,6 +290,12 @@ Vec3 principal_extents(const std::vector<TemplateSphere>& spheres, const MassPro
   return extents;
 }
 
+double bounding_radius(const std::vector<TemplateSphere>& spheres, const MassProperties& mass) {
+  double bound = 0.0;
+  for (const TemplateSphere& s : spheres) bound = std::max(bound, (s.centre - mass.centre_of_mass).norm() + s.radius);
+  return bound;
+}
+
 double sieve_size(const std::vector<TemplateSphere>& spheres, const MassProperties& mass) {
   Vec3 e = principal_extents(spheres, mass);
   std::sort(e.data(), e.data() + 3);

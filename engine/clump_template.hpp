@@ -53,4 +53,8 @@ Vec3 principal_extents(const std::vector<TemplateSphere>& spheres, const MassPro
 /// The sieve size of a template (its second-largest principal extent), m.
 double sieve_size(const std::vector<TemplateSphere>& spheres, const MassProperties& mass);
 
+/// The radius, about the centre of mass, of the smallest sphere that holds every sphere of the template (its
+/// farthest surface point), in the template's units.
+double bounding_radius(const std::vector<TemplateSphere>& spheres, const MassProperties& mass);
+
 }  // namespace ballast::engine

@@ -100,9 +100,7 @@ double largest_stone_reach(const LateralTest& t) {
   if (t.clump_template == kLoneSphere) return size;
   const auto& spheres = t.templates.at(static_cast<std::size_t>(t.clump_template)).spheres;
   const MassProperties mass = union_mass_properties(spheres);
-  double reach = 0.0;
-  for (const TemplateSphere& ts : spheres) reach = std::max(reach, (ts.centre - mass.centre_of_mass).norm() + ts.radius);
-  return 2.0 * reach * size / sieve_size(spheres, mass);
+  return 2.0 * bounding_radius(spheres, mass) * size / sieve_size(spheres, mass);
 }
 
 // A periodic cell's faces run through the middle of the cribs at its ends, and the engine keeps every wall a

@@ -75,15 +75,12 @@ FillShape fill_shape(const Scene& scene, const FillSpec& fill) {
   const auto& spheres = scene.templates[static_cast<std::size_t>(fill.clump_template)].spheres;
   const MassProperties mass = union_mass_properties(spheres);
   const double sieve = sieve_size(spheres, mass);
-  double smallest = std::numeric_limits<double>::max(), bound = 0.0;
-  for (const TemplateSphere& s : spheres) {
-    smallest = std::min(smallest, s.radius);
-    bound = std::max(bound, (s.centre - mass.centre_of_mass).norm() + s.radius);
-  }
+  double smallest = std::numeric_limits<double>::max();
+  for (const TemplateSphere& s : spheres) smallest = std::min(smallest, s.radius);
   shape.sieve_size_per_scale = sieve;
   shape.smallest_sphere_per_size = smallest / sieve;
   shape.volume_per_cubed_size = mass.volume / (sieve * sieve * sieve);
-  shape.bound_per_size = bound / sieve;
+  shape.bound_per_size = bounding_radius(spheres, mass) / sieve;
   return shape;
 }
 
@@ -223,7 +220,8 @@ void RainFill::insert_batch(Simulation& sim) {
       break;
     }
   }
-  if (batch.empty() && slab_height >= slab_height_) throw SceneError("fill/region: too narrow for the largest particle of the grading");
+  if (batch.empty() && slab_height >= slab_height_)
+    throw SceneError("fill/region: too narrow for the largest particle of the grading");
   if (!batch.empty()) sim.add_particles(batch);
   sim.advance_to(sim.time() + fall_time_);
   if (fill.target_height > 0.0) {

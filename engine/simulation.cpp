@@ -98,10 +98,7 @@ void Simulation::Impl::setup(const Scene& scene) {
   for (const ClumpTemplate& t : templates) {
     if (t.spheres.empty()) throw SceneError("templates/" + t.name + ": a template needs at least one sphere");
     template_mass.push_back(union_mass_properties(t.spheres));
-    double reach = 0.0;
-    for (const TemplateSphere& ts : t.spheres)
-      reach = std::max(reach, (ts.centre - template_mass.back().centre_of_mass).norm() + ts.radius);
-    template_reach.push_back(reach);
+    template_reach.push_back(engine::bounding_radius(t.spheres, template_mass.back()));
   }
   rayleigh = std::numeric_limits<double>::max();
   check_interactions(scene.particles);
