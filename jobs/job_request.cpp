@@ -302,14 +302,17 @@ JobRequest normalise_request(const json& doc) {
 }
 
 void check_request_files(const JobRequest& request, const std::filesystem::path& stl_dir) {
-  if (request.kind == JobKind::Loop) {
+  // A data set's configs' files must be in DATA/stl/; whether any names one, so the set is built against it.
+  const auto files_in_stl = [&](const json& data, const std::string& at) {
     bool names_files = false;
-    for (const auto& [config, pointer] : data_set_configs(request.full.at("data"), "/data")) {
+    for (const auto& [config, pointer] : data_set_configs(data, at)) {
       check_files_in(config, stl_dir, pointer);
       names_files = names_files || !scene::repose_config_files(config).empty();
     }
-    if (names_files) build_data_set(request.full.at("data"), stl_dir);
-  }
+    return names_files;
+  };
+  if (request.kind == JobKind::Loop && files_in_stl(request.full.at("data"), "/data"))
+    build_data_set(request.full.at("data"), stl_dir);
   if (request.full.contains("lateral")) {
     const json lateral = lateral_run_config(request, request.parameters, base_seed(request));
     if (!scene::repose_config_files(lateral).empty()) {
@@ -317,14 +320,8 @@ void check_request_files(const JobRequest& request, const std::filesystem::path&
       build_lateral(lateral, stl_dir);
     }
   }
-  if (!request.measured.is_null()) {
-    bool names_files = false;
-    for (const auto& [config, pointer] : data_set_configs(request.measured, "/measured")) {
-      check_files_in(config, stl_dir, pointer);
-      names_files = names_files || !scene::repose_config_files(config).empty();
-    }
-    if (names_files) build_measured_rounds(request.measured, stl_dir);
-  }
+  if (!request.measured.is_null() && files_in_stl(request.measured, "/measured"))
+    build_measured_rounds(request.measured, stl_dir);
   if (request.kind == JobKind::Lateral) return;
   const json config = run_config(request, request.parameters, base_seed(request));
   if (scene::repose_config_files(config).empty()) return;

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 
 namespace ballast::loop {
 
@@ -12,15 +11,32 @@ namespace {
 
 constexpr double kReadingAt = 0.002;  // m: the resistance at 2 mm
 
-std::optional<double> round_force_at(const scene::MeasuredRound& round, double displacement) {
-  const std::vector<double>& d = round.displacement_m;
-  if (d.empty() || displacement < d.front() || displacement > d.back()) return std::nullopt;
-  const auto upper = std::lower_bound(d.begin(), d.end(), displacement);
-  const std::size_t k = static_cast<std::size_t>(upper - d.begin());
-  if (k == 0) return round.force_n.front();
-  const double t = (displacement - d[k - 1]) / (d[k] - d[k - 1]);
-  return round.force_n[k - 1] + t * (round.force_n[k] - round.force_n[k - 1]);
+// y at x by linear interpolation between the points (xs rising; equal neighbours take the first's y), or
+// none outside them.
+std::optional<double> linear_at(const std::vector<double>& xs, const std::vector<double>& ys, double x) {
+  if (xs.empty() || x < xs.front() || x > xs.back()) return std::nullopt;
+  const std::size_t k = static_cast<std::size_t>(std::lower_bound(xs.begin(), xs.end(), x) - xs.begin());
+  if (k == 0) return ys.front();
+  if (xs[k] == xs[k - 1]) return ys[k - 1];
+  const double t = (x - xs[k - 1]) / (xs[k] - xs[k - 1]);
+  return ys[k - 1] + t * (ys[k] - ys[k - 1]);
 }
+
+// The curve's samples by rising displacement: they are means over stretches of the push, in time order.
+struct SortedCurve {
+  std::vector<double> displacement, force;
+  explicit SortedCurve(const std::vector<engine::LateralSample>& curve) {
+    std::vector<std::pair<double, double>> points;
+    points.reserve(curve.size());
+    for (const engine::LateralSample& s : curve) points.emplace_back(s.displacement, s.lateral_force);
+    std::sort(points.begin(), points.end());
+    for (const auto& [d, f] : points) {
+      displacement.push_back(d);
+      force.push_back(f);
+    }
+  }
+  std::optional<double> at(double x) const { return linear_at(displacement, force, x); }
+};
 
 // The round's declared values that the run's config does not share (a field it leaves out takes the schema's
 // default, which this does not know, and is not counted).
@@ -36,19 +52,7 @@ std::vector<std::string> differing_fields(const json& round_config, const json& 
 }  // namespace
 
 std::optional<double> curve_force_at(const std::vector<engine::LateralSample>& curve, double displacement) {
-  if (curve.empty()) return std::nullopt;
-  // Samples are means over stretches of the push, in time order; sorted by displacement for the look-up.
-  std::vector<std::pair<double, double>> points;
-  points.reserve(curve.size());
-  for (const engine::LateralSample& s : curve) points.emplace_back(s.displacement, s.lateral_force);
-  std::sort(points.begin(), points.end());
-  if (displacement < points.front().first || displacement > points.back().first) return std::nullopt;
-  const auto upper = std::lower_bound(points.begin(), points.end(), std::make_pair(displacement, -std::numeric_limits<double>::infinity()));
-  if (upper == points.begin()) return points.front().second;
-  const auto lower = upper - 1;
-  if (upper == points.end() || upper->first == lower->first) return lower->second;
-  const double t = (displacement - lower->first) / (upper->first - lower->first);
-  return lower->second + t * (upper->second - lower->second);
+  return SortedCurve(curve).at(displacement);
 }
 
 std::vector<RoundComparison> compare_rounds(const engine::LateralResult& result, const scene::MeasuredRounds& rounds,
@@ -57,7 +61,8 @@ std::vector<RoundComparison> compare_rounds(const engine::LateralResult& result,
   for (const engine::LateralReading& r : result.readings) {
     if (std::abs(r.displacement - kReadingAt) < 1e-12 && r.samples > 0) simulated_at_2mm = r.force;
   }
-  if (!simulated_at_2mm) simulated_at_2mm = curve_force_at(result.curve, kReadingAt);
+  const SortedCurve curve(result.curve);
+  if (!simulated_at_2mm) simulated_at_2mm = curve.at(kReadingAt);
 
   std::vector<RoundComparison> out;
   for (const scene::MeasuredRound& round : rounds.rounds) {
@@ -67,7 +72,7 @@ std::vector<RoundComparison> compare_rounds(const engine::LateralResult& result,
     c.differing_fields = differing_fields(round.config, run_config);
     double sum = 0.0;
     for (std::size_t k = 0; k < round.displacement_m.size(); ++k) {
-      const std::optional<double> simulated = curve_force_at(result.curve, round.displacement_m[k]);
+      const std::optional<double> simulated = curve.at(round.displacement_m[k]);
       if (!simulated) continue;
       if (c.points == 0) c.from_m = round.displacement_m[k];
       c.to_m = round.displacement_m[k];
@@ -75,7 +80,7 @@ std::vector<RoundComparison> compare_rounds(const engine::LateralResult& result,
       ++c.points;
     }
     if (c.points > 0) c.rmse_n = std::sqrt(sum / static_cast<double>(c.points));
-    c.measured_at_2mm_n = round_force_at(round, kReadingAt);
+    c.measured_at_2mm_n = linear_at(round.displacement_m, round.force_n, kReadingAt);
     c.simulated_at_2mm_n = simulated_at_2mm;
     out.push_back(std::move(c));
   }
