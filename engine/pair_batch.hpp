@@ -54,7 +54,7 @@ struct PairBatchArrays {
 
 /// Pair p's separation: its first sphere's centre minus the nearest image of its second's. Only pairs
 /// across the periodic faces have an image other than 0, so the shift is a branch almost never taken rather
-/// than a multiply on every pair (bench/settle: 0.83 of the walled box's rate with the multiply).
+/// than a multiply on every pair (docs/lateral.md, "What it costs").
 [[gnu::always_inline]] inline Vec3 pair_separation(const PairBatchArrays& a, std::uint32_t p) {
   Vec3 d = a.position[a.first[p]] - a.position[a.second[p]];
   if (a.image && a.image[p] != 0) d[a.periodic_axis] += a.image[p] * a.period;
