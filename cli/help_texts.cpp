@@ -195,6 +195,9 @@ The job service: a REST API under /api/v1 and the web page at /.
                          front (a reverse proxy) when the service leaves the machine: the token travels
                          in clear over HTTP
   --token-reads          the API's reads need the token too (the page asks for it once)
+  --read-only            only read the database (an archive, a copy on a read-only share): no worker runs,
+                         and submit and cancel answer 503 with the reason. A database whose file or file
+                         system cannot be written is served so without this option
 
 Runs on a Slurm cluster (README, "On a cluster"): DIR must be on a file system the compute nodes share, at
 the same path, and the nodes must run this same ballast binary at the same path; the database stays here.

@@ -37,6 +37,10 @@ int serve_command(const std::vector<std::string>& args) {
       api_options.token_for_reads = true;
       continue;
     }
+    if (a == "--read-only") {
+      options.read_only = true;
+      continue;
+    }
     if (i + 1 == args.size()) throw UsageError("serve: " + a + " needs a value (or is not an option)");
     const std::string& v = args[++i];
     if (a == "--db") {
@@ -129,9 +133,14 @@ int serve_command(const std::vector<std::string>& args) {
   // Tests and scripts read this line for the port (with --port 0 the system picks a free one).
   std::cerr << "ballast serve: listening on http://" << host << ":" << bound << " (database " << options.database
             << ", data " << options.data_dir
-            << ", web " << (api_options.web_dir.empty() ? "none" : api_options.web_dir) << ", " << options.workers
-            << (options.executor == "slurm" ? " Slurm tasks at once per array, each of " : " workers of ")
-            << service.threads_per_run() << " engine thread(s))" << std::endl;
+            << ", web " << (api_options.web_dir.empty() ? "none" : api_options.web_dir) << ", ";
+  if (service.read_only()) {
+    std::cerr << "read-only: no workers)" << std::endl;
+  } else {
+    std::cerr << options.workers
+              << (options.executor == "slurm" ? " Slurm tasks at once per array, each of " : " workers of ")
+              << service.threads_per_run() << " engine thread(s))" << std::endl;
+  }
   int received = 0;
   sigwait(&signals, &received);
   std::cerr << "ballast serve: signal " << received << ", stopping (running runs go back to the queue)" << std::endl;

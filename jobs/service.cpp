@@ -53,7 +53,9 @@ int engine_threads_per_run(const ServiceOptions& options, unsigned cores) {
 }
 
 Service::Service(ServiceOptions options)
-    : options_(std::move(options)), threads_per_run_(engine_threads_per_run(options_)), store_(options_.database) {
+    : options_(std::move(options)),
+      threads_per_run_(engine_threads_per_run(options_)),
+      store_(options_.database, options_.read_only ? OpenMode::ReadOnly : OpenMode::ReadWrite) {
   if (options_.workers < 0) throw std::invalid_argument("workers must be >= 0");
   if (options_.threads_per_run < 0) throw std::invalid_argument("threads_per_run must be >= 0 (0: share the cores)");
   if (options_.executor == "slurm") {
@@ -73,6 +75,11 @@ Service::Service(ServiceOptions options)
 Service::~Service() { stop(); }
 
 void Service::start() {
+  if (read_only()) {
+    std::cerr << "ballast serve: the database " << options_.database << " is read-only ("
+              << store_.read_only_reason() << "): serving reads only, no worker runs, writes answer 503\n";
+    return;
+  }
   std::filesystem::create_directories(options_.data_dir);
   std::filesystem::create_directories(stl_folder(options_.data_dir));
   if (slurm_) {
@@ -116,7 +123,15 @@ void Service::stop() {
   threads_.clear();
 }
 
+void Service::refuse_writes_if_read_only() const {
+  if (!read_only()) return;
+  throw StoreError("the database " + options_.database + " is read-only (" + store_.read_only_reason() +
+                   "): this server only serves reads; submit and cancel on a server whose database can "
+                   "be written");
+}
+
 std::int64_t Service::submit(const JobRequest& given) {
+  refuse_writes_if_read_only();
   // A loop may take its model from a finished calibration of this service.
   JobRequest request =
       given.kind == JobKind::Loop && given.full.contains("calibration_job")
@@ -149,6 +164,7 @@ std::int64_t Service::submit(const JobRequest& given) {
 }
 
 JobRow Service::cancel(std::int64_t job_id) {
+  refuse_writes_if_read_only();
   std::vector<std::int64_t> running;
   {
     std::lock_guard lock(runs_mutex_);

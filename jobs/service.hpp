@@ -39,6 +39,9 @@ struct ServiceOptions {
   /// in flight per array and `threads_per_run` the CPUs of each task, 1 when 0).
   std::string executor = "local";
   SlurmOptions slurm{};
+  /// Only read the database (serve an archive, a copy on a read-only share); a database that cannot be
+  /// written is only read too. Then no worker starts, and submit and cancel throw StoreError (HTTP 503).
+  bool read_only = false;
 };
 
 /// The cores this process may run on: those of its CPU affinity (taskset, docker --cpuset-cpus), and no
@@ -66,7 +69,8 @@ class Service {
   Service& operator=(const Service&) = delete;
 
   /// Makes DATA/ and DATA/stl/, re-queues runs a dead process left running, finishes stages a crash left
-  /// complete (or fails their jobs with the reason), starts workers.
+  /// complete (or fails their jobs with the reason), starts workers. On a read-only store it does none of
+  /// these: the jobs stay as the file holds them.
   void start();
   /// Stops the workers within a step of their runs; interrupted runs are queued again, not lost.
   void stop();
@@ -82,6 +86,8 @@ class Service {
 
   /// The store, for reads.
   Store& store() { return store_; }
+  /// Whether the service only reads its database (ServiceOptions::read_only, or a file it cannot write).
+  bool read_only() const { return store_.read_only(); }
   /// Worker threads (with Slurm: the tasks of an array in flight at once).
   int workers() const { return options_.workers; }
   /// "local" or "slurm".
@@ -92,6 +98,8 @@ class Service {
  private:
   void work();
   void follow_slurm();
+  /// Throws StoreError naming the reason when the store is read-only.
+  void refuse_writes_if_read_only() const;
   void execute(const RunRow& run);
   /// Records a finished run with what it completes in one transaction, tried again on a busy database.
   void record(const RunRow& run, const RunOutcome& outcome);

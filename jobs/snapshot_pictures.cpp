@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <functional>
 #include <future>
+#include <iostream>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <thread>
@@ -193,8 +194,13 @@ SnapshotPicture SnapshotPictures::picture(std::int64_t run_id, const SnapshotQue
     const std::vector<std::uint8_t> png = render::encode_png(render::render_picture(renderer, drawable, request));
     return std::string(png.begin(), png.end());
   });
-  // Atomically, so a concurrent request for the same picture never reads half a file.
-  scene::write_file_atomically(cache_dir.string(), cache_name, out.png);
+  // Atomically, so a concurrent request for the same picture never reads half a file. The cache only saves
+  // time: where it cannot be written (a read-only or full file system) the picture is served all the same.
+  try {
+    scene::write_file_atomically(cache_dir.string(), cache_name, out.png);
+  } catch (const std::exception& error) {
+    std::cerr << "ballast serve: picture not cached (" << error.what() << ")\n";
+  }
   return out;
 }
 

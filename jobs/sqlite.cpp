@@ -2,6 +2,8 @@
 
 #include <sqlite3.h>
 
+#include <filesystem>
+
 #include "jobs/errors.hpp"
 
 namespace ballast::jobs {
@@ -10,11 +12,26 @@ namespace {
 [[noreturn]] void fail(sqlite3* db, const std::string& what) {
   throw StoreError(what + ": " + (db ? sqlite3_errmsg(db) : "out of memory"));
 }
+
+// A file name as an SQLite URI path: '%', '?' and '#' would otherwise start an escape, the query or the end.
+std::string uri_path(const std::string& path) {
+  std::string out = "file:";
+  for (const char c : path) {
+    if (c == '%') out += "%25";
+    else if (c == '?') out += "%3f";
+    else if (c == '#') out += "%23";
+    else out += c;
+  }
+  return out;
+}
+
 }  // namespace
 
-Database::Database(const std::string& path) {
-  if (sqlite3_open_v2(path.c_str(), &db_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_FULLMUTEX,
-                      nullptr) != SQLITE_OK) {
+void Database::open(const std::string& path, const std::string& query, int flags) {
+  sqlite3_close(db_);
+  db_ = nullptr;
+  const std::string uri = uri_path(path) + query;
+  if (sqlite3_open_v2(uri.c_str(), &db_, flags | SQLITE_OPEN_URI | SQLITE_OPEN_FULLMUTEX, nullptr) != SQLITE_OK) {
     const std::string message = db_ ? sqlite3_errmsg(db_) : "out of memory";
     sqlite3_close(db_);
     db_ = nullptr;
@@ -22,6 +39,35 @@ Database::Database(const std::string& path) {
   }
   // Another process (a second server by mistake, the sqlite3 shell) may hold a lock for a moment.
   sqlite3_busy_timeout(db_, 5000);
+}
+
+Database::Database(const std::string& path, OpenMode mode) {
+  if (mode == OpenMode::ReadOnly) {
+    open(path, "?mode=ro", SQLITE_OPEN_READONLY);
+    read_only_reason_ = "opened read-only on request";
+  } else {
+    // SQLite opens a file it cannot write read-only without saying so (a read-only mount, a file without
+    // write permission); sqlite3_db_readonly tells.
+    open(path, "", SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
+    if (sqlite3_db_readonly(db_, "main") == 1) read_only_reason_ = "its file or file system cannot be written";
+  }
+  if (read_only()) {
+    // A WAL database needs its -shm file to be read, and on a read-only file system that cleanly closed
+    // without one it cannot be made: read it as immutable then, which is true there, since nothing can
+    // write it (https://www.sqlite.org/wal.html#readonly).
+    if (sqlite3_exec(db_, "SELECT count(*) FROM sqlite_master", nullptr, nullptr, nullptr) == SQLITE_CANTOPEN) {
+      // Immutable reads skip the write-ahead log: commits left in one (a crash) would be silently missing.
+      std::error_code ignored;
+      if (std::filesystem::file_size(path + "-wal", ignored) > 0 && !ignored) {
+        throw StoreError("cannot read database " + path + ": its write-ahead log " + path +
+                         "-wal holds commits that cannot be read where the file system is read-only; copy both "
+                         "files to a writable folder and serve the copy");
+      }
+      open(path, "?immutable=1", SQLITE_OPEN_READONLY);
+    }
+    execute("PRAGMA foreign_keys=ON;");
+    return;
+  }
   // WAL lets readers proceed while a worker commits; synchronous=NORMAL is durable in WAL up to power loss
   // of the last transaction, never corrupting.
   execute("PRAGMA journal_mode=WAL; PRAGMA synchronous=NORMAL; PRAGMA foreign_keys=ON;");

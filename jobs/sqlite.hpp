@@ -10,11 +10,19 @@ struct sqlite3_stmt;
 
 namespace ballast::jobs {
 
+/// How a connection may use its file.
+enum class OpenMode {
+  ReadWrite,  ///< create if needed and write; read-only all the same when the file cannot be written
+  ReadOnly,   ///< never write, even where the file could be written
+};
+
 /// One open database connection.
 class Database {
  public:
-  /// Opens (creating if needed) the file; WAL journal, foreign keys on, a busy timeout for other processes.
-  explicit Database(const std::string& path);
+  /// Opens the file; WAL journal, foreign keys on, a busy timeout for other processes. A file that cannot be
+  /// written (a read-only file system or file) is opened read-only, as is every file with OpenMode::ReadOnly:
+  /// read_only() then says so and why, and any write fails with SQLite's "readonly database".
+  explicit Database(const std::string& path, OpenMode mode = OpenMode::ReadWrite);
   ~Database();
   Database(const Database&) = delete;
   Database& operator=(const Database&) = delete;
@@ -26,9 +34,15 @@ class Database {
   int changes() const;
   /// The raw handle, for statements.
   sqlite3* handle() const { return db_; }
+  /// Whether the connection cannot write.
+  bool read_only() const { return !read_only_reason_.empty(); }
+  /// Why the connection cannot write ("" when it can).
+  const std::string& read_only_reason() const { return read_only_reason_; }
 
  private:
+  void open(const std::string& path, const std::string& query, int flags);
   sqlite3* db_ = nullptr;
+  std::string read_only_reason_;
 };
 
 /// A prepared statement: bind by 1-based index, step through rows, read columns by 0-based index.

@@ -135,10 +135,26 @@ void insert_runs(Database& db, std::int64_t job_id, const std::vector<RunPlan>& 
 
 int current_schema_version() { return static_cast<int>(kMigrations.size()); }
 
-Store::Store(const std::string& path) : db_(path) { migrate(); }
+Store::Store(const std::string& path, OpenMode mode) : db_(path, mode) { migrate(); }
 
 void Store::migrate() {
   std::lock_guard lock(mutex_);
+  if (db_.read_only()) {
+    int version = 0;
+    try {
+      version = schema_version();
+    } catch (const StoreError& error) {
+      throw StoreError(std::string("the database is read-only (") + db_.read_only_reason() +
+                       ") and holds no ballast schema: " + error.what());
+    }
+    if (version != current_schema_version()) {
+      throw StoreError("the database has schema version " + std::to_string(version) + " and this build reads " +
+                       std::to_string(current_schema_version()) + ", but it is read-only (" +
+                       db_.read_only_reason() + "), so it cannot be migrated: serve a writable copy, or use a " +
+                       (version > current_schema_version() ? "newer" : "matching") + " ballast");
+    }
+    return;
+  }
   db_.execute("CREATE TABLE IF NOT EXISTS schema_version (version INTEGER NOT NULL)");
   int version = schema_version();
   if (version > current_schema_version()) {

@@ -71,8 +71,13 @@ struct RestoredJob {
 /// The database of the service.
 class Store {
  public:
-  /// Opens or creates the file and migrates it to current_schema_version(). Throws StoreError.
-  explicit Store(const std::string& path);
+  /// Opens or creates the file and migrates it to current_schema_version(). Throws StoreError. A file that
+  /// cannot be written, or any file with OpenMode::ReadOnly, is only read: it must be at the current
+  /// version already, and every write throws StoreError.
+  explicit Store(const std::string& path, OpenMode mode = OpenMode::ReadWrite);
+  /// Whether the store cannot write, and why ("" when it can).
+  bool read_only() const { return db_.read_only(); }
+  const std::string& read_only_reason() const { return db_.read_only_reason(); }
   /// The file's schema version after opening.
   int schema_version();
 

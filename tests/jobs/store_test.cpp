@@ -58,6 +58,36 @@ TEST_CASE("an older database is migrated forward, a newer one refused", "[jobs][
   CHECK_THROWS_WITH(Store(dir.db()), Catch::Contains("schema version 99") && Catch::Contains("newer"));
 }
 
+TEST_CASE("a store opened read-only reads what the file holds and refuses every write with the reason",
+          "[jobs][store][read-only]") {
+  ServiceDir dir("store-read-only");
+  std::int64_t id = 0;
+  {
+    Store store(dir.db());
+    id = store.create_job(JobKind::Calibration, "kept", 0, "{}", "design", 2, {plan("design", 1), plan("design", 2)},
+                          "test");
+    CHECK_FALSE(store.read_only());
+  }
+  Store store(dir.db(), OpenMode::ReadOnly);
+  CHECK(store.read_only());
+  CHECK(store.read_only_reason() == "opened read-only on request");
+  CHECK(store.schema_version() == current_schema_version());
+  CHECK(store.job(id)->name == "kept");
+  CHECK(store.runs_of(id).size() == 2);
+  // SQLite itself refuses the write, so no path of the service can change the file by mistake.
+  CHECK_THROWS_WITH(store.claim_next_run("test"), Catch::Contains("readonly"));
+  CHECK_THROWS_AS(store.cancel_job(id), StoreError);
+  CHECK(store.job(id)->state == JobState::Queued);
+
+  // A read-only file cannot be migrated: it is refused with both versions rather than misread.
+  raw_sql(dir.db(), "UPDATE schema_version SET version = 1;");
+  CHECK_THROWS_WITH(Store(dir.db(), OpenMode::ReadOnly),
+                    Catch::Contains("schema version 1") && Catch::Contains("cannot be migrated"));
+  // Nor can a file that is not there be made.
+  CHECK_THROWS_WITH(Store((dir.path / "none.db").string(), OpenMode::ReadOnly),
+                    Catch::Contains("cannot open database"));
+}
+
 TEST_CASE("runs are claimed by job priority, then submission, then run order", "[jobs][store]") {
   ServiceDir dir("store-claim");
   Store store(dir.db());
