@@ -26,6 +26,30 @@ fs::path run_folder(const fs::path& data_dir, std::int64_t run_id) {
   return data_dir / "runs" / std::to_string(run_id);
 }
 
+namespace {
+// DATA/runs/ID, as the operator who gave --data reads it.
+std::string folder_label(const fs::path& run_dir) {
+  return "the result folder DATA/runs/" + run_dir.filename().string();
+}
+}  // namespace
+
+void make_run_folder(const fs::path& run_dir) {
+  std::error_code error;
+  fs::create_directories(run_dir, error);
+  if (error) throw RunFolderError(folder_label(run_dir) + " cannot be made: " + error.message());
+  if (!fs::is_directory(run_dir, error))
+    throw RunFolderError(folder_label(run_dir) + " cannot be made: something else has its name");
+}
+
+void write_into_run_folder(const fs::path& run_dir, const std::function<void()>& write) {
+  make_run_folder(run_dir);
+  try {
+    write();
+  } catch (const std::exception& failure) {
+    throw RunFolderError(folder_label(run_dir) + " cannot take the run's files: " + failure.what());
+  }
+}
+
 void check_file_names(const nlohmann::json& config, const std::string& prefix) {
   for (const scene::NamedFile& file : scene::repose_config_files(config)) {
     const std::string pointer = prefix + file.pointer;

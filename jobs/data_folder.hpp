@@ -6,7 +6,9 @@
 /// the data folder, so a database and its data folder can be moved together.
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 #include <string>
 
 namespace ballast::jobs {
@@ -19,6 +21,20 @@ std::string run_folder_name(std::int64_t run_id);
 
 /// A run's result folder: DATA/runs/ID.
 std::filesystem::path run_folder(const std::filesystem::path& data_dir, std::int64_t run_id);
+
+/// A result folder that cannot be made or written (a full or read-only disk, a file in its place): the run
+/// fails with this reason, which names the folder.
+class RunFolderError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Makes DATA/runs/ID (and the folders above it) when it is not there; throws RunFolderError.
+void make_run_folder(const std::filesystem::path& run_dir);
+
+/// Runs `write` (which writes the run's files into `run_dir`, made first), turning its failure into a
+/// RunFolderError that names the folder.
+void write_into_run_folder(const std::filesystem::path& run_dir, const std::function<void()>& write);
 
 /// Checks the form of every file name a repose config gives (a relative path without '..'), which needs no
 /// folder. Throws RequestError with `prefix` + the name's pointer into the config ("/repose/shape/stl").

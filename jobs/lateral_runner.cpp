@@ -77,7 +77,7 @@ RunOutcome run_lateral(const json& config, const json& measured, const std::file
   if (settings.max_threads > 0) test.threads = std::min(test.threads, settings.max_threads);
   const std::string sha = scene::sha256_hex(bytes);
   if (settings.checkpoint_interval >= 0.0) {
-    std::filesystem::create_directories(run_dir);
+    make_run_folder(run_dir);
     test.checkpoint_file = (run_dir / "checkpoint.bin").string();
     test.checkpoint_interval = settings.checkpoint_interval;
     test.checkpoint_key = sha;
@@ -100,10 +100,11 @@ RunOutcome run_lateral(const json& config, const json& measured, const std::file
     discard_checkpoint(data_dir, run_id);
     return failed(std::string("scene: ") + error.what());
   }
-  std::filesystem::create_directories(run_dir);
   json compared;
   if (rounds) compared = loop::rounds_json(*rounds, loop::compare_rounds(result, *rounds, config));
-  scene::write_lateral_result(run_dir.string(), result, parsed, bytes, sha, compared);
+  write_into_run_folder(run_dir, [&] {
+    scene::write_lateral_result(run_dir.string(), result, parsed, bytes, sha, compared);
+  });
   json stored = scene::lateral_result_to_json(result, parsed, sha);
   if (rounds) stored["measured"] = std::move(compared);
   stored["result_folder"] = run_folder_name(run_id);
@@ -128,13 +129,27 @@ json lateral_job_result(const RunRow& run, const std::string& run_result) {
 RunOutcome run_test(const json& input, const std::filesystem::path& data_dir, std::int64_t run_id,
                     const std::atomic<bool>* stop, const std::function<void(const RunProgress&)>& progress,
                     const ReposeRunSettings& settings) {
-  // A repose config has no "lateral" field (its schema allows none), so the envelope cannot be mistaken.
-  if (input.is_object() && input.contains("lateral") &&
-      input.size() == (input.contains("measured") ? 2u : 1u)) {
-    return run_lateral(input.at("lateral"), input.value("measured", json()), data_dir, run_id, stop, progress,
-                       settings);
+  const auto failed = [](const std::string& reason) {
+    RunOutcome outcome;
+    outcome.state = RunState::Failed;
+    outcome.error = reason;
+    return outcome;
+  };
+  try {
+    // A repose config has no "lateral" field (its schema allows none), so the envelope cannot be mistaken.
+    if (input.is_object() && input.contains("lateral") &&
+        input.size() == (input.contains("measured") ? 2u : 1u)) {
+      return run_lateral(input.at("lateral"), input.value("measured", json()), data_dir, run_id, stop, progress,
+                         settings);
+    }
+    return run_repose(input, data_dir, run_id, stop, progress, settings);
+  } catch (const engine::RunCancelled&) {
+    throw;
+  } catch (const RunFolderError& error) {
+    return failed(error.what());
+  } catch (const std::exception& error) {
+    return failed(std::string("the run stopped on an unexpected error: ") + error.what());
   }
-  return run_repose(input, data_dir, run_id, stop, progress, settings);
 }
 
 }  // namespace ballast::jobs

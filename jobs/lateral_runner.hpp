@@ -27,7 +27,9 @@ RunOutcome run_lateral(const nlohmann::json& config, const nlohmann::json& measu
 nlohmann::json lateral_job_result(const RunRow& run, const std::string& run_result);
 
 /// A run's input as stored: a repose config, or {"lateral": CONFIG} (with "measured": ROUNDS when the job
-/// has them) for a lateral run; runs the right test.
+/// has them) for a lateral run; runs the right test. Whatever stops the run but a cancel (engine::RunCancelled,
+/// rethrown) becomes a failed outcome with the reason: a result folder that cannot be made or written
+/// (RunFolderError), or an unexpected error.
 RunOutcome run_test(const nlohmann::json& input, const std::filesystem::path& data_dir, std::int64_t run_id,
                     const std::atomic<bool>* stop, const std::function<void(const RunProgress&)>& progress,
                     const ReposeRunSettings& settings = {});

@@ -57,7 +57,7 @@ RunOutcome run_repose(const json& config, const std::filesystem::path& data_dir,
   if (settings.max_threads > 0) parsed.test.threads = std::min(parsed.test.threads, settings.max_threads);
   const std::string sha = scene::sha256_hex(bytes);
   if (settings.checkpoint_interval >= 0.0) {
-    std::filesystem::create_directories(run_dir);
+    make_run_folder(run_dir);
     parsed.test.checkpoint_file = (run_dir / "checkpoint.bin").string();
     parsed.test.checkpoint_interval = settings.checkpoint_interval;
     parsed.test.checkpoint_key = sha;
@@ -86,8 +86,8 @@ RunOutcome run_repose(const json& config, const std::filesystem::path& data_dir,
     outcome.error = std::string("scene: ") + error.what();
     return outcome;
   }
-  std::filesystem::create_directories(run_dir);
-  scene::write_repose_result(run_dir.string(), result, parsed, bytes, sha);
+  write_into_run_folder(run_dir,
+                        [&] { scene::write_repose_result(run_dir.string(), result, parsed, bytes, sha); });
   json stored = scene::repose_result_to_json(result, parsed, sha);
   // The particles (megabytes for a full-size heap) stay in the result folder; the row keeps the rest.
   stored.erase("particles");

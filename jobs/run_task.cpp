@@ -85,18 +85,9 @@ void run_task(const TaskOptions& options) {
         // Progress is advisory: a full disk shows in the outcome's write, which matters.
       }
     };
-    RunOutcome outcome;
-    // As the service's workers do: whatever the run throws, but a stop, is a failed run with the reason.
-    try {
-      outcome = run_test(config, options.data_dir, run_id, options.stop, progress,
-                           ReposeRunSettings{options.threads, options.checkpoint_interval});
-    } catch (const engine::RunCancelled&) {
-      throw;
-    } catch (const std::exception& error) {
-      outcome = RunOutcome{};
-      outcome.state = RunState::Failed;
-      outcome.error = std::string("the run stopped on an unexpected error: ") + error.what();
-    }
+    // As in the service's workers: whatever stops the run but a cancel (thrown) is a failed outcome.
+    const RunOutcome outcome = run_test(config, options.data_dir, run_id, options.stop, progress,
+                                        ReposeRunSettings{options.threads, options.checkpoint_interval});
     write_run_outcome(options.data_dir, run_id, outcome, options.engine_version);
   }
 }

@@ -234,7 +234,7 @@ void Service::execute(const RunRow& run) {
   }
   RunOutcome outcome;
   bool interrupted = false;
-  // Whatever the run throws becomes a failed run with the reason; the worker goes on to the next.
+  // Whatever stops the run but a cancel is a failed outcome with the reason (run_test); the worker goes on.
   try {
     outcome =
         run_test(json::parse(run.input), options_.data_dir, run.id, flag.get(), [&](const RunProgress& p) {
@@ -247,7 +247,7 @@ void Service::execute(const RunRow& run) {
     outcome = RunOutcome{};
     outcome.state = RunState::Cancelled;
     outcome.error = "cancelled";
-  } catch (const std::exception& error) {
+  } catch (const std::exception& error) {  // the stored input is not JSON
     outcome = RunOutcome{};
     outcome.state = RunState::Failed;
     outcome.error = std::string("the run stopped on an unexpected error: ") + error.what();

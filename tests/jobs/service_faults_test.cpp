@@ -2,7 +2,9 @@
 // cannot take, a job a hand-edited or damaged file left without runs. Each becomes a failed run or job with
 // the reason; the workers and the server go on.
 #include <catch2/catch.hpp>
+#include <fstream>
 
+#include "jobs/data_folder.hpp"
 #include "jobs/service.hpp"
 #include "jobs_test_support.hpp"
 
@@ -68,4 +70,26 @@ TEST_CASE("a job left without runs fails at start with the reason instead of sto
   const JobRow job = *service.store().job(id);
   CHECK(job.state == JobState::Failed);
   CHECK_THAT(job.error, Catch::Contains("single stage"));
+}
+
+TEST_CASE("a run whose result folder cannot be made fails at once with the folder and the reason",
+          "[jobs][service][faults]") {
+  ServiceDir dir("faults-folder");
+  Service service({dir.db(), dir.data(), 1});
+  const JobRequest request = normalise_request(job_data("tiny_repose_job.json"));
+  const std::int64_t id = service.submit(request);
+  const RunRow run = service.store().runs_of(id).at(0);
+  // A file where the run's folder must go, as a full or read-only disk would refuse it: the run cannot keep
+  // a checkpoint or its result, so it fails before an hour of DEM rather than after.
+  std::filesystem::create_directories(std::filesystem::path(dir.data()) / "runs");
+  std::ofstream(run_folder(dir.data(), run.id)) << "in the way";
+  service.start();
+  REQUIRE(wait_for([&] { return is_final(service.store().job(id)->state); }, 30));
+  const RunRow failed = service.store().runs_of(id).at(0);
+  CHECK(failed.state == RunState::Failed);
+  CHECK_THAT(failed.error, Catch::Contains("result folder DATA/runs/" + std::to_string(run.id)) &&
+                               Catch::Contains("cannot be made"));
+  CHECK(failed.wall_time.value_or(0.0) < 1.0);
+  CHECK(service.store().job(id)->state == JobState::Failed);
+  service.stop();
 }
