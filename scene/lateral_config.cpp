@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <map>
+#include <sstream>
 
 #include "engine/errors.hpp"
 #include "engine/triangle_mesh.hpp"
@@ -148,6 +149,15 @@ LateralConfig parse_lateral_config(const json& doc, const std::string& base_dir)
   const json& compaction = object_or_empty(doc, "compaction");
   t.fill_static_friction = compaction.value("fill_static_friction", 0.1);
   read_optional(compaction, "target_bulk_density", config.target_bulk_density);
+  // A bed's bulk density is its stones' density times their packing fraction, which is below 1: a mould cannot
+  // hold more ballast than its volume of solid stone.
+  if (!(config.target_bulk_density < config.stone_density)) {
+    std::ostringstream m;
+    m << config.target_bulk_density << " kg/m^3 is not below the stones' own density ("
+      << config.stone_density << " kg/m^3, materials' ballast): no bed of them is that dense, its porosity "
+      << "would be " << 1.0 - config.target_bulk_density / config.stone_density;
+    throw SceneFileError("/compaction/target_bulk_density", m.str());
+  }
   const json& acceptance = object_or_empty(doc, "acceptance");
   read_optional(acceptance, "resistance_at_2mm", config.acceptance_at_2mm);
   config.acceptance_source =

@@ -152,6 +152,9 @@ json bed_json(const engine::LateralResult& r, const LateralConfig& config) {
        {{"surface_layer", d.surface_layer},
         {"whole_bed", d.whole_bed},
         {"target_surface_layer", config.target_bulk_density},
+        {"surface_layer_porosity", 1.0 - d.surface_layer / config.stone_density},
+        {"whole_bed_porosity", 1.0 - d.whole_bed / config.stone_density},
+        {"porosity_definition", "1 - bulk density / the stones' density (stone_mass.stone_density)"},
         {"surface_layer_definition",
          "ballast (by the clumps' centres) between the sleepers' base and top and between their ends, the whole "
          "cell long, over that box's volume less the sleepers'"},

@@ -78,6 +78,11 @@ TEST_CASE("bad lateral configs are refused with the field named", "[scene][later
   CHECK_THAT(refusal({{"sleeper", {{"stl", "no_such.stl"}}}}), Catch::StartsWith("/sleeper/stl:"));
   CHECK_THAT(refusal({{"sleeper", {{"material", "ballast"}}}}), Catch::StartsWith("/sleeper/material:"));
   CHECK_THAT(refusal({{"bed", {{"sleeperz", 3}}}}), Catch::Contains("sleeperz"));
+  // A mould holds at most its volume of solid stone: the default stones are 2600 kg/m^3 (porosity 0 there).
+  CHECK_THAT(refusal({{"compaction", {{"target_bulk_density", 2600}}}}),
+             Catch::StartsWith("/compaction/target_bulk_density:") && Catch::Contains("2600"));
+  CHECK_THAT(refusal({{"materials", {{"ballast", {{"density", 1500}}}}}}),
+             Catch::StartsWith("/compaction/target_bulk_density:") && Catch::Contains("1500"));
   // Force control takes a ramp or steps, and only force control takes them.
   CHECK_THAT(refusal({{"push", {{"load_rate", 100}}}}), Catch::StartsWith("/push/control:"));
   CHECK_THAT(refusal({{"push", {{"control", "force"}}}}), Catch::StartsWith("/push/load_rate:"));

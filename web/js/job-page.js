@@ -362,10 +362,12 @@ async function renderLateral() {
   const density = run.bed.bulk_density;
   const acceptance = run.acceptance;
   const fact = (label, value) => el('tr', {}, el('th', {}, label), el('td', {}, value));
+  // Results made before the porosity was reported have none.
+  const porosity = (value) => (value === undefined ? '' : ` · porosity ${num(value, 2)}`);
   $('#lateral-bed').replaceChildren(el('tbody', {},
     fact('Share over the plateau', `base ${fraction(share.base_fraction)} · cribs ${fraction(share.cribs_fraction)} · shoulder ${fraction(share.shoulder_fraction)}`),
-    fact('Surface layer', `${num(density.surface_layer, 0)} kg/m³ (target ${num(density.target_surface_layer, 0)})`),
-    fact('Whole bed', `${num(density.whole_bed, 0)} kg/m³ · ${run.bed.clump_count} clumps`),
+    fact('Surface layer', `${num(density.surface_layer, 0)} kg/m³ (target ${num(density.target_surface_layer, 0)})${porosity(density.surface_layer_porosity)}`),
+    fact('Whole bed', `${num(density.whole_bed, 0)} kg/m³${porosity(density.whole_bed_porosity)} · ${run.bed.clump_count} clumps`),
     fact('Acceptance at 2 mm', `${num(acceptance.resistance_at_2mm, 0)} N (${acceptance.source}): ${acceptance.met === null ? 'not read' : acceptance.met ? 'met' : 'not met'}`),
     fact('Cell', run.bed.cell),
     ...(run.measured?.rounds ?? []).map((r) => fact(`Measured round ${r.test}`, roundSummary(r)))));
