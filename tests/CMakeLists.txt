@@ -55,9 +55,16 @@ add_executable(ballast_jobs_tests ${JOBS_TESTS})
 target_link_libraries(ballast_jobs_tests PRIVATE ballast_test_main ballast_jobs)
 target_compile_definitions(ballast_jobs_tests PRIVATE BALLAST_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
                                                       BALLAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-                                                      BALLAST_EXE="$<TARGET_FILE:ballast>")
+                                                      BALLAST_EXE="$<TARGET_FILE:ballast>"
+                                                      BALLAST_FIXTURE_DIR="${CMAKE_CURRENT_BINARY_DIR}/fixtures")
 add_dependencies(ballast_jobs_tests ballast)
-catch_discover_tests(ballast_jobs_tests TEST_PREFIX "jobs: ")
+# The loop job through the queue ([loop-fixture]) is registered once below as the set-up of the "loop_job"
+# fixture: it leaves its finished database for the web test's loop card.
+catch_discover_tests(ballast_jobs_tests TEST_PREFIX "jobs: " TEST_SPEC "~[loop-fixture]")
+add_test(NAME "jobs:a loop job through the queue gives the report of ballast loop, bit for bit (web fixture)"
+         COMMAND ballast_jobs_tests "[loop-fixture]")
+set_tests_properties("jobs:a loop job through the queue gives the report of ballast loop, bit for bit (web fixture)"
+                     PROPERTIES FIXTURES_SETUP loop_job TIMEOUT 1200)
 
 # The HTTP edge in process: request validation, problem mapping, and agreement with schemas/openapi.json.
 file(GLOB SERVER_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/server/*.cpp)
@@ -92,7 +99,7 @@ add_test(NAME "web:job page, surface, heap pictures and form errors in headless 
                  --fixture ${CMAKE_CURRENT_BINARY_DIR}/fixtures
                  --artifacts ${CMAKE_CURRENT_BINARY_DIR}/web-artifacts)
 set_tests_properties("web:job page, surface, heap pictures and form errors in headless Chromium" PROPERTIES
-                     FIXTURES_REQUIRED tiny_calibration TIMEOUT 300)
+                     FIXTURES_REQUIRED "tiny_calibration;loop_job" TIMEOUT 300)
 
 # The fuzz targets' corpora, replayed (tests/fuzz; the fuzzing itself is scripts/fuzz).
 add_subdirectory(fuzz)

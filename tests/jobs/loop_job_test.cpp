@@ -9,6 +9,8 @@
 #include <catch2/catch.hpp>
 #include <cstdlib>
 #include <fstream>
+#include <map>
+#include <memory>
 
 #include "jobs/errors.hpp"
 #include "jobs/job_request.hpp"
@@ -42,8 +44,14 @@ std::string quoted(const json& value) {
 
 }  // namespace
 
+// [loop-fixture]: CTest runs this case on its own as the setup of the "loop_job" fixture (tests/CMakeLists.txt):
+// it leaves its finished database and data folder in BALLAST_FIXTURE_DIR for the web page's loop card.
 TEST_CASE("a loop job through the queue gives the report of `ballast loop` on the same data, bit for bit",
-          "[jobs][loop][e2e]") {
+          "[jobs][loop][e2e][loop-fixture]") {
+  const std::filesystem::path fixtures(BALLAST_FIXTURE_DIR);
+  // A failed run leaves no fixture behind, rather than last time's.
+  std::filesystem::remove(fixtures / "loop_job.db");
+  std::filesystem::remove_all(fixtures / "loop_job_data");
   ServiceDir dir("loop-job");
   json declared = ballast::test::job_data("tiny_repose.json");
   declared.erase("seed");
@@ -59,16 +67,19 @@ TEST_CASE("a loop job through the queue gives the report of `ballast loop` on th
   const std::string knob = "/floor/static_friction=0.2:0.8";
   const json parameters = {{"restitution", 0.72}, {"static_friction", 0.56}, {"rolling_friction", 0.27}};
 
-  Service service({dir.db(), dir.data(), 2});
-  service.start();
+  auto service = std::make_unique<Service>(ServiceOptions{dir.db(), dir.data(), 2});
+  service->start();
   const json request = {{"kind", "loop"}, {"data", data},        {"parameters", parameters}, {"seeds", 2},
                         {"catalogue", false}, {"knobs", {knob}}};
-  const std::int64_t id = service.submit(normalise_request(request));
-  REQUIRE(wait_for([&] { return is_final(service.store().job(id)->state); }, 600));
-  const JobRow job = *service.store().job(id);
+  const std::int64_t id = service->submit(normalise_request(request));
+  REQUIRE(wait_for([&] { return is_final(service->store().job(id)->state); }, 600));
+  const JobRow job = *service->store().job(id);
   INFO(job.error);
   REQUIRE(job.state == JobState::Succeeded);
   const json served = json::parse(job.result);
+  std::map<std::string, int> stages;
+  for (const RunRow& run : service->store().runs_of(id)) ++stages[run.stage];
+  service.reset();  // closes the database, whose log is then checkpointed into the file the fixture copies
 
   const std::string report_file = (dir.path / "report.json").string();
   REQUIRE(run_ballast("loop " + data_file + " --seeds 2 --no-catalogue --knob " + knob + " --model " +
@@ -77,8 +88,6 @@ TEST_CASE("a loop job through the queue gives the report of `ballast loop` on th
   const json printed = read_json(report_file);
 
   // Every stage ran: 4 predictions (2 conditions x 2 seeds), 8 sensitivities, 4 runs with the effect added.
-  std::map<std::string, int> stages;
-  for (const RunRow& run : service.store().runs_of(id)) ++stages[run.stage];
   CHECK(stages == std::map<std::string, int>{{"predictions", 4}, {"sensitivities", 8}, {"effect", 4}});
   CHECK(served.at("comparison").at("named") == "floor/static_friction");
   CHECK(served.at("cost").at("runs") == printed.at("cost").at("runs"));
@@ -88,6 +97,9 @@ TEST_CASE("a loop job through the queue gives the report of `ballast loop` on th
     CHECK(served.at(part) == printed.at(part));
   }
   CHECK(job.planned_runs == 16);
+  std::filesystem::create_directories(fixtures);
+  std::filesystem::copy_file(dir.db(), fixtures / "loop_job.db");
+  std::filesystem::copy(dir.data(), fixtures / "loop_job_data", std::filesystem::copy_options::recursive);
 }
 
 TEST_CASE("a loop request is refused with the field named: its data set, its knobs, STL stones",

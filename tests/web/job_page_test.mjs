@@ -9,7 +9,9 @@
 // Checks: the job list shows the job with its progress; the job page shows the 15 design runs, the ANOVA table
 // (Table 4) with the server's figures, a 3D surface and a contour plot, and heap pictures that loaded; the form,
 // submitted with a bad restitution, shows the server's error beside that field; a lateral job run live on a
-// server of its own shows its force-displacement curve and readings. Screenshots go to --artifacts.
+// server of its own shows its force-displacement curve and readings; the loop job that the loop job test of
+// tests/jobs leaves (BUILD/tests/fixtures/loop_job.db) shows its verdict, residuals, tests, candidates and
+// added effect. Screenshots go to --artifacts.
 import { spawn } from 'node:child_process';
 import fs from 'node:fs';
 import { createRequire } from 'node:module';
@@ -323,6 +325,41 @@ try {
       await page.locator('#lateral-card').screenshot({ path: path.join(args.artifacts, 'job-lateral.png') });
     } finally {
       lateral.child.kill('SIGTERM');
+    }
+  });
+
+  // ---- a finished loop job, from the loop job test's database (the loop_job fixture) -------------------------
+  await check('a loop job\'s page gives the verdict, the residuals, their tests, the candidates and the effect added', async () => {
+    const loopDb = path.join(work, 'loop.db');
+    const loopData = path.join(work, 'loop-data');
+    assert(fs.existsSync(path.join(args.fixture, 'loop_job.db')), `the loop job fixture (${args.fixture}/loop_job.db) is missing: ` +
+      'the loop job test of tests/jobs makes it, which ctest runs first (FIXTURES_REQUIRED loop_job)');
+    fs.copyFileSync(path.join(args.fixture, 'loop_job.db'), loopDb);
+    fs.cpSync(path.join(args.fixture, 'loop_job_data'), loopData, { recursive: true });
+    const loop = await startServer({ dbFile: loopDb, dataDir: loopData, logName: 'serve-loop.log' });
+    try {
+      const listed = await (await fetch(`${loop.base}/api/v1/jobs?kind=loop&state=succeeded`)).json();
+      assert(listed.jobs.length === 1, `the loop fixture holds ${listed.jobs.length} finished loop jobs`);
+      const job = await (await fetch(`${loop.base}${listed.jobs[0].url}`)).json();
+      const report = job.result;
+      await page.goto(`${loop.base}/job.html?id=${job.id}`);
+      await page.locator('#loop-card').waitFor({ state: 'visible', timeout: 20000 });
+      const verdict = await page.locator('#loop-verdict').innerText();
+      assert(verdict === report.comparison.verdict, `the verdict reads "${verdict}", the job's "${report.comparison.verdict}"`);
+      const residuals = await page.locator('#loop-residuals tbody tr').count();
+      assert(residuals === report.residuals.length, `${residuals} residual rows, the job has ${report.residuals.length}`);
+      const tests = await page.locator('#loop-tests tbody tr').count();
+      assert(tests === report.tests.length, `${tests} test rows, the job has ${report.tests.length}`);
+      const named = await page.locator('#loop-candidates tbody tr.selected').innerText();
+      assert(named.includes(report.comparison.named) && named.includes('named'), `the named candidate's row reads: ${named}`);
+      const effect = await page.locator('#loop-effect').innerText();
+      assert(effect.includes(`With ${report.effect_added.knob.pointer} = `) && effect.includes('rms residual'),
+        `the effect added reads: ${effect}`);
+      assert(effect.includes(`${report.cost.runs} DEM runs`), `the cost reads: ${effect}`);
+      assert(await page.locator('#angles-card').isHidden(), 'a loop job shows the angle card');
+      await page.locator('#loop-card').screenshot({ path: path.join(args.artifacts, 'job-loop.png') });
+    } finally {
+      loop.child.kill('SIGTERM');
     }
   });
 
