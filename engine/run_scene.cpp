@@ -8,8 +8,12 @@
 namespace ballast::engine {
 
 ParticleSnapshot take_snapshot(const Simulation& sim, std::string label) {
-  ParticleSnapshot snapshot{std::move(label), sim.time(), sim.particles(), {}};
-  for (std::size_t w = 0; w < sim.wall_loads().size(); ++w) snapshot.wall_displacements.push_back(sim.wall_displacement(w));
+  ParticleSnapshot snapshot{std::move(label), sim.time(), sim.particles(), {}, {}, {}};
+  for (std::size_t w = 0; w < sim.wall_loads().size(); ++w) {
+    snapshot.wall_displacements.push_back(sim.wall_displacement(w));
+    snapshot.wall_turns.push_back(sim.wall_turn(w));
+    snapshot.wall_turn_centres.push_back(sim.wall_turn_centre(w));
+  }
   return snapshot;
 }
 

@@ -1122,6 +1122,9 @@ Eigen::Quaterniond Simulation::wall_turn(std::size_t wall) const {
   if (!s.turns(wall)) return Eigen::Quaterniond::Identity();
   return (s.wall_turns[wall].orientation * s.wall_turns[wall].principal_frame.conjugate()).normalized();
 }
+Vec3 Simulation::wall_turn_centre(std::size_t wall) const {
+  return impl_->turns(wall) ? impl_->wall_turns[wall].centre0 : Vec3::Zero();
+}
 Vec3 Simulation::wall_angular_velocity(std::size_t wall) const {
   return impl_->turns(wall) ? impl_->wall_turns[wall].angular_velocity : Vec3::Zero();
 }

@@ -96,6 +96,9 @@ class Simulation {
   /// The rotation of a wall that turns (WallBody::free_rotation) since t = 0, about its centre of mass at
   /// t = 0 (identity for the others).
   Eigen::Quaterniond wall_turn(std::size_t wall) const;
+  /// The point wall_turn() is about: a turning wall's centre of mass at t = 0 (zero for the others), m. A
+  /// vertex v of the scene's mesh is then at centre + wall_displacement() + turn (v - centre).
+  Vec3 wall_turn_centre(std::size_t wall) const;
   /// A turning wall's angular velocity, rad/s, world frame (zero for the others).
   Vec3 wall_angular_velocity(std::size_t wall) const;
   /// A wall's current velocity, m/s.
@@ -143,6 +146,8 @@ struct ParticleSnapshot {
   double time = 0.0;  ///< s simulated
   ParticleArrays particles;
   std::vector<Vec3> wall_displacements;  ///< m, per wall, from its scene position
+  std::vector<Eigen::Quaterniond> wall_turns;  ///< per wall, Simulation::wall_turn (identity: no turn)
+  std::vector<Vec3> wall_turn_centres;         ///< m, per wall, Simulation::wall_turn_centre
 };
 /// The simulation's bodies and wall positions now.
 ParticleSnapshot take_snapshot(const Simulation& sim, std::string label);

@@ -43,7 +43,7 @@ void state_fields(Io& io, SphereArrays& s) {
 
 template <class Io>
 void state_fields(Io& io, ParticleSnapshot& s) {
-  io(s.label), io(s.time), io(s.particles), io(s.wall_displacements);
+  io(s.label), io(s.time), io(s.particles), io(s.wall_displacements), io(s.wall_turns), io(s.wall_turn_centres);
 }
 template <class Io>
 void state_fields(Io& io, FillResult& f) {

@@ -90,7 +90,7 @@ json repose_result_to_json(const engine::ReposeResult& r, const ReposeConfig& co
   };
   // The walls where they stand at the end (the cylinder lifted clear), so result.json renders as a state.
   const std::vector<engine::WallSpec> walls = engine::repose_scene(t).walls;
-  if (!r.snapshots.empty()) out["walls"] = walls_json(walls, r.snapshots.back().wall_displacements);
+  if (!r.snapshots.empty()) out["walls"] = walls_json(walls, r.snapshots.back());
   json snapshots = json::array();
   for (const engine::ParticleSnapshot& snapshot : r.snapshots) {
     snapshots.push_back({{"label", snapshot.label}, {"time", snapshot.time}, {"file", snapshot_file(snapshot)}});

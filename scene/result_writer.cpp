@@ -95,10 +95,10 @@ json templates_json(const std::vector<engine::ClumpTemplate>& templates) {
   return out;
 }
 
-json walls_json(const std::vector<engine::WallSpec>& walls, const std::vector<engine::Vec3>& displacements) {
+json walls_json(const std::vector<engine::WallSpec>& walls, const engine::ParticleSnapshot& at) {
   json out = json::array();
   for (std::size_t w = 0; w < walls.size(); ++w) {
-    const engine::Vec3 moved = w < displacements.size() ? displacements[w] : engine::Vec3::Zero();
+    const engine::Vec3 moved = w < at.wall_displacements.size() ? at.wall_displacements[w] : engine::Vec3::Zero();
     json wall = {{"material", walls[w].material}};
     if (const auto* plane = std::get_if<engine::PlaneShape>(&walls[w].shape)) {
       wall.update({{"type", "plane"}, {"point", vec3_json(plane->point + moved)}, {"normal", vec3_json(plane->normal)}});
@@ -111,6 +111,11 @@ json walls_json(const std::vector<engine::WallSpec>& walls, const std::vector<en
     } else {
       const auto& mesh = std::get<engine::MeshShape>(walls[w].shape);
       wall.update({{"type", "mesh"}, {"displacement", vec3_json(moved)}});
+      if (w < at.wall_turns.size() && at.wall_turns[w].coeffs() != Eigen::Quaterniond::Identity().coeffs()) {
+        const Eigen::Quaterniond& q = at.wall_turns[w];
+        wall["turn"] = {q.w(), q.x(), q.y(), q.z()};
+        wall["turn_centre"] = vec3_json(at.wall_turn_centres.at(w));
+      }
       if (!mesh.source.empty()) {
         wall["stl"] = mesh.source;
       } else {
@@ -133,7 +138,7 @@ json state_json(const engine::ParticleSnapshot& snapshot, const std::vector<engi
           {"label", snapshot.label},
           {"time", snapshot.time},
           {"templates", templates_json(templates)},
-          {"walls", walls_json(walls, snapshot.wall_displacements)},
+          {"walls", walls_json(walls, snapshot)},
           {"particles", particles_json(snapshot.particles, templates)}};
 }
 

@@ -15,9 +15,11 @@ nlohmann::json particles_json(const engine::ParticleArrays& particles,
                               const std::vector<engine::ClumpTemplate>& templates);
 /// Templates by name: {"name": {"spheres": [{"centre": [x, y, z], "radius": r}, ...]}} (template frame, m).
 nlohmann::json templates_json(const std::vector<engine::ClumpTemplate>& templates);
-/// Walls as a scene file gives them (type, material index, shape fields), moved by `displacements` (m, per
-/// wall; empty: not moved). A mesh wall gives its STL path and displacement instead of its triangles.
-nlohmann::json walls_json(const std::vector<engine::WallSpec>& walls, const std::vector<engine::Vec3>& displacements);
+/// Walls as a scene file gives them (type, material index, shape fields), where `at` has them (its
+/// displacements and, for a mesh that turns, its turn about its centre: "turn" [w, x, y, z] and
+/// "turn_centre"; walls beyond its lists stand where the scene put them). A mesh wall gives its STL path
+/// and pose instead of its triangles.
+nlohmann::json walls_json(const std::vector<engine::WallSpec>& walls, const engine::ParticleSnapshot& at);
 /// A particle state a renderer or a new scene can read: {"format": "ballast-state-1", "label", "time",
 /// "templates", "walls", "particles"} (see particles_json, templates_json, walls_json).
 nlohmann::json state_json(const engine::ParticleSnapshot& snapshot, const std::vector<engine::ClumpTemplate>& templates,

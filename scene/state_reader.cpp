@@ -46,17 +46,36 @@ struct StateReader {
   }
 };
 
-// A mesh that travels with the state (one made in code, such as a sleeper prism), moved by its displacement.
+// A mesh's vertices where the state has the wall: moved by its "displacement" and, for one that turns,
+// turned by "turn" (a quaternion [w, x, y, z]) about "turn_centre" first.
+void pose_mesh(const StateReader& r, const json& item, const std::string& pointer, engine::TriangleMesh& mesh) {
+  const engine::Vec3 d = item.contains("displacement") ? r.vec3(item["displacement"], pointer + "/displacement")
+                                                       : engine::Vec3::Zero();
+  if (!item.contains("turn")) {
+    for (engine::Vec3& v : mesh.vertices) v += d;
+    return;
+  }
+  const json& q = item["turn"];
+  if (!q.is_array() || q.size() != 4) r.fail(pointer + "/turn", "expected a quaternion [w, x, y, z]");
+  const std::string p = pointer + "/turn/";
+  Eigen::Quaterniond turn(r.number(q[0], p + "0"), r.number(q[1], p + "1"), r.number(q[2], p + "2"),
+                          r.number(q[3], p + "3"));
+  if (!(turn.norm() > 0.0)) r.fail(pointer + "/turn", "expected a non-zero quaternion");
+  turn.normalize();
+  const engine::Vec3 centre = r.vec3(r.field(item, "turn_centre", pointer), pointer + "/turn_centre");
+  const Eigen::Matrix3d rotation = turn.toRotationMatrix();
+  for (engine::Vec3& v : mesh.vertices) v = centre + d + rotation * (v - centre);
+}
+
+// A mesh that travels with the state (one made in code, such as a sleeper prism), where the state has it.
 engine::MeshShape inline_mesh(const StateReader& r, const json& item, const std::string& pointer) {
   const json& vertices = r.field(item, "vertices", pointer);
   const json& triangles = r.field(item, "triangles", pointer);
   if (!vertices.is_array() || vertices.empty()) r.fail(pointer + "/vertices", "expected a non-empty array");
   if (!triangles.is_array() || triangles.empty()) r.fail(pointer + "/triangles", "expected a non-empty array");
   engine::MeshShape mesh;
-  const engine::Vec3 d = item.contains("displacement") ? r.vec3(item["displacement"], pointer + "/displacement")
-                                                       : engine::Vec3::Zero();
   for (std::size_t k = 0; k < vertices.size(); ++k)
-    mesh.mesh.vertices.push_back(r.vec3(vertices[k], pointer + "/vertices/" + std::to_string(k)) + d);
+    mesh.mesh.vertices.push_back(r.vec3(vertices[k], pointer + "/vertices/" + std::to_string(k)));
   for (std::size_t k = 0; k < triangles.size(); ++k) {
     const std::string p = pointer + "/triangles/" + std::to_string(k);
     const json& t = triangles[k];
@@ -69,6 +88,7 @@ engine::MeshShape inline_mesh(const StateReader& r, const json& item, const std:
     }
     mesh.mesh.triangles.push_back(corners);
   }
+  pose_mesh(r, item, pointer, mesh.mesh);
   return mesh;
 }
 
@@ -185,10 +205,7 @@ std::vector<engine::WallSpec> read_walls(const StateReader& r, const json& doc, 
         continue;
       }
       mesh.source = file.string();
-      if (item.contains("displacement")) {
-        const engine::Vec3 d = r.vec3(item["displacement"], pointer + "/displacement");
-        for (engine::Vec3& v : mesh.mesh.vertices) v += d;
-      }
+      pose_mesh(r, item, pointer, mesh.mesh);
       wall.shape = std::move(mesh);
     } else {
       r.fail(pointer + "/type", "expected \"plane\", \"cylinder\" or \"mesh\"");

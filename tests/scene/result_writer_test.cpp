@@ -3,10 +3,13 @@
 #include <unistd.h>
 
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <string>
+
+#include "scene/state_reader.hpp"
 
 namespace engine = ballast::engine;
 namespace fs = std::filesystem;
@@ -107,4 +110,38 @@ TEST_CASE("write_result reports a folder it cannot create", "[scene]") {
   std::ofstream(temp.path / "file") << "not a folder";
   CHECK_THROWS_AS(ballast::scene::write_result((temp.path / "file" / "out").string(), sample_result(), "x"),
                   std::runtime_error);
+}
+
+TEST_CASE("a snapshot's turned mesh wall is read back where the run had it, turned about its centre",
+          "[scene][state]") {
+  TempDir temp;
+  // One triangle, the wall turned a quarter turn about z around (1, 0, 0) and then moved by (0, 0, 0.5):
+  // vertex v goes to c + d + R (v - c), so (2, 0, 0) goes to (1, 1, 0.5) (rotation about z by +90 degrees).
+  engine::MeshShape mesh;
+  mesh.mesh.vertices = {engine::Vec3(2, 0, 0), engine::Vec3(1, 0, 0), engine::Vec3(1, 0, 1)};
+  mesh.mesh.triangles = {{0, 1, 2}};
+  engine::WallSpec wall;
+  wall.shape = mesh;
+  engine::ParticleSnapshot snapshot;
+  snapshot.label = "final";
+  snapshot.particles = sample_result().final_particles;
+  snapshot.wall_displacements = {engine::Vec3(0, 0, 0.5)};
+  snapshot.wall_turns = {Eigen::Quaterniond(Eigen::AngleAxisd(0.5 * M_PI, engine::Vec3::UnitZ()))};
+  snapshot.wall_turn_centres = {engine::Vec3(1, 0, 0)};
+  const json state = ballast::scene::state_json(snapshot, {}, {wall});
+  CHECK(state["walls"][0].contains("turn"));
+  fs::create_directories(temp.path);
+  const fs::path file = temp.path / "final.json";
+  std::ofstream(file) << state.dump();
+  const ballast::scene::ParticleStateFile read = ballast::scene::read_state_file(file.string());
+  REQUIRE(read.walls.size() == 1);
+  const auto& vertices = std::get<engine::MeshShape>(read.walls[0].shape).mesh.vertices;
+  CHECK((vertices[0] - engine::Vec3(1, 1, 0.5)).norm() < 1e-12);
+  CHECK((vertices[1] - engine::Vec3(1, 0, 0.5)).norm() < 1e-12);  // the centre itself only moves
+  CHECK((vertices[2] - engine::Vec3(1, 0, 1.5)).norm() < 1e-12);  // on the axis through the centre
+
+  // A wall that does not turn is written without a turn and read back moved only.
+  snapshot.wall_turns = {Eigen::Quaterniond::Identity()};
+  const json still = ballast::scene::state_json(snapshot, {}, {wall});
+  CHECK_FALSE(still["walls"][0].contains("turn"));
 }
