@@ -63,6 +63,9 @@ Draws a snapshot (DIR/snapshots/*.json) or a repose result.json with OSMesa.
   --view front|top|iso|EYE:TARGET   default front; EYE:TARGET as x,y,z:x,y,z in metres
   --size WxH                        default 1024x768
   --color size|speed|height|clump   default size
+  --cut AXIS:POSITION:THICKNESS     only the slab |AXIS - POSITION| <= THICKNESS/2 (m): the particles whose
+                                    centres lie in it and the walls that reach it, as a section drawing
+                                    (a bed through its middle sleeper: --cut y:0:0.3, seen --view front)
   --ortho                           parallel projection
   --background RRGGBB               default ffffff
   --no-walls, --no-scale-bar

@@ -104,6 +104,10 @@ int render_command(const std::vector<std::string>& args) {
       request.color = *field;
     } else if (a == "--background") {
       request.palette.background = parse_color(value(i));
+    } else if (a == "--cut") {
+      const std::string& text = value(i);
+      request.cut = render::parse_cut(text);
+      if (!request.cut) throw UsageError("--cut: '" + text + "': " + render::kCutRule);
     } else if (a == "--ortho") {
       request.orthographic = true;
     } else if (a == "--no-scale-bar") {
@@ -128,7 +132,8 @@ int render_command(const std::vector<std::string>& args) {
   render::ParticleState state = read_state(*state_path);
   if (!draw_walls) state.walls.clear();
   if (vtu_path) {
-    render::write_vtu_file(*vtu_path, render::expand_spheres(state));
+    const render::SphereSet spheres = render::expand_spheres(state);
+    render::write_vtu_file(*vtu_path, request.cut ? render::spheres_in_cut(spheres, *request.cut) : spheres);
     std::cerr << "wrote " << *vtu_path << "\n";
   }
   if (png_path) {

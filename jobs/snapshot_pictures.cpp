@@ -171,7 +171,8 @@ SnapshotPicture SnapshotPictures::picture(std::int64_t run_id, const SnapshotQue
   const fs::path cache_dir = folder / "pictures";
   const std::string cache_name = fs::path(snapshot.file).stem().string() + "-" + render::named_view_name(query.view) + "-" +
                                  render::color_field_name(query.color) + "-" + std::to_string(query.width) + "x" +
-                                 std::to_string(query.height) + ".png";
+                                 std::to_string(query.height) + (query.cut ? "-cut-" + render::cut_text(*query.cut) : "") +
+                                 ".png";
   if (fs::exists(cache_dir / cache_name)) {
     out.png = read_run_file(run_id, cache_dir / cache_name);
     out.cached = true;
@@ -188,6 +189,7 @@ SnapshotPicture SnapshotPictures::picture(std::int64_t run_id, const SnapshotQue
   request.height = query.height;
   request.view = query.view;
   request.color = query.color;
+  request.cut = query.cut;
   const render::ParticleState drawable{std::move(state.particles), std::move(state.templates),
                                        std::move(state.walls)};
   out.png = impl_->on_render_thread([&](render::Renderer& renderer) {

@@ -10,6 +10,7 @@
 
 #include "render/camera.hpp"
 #include "render/color_map.hpp"
+#include "render/cut.hpp"
 
 namespace ballast::jobs {
 
@@ -22,6 +23,7 @@ struct SnapshotQuery {
   render::NamedView view = render::NamedView::Front;
   render::ColorField color = render::ColorField::Size;
   int width = 800, height = 600;  ///< pixels, 1..render::kMaxPictureSide
+  std::optional<render::Cut> cut;  ///< only this slab (render::PictureRequest::cut)
 };
 
 /// A picture and the snapshot it shows.

@@ -3,10 +3,10 @@
 add_library(ballast_render
   camera.cpp
   color_map.cpp
+  cut.cpp
   gl_context.cpp
   picture.cpp
   png_io.cpp
-  render_state.cpp
   renderer.cpp
   scale_bar.cpp
   shaders.cpp

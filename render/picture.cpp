@@ -25,12 +25,22 @@ std::optional<std::pair<int, int>> parse_picture_size(const std::string& text) {
 }
 
 Image render_picture(Renderer& renderer, const ParticleState& state, const PictureRequest& request) {
-  const SphereSet spheres = expand_spheres(state);
+  SphereSet spheres = expand_spheres(state);
   if (spheres.count() == 0) throw std::invalid_argument("the state has no active particles to draw");
   if (request.width < 1 || request.height < 1) throw std::invalid_argument("picture size must be positive");
+  const std::vector<engine::WallSpec> walls = request.cut ? walls_in_cut(state.walls, *request.cut) : state.walls;
+  if (request.cut) {
+    spheres = spheres_in_cut(spheres, *request.cut);
+    if (spheres.count() == 0) {
+      const Bounds all = sphere_bounds(expand_spheres(state));
+      const int a = request.cut->axis;
+      throw EmptyCut("no particle's centre lies in the cut " + cut_text(*request.cut) + "; the particles span " +
+                     std::to_string(all.min[a]) + " to " + std::to_string(all.max[a]) + " m along it");
+    }
+  }
   const Camera camera = request_camera(request, spheres);
   Image image = renderer.draw(spheres, sphere_colors(spheres, request.color),
-                              wall_triangles(state.walls, sphere_bounds(spheres)), camera, request.width,
+                              wall_triangles(walls, sphere_bounds(spheres)), camera, request.width,
                               request.height, request.palette);
   if (request.scale_bar) {
     const Rgb bg = request.palette.background;

@@ -4,8 +4,11 @@
 #include <string>
 #include <utility>
 
+#include <stdexcept>
+
 #include "render/camera.hpp"
 #include "render/color_map.hpp"
+#include "render/cut.hpp"
 #include "render/renderer.hpp"
 
 namespace ballast::render {
@@ -19,6 +22,13 @@ struct PictureRequest {
   ColorField color = ColorField::Size;
   bool scale_bar = true;
   Palette palette;
+  std::optional<Cut> cut;  ///< draw only this slab (framed on its spheres)
+};
+
+/// A cut that holds no particle's centre: nothing to draw, and the caller's cut is what to change.
+class EmptyCut : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
 };
 
 /// How a picture size is written, for error messages.
@@ -30,7 +40,8 @@ std::optional<std::pair<int, int>> parse_picture_size(const std::string& text);
 /// The camera `request` asks for, framed on `spheres`.
 Camera request_camera(const PictureRequest& request, const SphereSet& spheres);
 
-/// Draws `state` as `request` says. Throws std::invalid_argument for a state without spheres or a bad size.
+/// Draws `state` as `request` says. Throws std::invalid_argument for a state without spheres or a bad size,
+/// EmptyCut for a cut without spheres.
 Image render_picture(Renderer& renderer, const ParticleState& state, const PictureRequest& request);
 
 }  // namespace ballast::render

@@ -11,16 +11,11 @@ namespace ballast::render {
 /// A read-only particle state to draw. Of `particles` the renderer uses id, clump_template, scale, radius
 /// (lone spheres), position (centre of mass), template_orientation(), velocity, angular_velocity and active
 /// (empty: every body active); the other arrays may be empty. `walls` are drawn where their shapes say, so a
-/// caller moves them first (see moved_walls).
+/// caller moves and turns them first (scene::read_state_file does, from a snapshot's wall poses).
 struct ParticleState {
   engine::ParticleArrays particles;
   std::vector<engine::ClumpTemplate> templates;
   std::vector<engine::WallSpec> walls;
 };
-
-/// `walls` shifted by `displacements` (m, per wall, as a ParticleSnapshot stores them; missing entries: not
-/// moved). Mesh walls have their vertices moved.
-std::vector<engine::WallSpec> moved_walls(std::vector<engine::WallSpec> walls,
-                                          const std::vector<engine::Vec3>& displacements);
 
 }  // namespace ballast::render

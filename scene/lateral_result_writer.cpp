@@ -1,7 +1,10 @@
 #include "scene/lateral_result_writer.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <sstream>
+#include <utility>
 
 #include "scene/repose_result_writer.hpp"
 #include "scene/result_writer.hpp"
@@ -107,6 +110,16 @@ json acceptance_json(const engine::LateralResult& r, const LateralConfig& config
   return out;
 }
 
+// The lowest and highest corner of a mesh's box, m.
+std::pair<engine::Vec3, engine::Vec3> mesh_extent(const engine::TriangleMesh& mesh) {
+  engine::Vec3 low = engine::Vec3::Constant(1e300), high = engine::Vec3::Constant(-1e300);
+  for (const engine::Vec3& v : mesh.vertices) {
+    low = low.cwiseMin(v);
+    high = high.cwiseMax(v);
+  }
+  return {low, high};
+}
+
 // The prism's dimensions, or for an STL sleeper its own extent (in its frame: x along it, y across, z up)
 // and volume, which the prism's fields do not describe.
 json sleeper_json(const LateralConfig& config) {
@@ -115,11 +128,7 @@ json sleeper_json(const LateralConfig& config) {
     return {{"shape", config.sleeper}, {"length", s.length}, {"base_width", s.base_width},
             {"top_width", s.top_width}, {"height", s.height}, {"mass", s.mass}};
   }
-  engine::Vec3 low = engine::Vec3::Constant(1e300), high = engine::Vec3::Constant(-1e300);
-  for (const engine::Vec3& v : s.mesh->vertices) {
-    low = low.cwiseMin(v);
-    high = high.cwiseMax(v);
-  }
+  const auto [low, high] = mesh_extent(*s.mesh);
   return {{"shape", config.sleeper},
           {"length", high.x() - low.x()},
           {"width", high.y() - low.y()},
@@ -129,10 +138,25 @@ json sleeper_json(const LateralConfig& config) {
           {"mass", s.mass}};
 }
 
+// The slab through the middle sleeper, its footprint wide across the track: what `ballast render --cut`
+// and the snapshot API's cut draw as the bed's section (AXIS:POSITION:THICKNESS).
+std::string section_cut(const LateralConfig& config) {
+  const engine::LateralTest& t = config.test;
+  double width = std::max(t.sleeper.base_width, t.sleeper.top_width);
+  if (t.sleeper.mesh) {
+    const auto [low, high] = mesh_extent(*t.sleeper.mesh);
+    width = high.y() - low.y();
+  }
+  std::ostringstream out;
+  out << "y:" << engine::bed_geometry(t).sleeper_y.at(static_cast<std::size_t>(t.bed.sleepers / 2)) << ":" << width;
+  return out.str();
+}
+
 json bed_json(const engine::LateralResult& r, const LateralConfig& config) {
   const engine::LateralTest& t = config.test;
   const engine::BedDensity& d = r.density;
   return {
+      {"section_cut", section_cut(config)},
       {"cell", cell_description(t.bed)},
       {"ends", engine::cell_ends_name(t.bed.ends)},
       {"sleepers", t.bed.sleepers},

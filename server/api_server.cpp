@@ -258,7 +258,16 @@ Reply run_snapshot(Context& c, const httplib::Request& req) {
     query.height = size->second;
   }
   if (req.has_param("t")) query.snapshot = snapshot_choice(req.get_param_value("t"));
-  const jobs::SnapshotPicture picture = c.pictures.picture(id, query);
+  if (req.has_param("cut")) {
+    query.cut = render::parse_cut(req.get_param_value("cut"));
+    if (!query.cut) bad_parameter("cut", "'" + req.get_param_value("cut") + "': " + render::kCutRule);
+  }
+  jobs::SnapshotPicture picture;
+  try {
+    picture = c.pictures.picture(id, query);
+  } catch (const render::EmptyCut& error) {
+    bad_parameter("cut", error.what());
+  }
   Reply reply;
   reply.bytes = picture.png;
   reply.media_type = "image/png";

@@ -112,6 +112,27 @@ TEST_CASE("ballast lateral pushes a small bed's sleeper and writes the curve", "
   const json bed = json::parse(read_text(out_dir / "snapshots/bed.json"));
   CHECK(bed["walls"][5]["type"] == "mesh");
   CHECK(bed["walls"][5]["triangles"].size() == 12);
+  // The sleeper, free to tilt, has turned in the push: the final snapshot draws it turned.
+  const json final_state = json::parse(read_text(out_dir / "snapshots/final.json"));
+  CHECK(final_state["walls"][5].contains("turn"));
+  CHECK(final_state["walls"][5].contains("turn_centre"));
+  // The section through the (one) sleeper, its footprint wide, renders through --cut.
+  const std::string cut = r["bed"]["section_cut"];
+  CHECK_THAT(cut, Catch::StartsWith("y:0:"));
+  const fs::path section = temp.path / "section.png";
+  const Outcome drawn = run_ballast(temp, {"render", (out_dir / "snapshots/final.json").string(), "--cut", cut, "--size",
+                                           "160x120", "-o", section.string()});
+  INFO("render stderr: " << drawn.err);
+  CHECK(drawn.exit_code == 0);
+  CHECK(fs::file_size(section) > 0);
+  const Outcome empty = run_ballast(temp, {"render", (out_dir / "snapshots/final.json").string(), "--cut", "y:50:0.1",
+                                           "-o", (temp.path / "none.png").string()});
+  CHECK(empty.exit_code != 0);
+  CHECK_THAT(empty.err, Catch::Contains("no particle's centre lies in the cut y:50:0.1"));
+  const Outcome bad = run_ballast(temp, {"render", (out_dir / "snapshots/final.json").string(), "--cut", "w:0:1",
+                                         "-o", (temp.path / "none.png").string()});
+  CHECK(bad.exit_code == 2);
+  CHECK_THAT(bad.err, Catch::Contains("--cut"));
 }
 
 TEST_CASE("ballast lateral refuses a bed whose sleepers leave no crib, naming the field", "[cli][lateral]") {

@@ -104,10 +104,23 @@ TEST_CASE("a finished run's snapshots are served as PNG pictures, cached, with b
   CHECK(lift->get_header_value("X-Ballast-Snapshot").rfind("lift t=", 0) == 0);
   CHECK(decode_png(lift->body, scratch).width == 64);
 
+  // A section of the heap: the slab |y| <= 0.02 m alone, another picture than the whole heap, cached apart.
+  const auto section = client.Get((picture_url + "?view=front&t=final&size=320x240&cut=y:0:0.04").c_str());
+  REQUIRE(section);
+  CHECK(section->status == 200);
+  CHECK(section->get_header_value("X-Ballast-Cache") == "miss");
+  CHECK(section->body != front->body);
+  CHECK(decode_png(section->body, scratch).width == 320);
+  const auto empty_cut = client.Get((picture_url + "?cut=y:50:0.01").c_str());
+  REQUIRE(empty_cut);
+  CHECK_THAT(problem_of(empty_cut).at("detail").get<std::string>(),
+             Catch::Contains("no particle's centre lies in the cut") && Catch::Contains("span"));
+
   // Every bad query names its parameter; the server stays up.
   for (const auto& [query, parameter] : std::vector<std::pair<std::string, std::string>>{
            {"view=side", "view"}, {"size=10x10", "size"}, {"size=800", "size"}, {"size=9000x9000", "size"},
-           {"t=-1", "t"}, {"t=3s", "t"}, {"color=mauve", "color"}}) {
+           {"t=-1", "t"}, {"t=3s", "t"}, {"color=mauve", "color"}, {"cut=w:0:1", "cut"}, {"cut=y:0:0", "cut"},
+           {"cut=y:50:0.01", "cut"}}) {
     const auto r = client.Get((picture_url + "?" + query).c_str());
     INFO(query);
     REQUIRE(r);

@@ -322,6 +322,10 @@ try {
       const figure = await page.locator('[data-figure="resistance-2mm"] .value').innerText();
       const at2 = job.result.resistance.find((r) => r.displacement === 0.002);
       assert(figure === `${at2.force.toFixed(1)} N`, `the summary says ${figure}, the job ${at2.force}`);
+      // The section through the middle sleeper, drawn by the server from the final snapshot.
+      await page.waitForFunction(() => document.querySelector('#lateral-section img')?.naturalWidth > 0, null, { timeout: 30000 });
+      const section = await page.locator('#lateral-section figcaption').innerText();
+      assert(section.includes(`section ${run.result.bed.section_cut}`) && section.includes('final'), `the section's caption reads: ${section}`);
       await page.locator('#lateral-card').screenshot({ path: path.join(args.artifacts, 'job-lateral.png') });
     } finally {
       lateral.child.kill('SIGTERM');

@@ -59,8 +59,9 @@ export async function postJson(path, data) {
 }
 
 /** The URL of a run's heap picture (rendered on request by the server). */
-export function snapshotUrl(runId, { view = 'front', t = 'final', size = '800x600' } = {}) {
+export function snapshotUrl(runId, { view = 'front', t = 'final', size = '800x600', cut = null } = {}) {
   const query = new URLSearchParams({ view, t, size });
+  if (cut) query.set('cut', cut);
   return `/api/v1/runs/${runId}/snapshot.png?${query}`;
 }
 

@@ -371,6 +371,9 @@ async function renderLateral() {
     fact('Acceptance at 2 mm', `${num(acceptance.resistance_at_2mm, 0)} N (${acceptance.source}): ${acceptance.met === null ? 'not read' : acceptance.met ? 'met' : 'not met'}`),
     fact('Cell', run.bed.cell),
     ...(run.measured?.rounds ?? []).map((r) => fact(`Measured round ${r.test}`, roundSummary(r)))));
+  // Results made before the section was named have none to draw.
+  $('#lateral-section-figure').hidden = !run.bed.section_cut;
+  if (run.bed.section_cut) loadHeap($('#lateral-section'), result.run_id, 'front', 'final', run.bed.section_cut);
 }
 
 /** A measured round against the curve: its RMSE over the common stretch and the resistance at 2 mm. */
@@ -476,11 +479,15 @@ function renderHeapOptions() {
   }
 }
 
-/** Loads one picture; its caption names the snapshot the server used (X-Ballast-Snapshot). */
-async function loadHeap(node, runId, view, t) {
-  const url = snapshotUrl(runId, { view, t, size: '800x600' });
-  const img = el('img', { alt: `heap of run ${runId}, ${view} view`, 'data-view': view, 'data-run-id': runId, 'data-src': url });
-  const caption = el('figcaption', {}, `${view} view · loading…`);
+/**
+ * Loads one picture, of the slab `cut` alone when given; its caption names the snapshot the server used
+ * (X-Ballast-Snapshot).
+ */
+async function loadHeap(node, runId, view, t, cut = null) {
+  const url = snapshotUrl(runId, { view, t, size: '800x600', cut });
+  const what = cut ? `${view} view of the section ${cut}` : `${view} view`;
+  const img = el('img', { alt: `run ${runId}, ${what}`, 'data-view': view, 'data-run-id': runId, 'data-src': url });
+  const caption = el('figcaption', {}, `${what} · loading…`);
   node.replaceChildren(el('figure', {}, img, caption));
   try {
     const response = await fetchWithToken(url);
@@ -494,9 +501,9 @@ async function loadHeap(node, runId, view, t) {
     img.dataset.objectUrl = URL.createObjectURL(blob);
     img.src = img.dataset.objectUrl;
     await img.decode().catch(() => {});
-    caption.textContent = `${view} view · ${used ?? t}`;
+    caption.textContent = `${what} · ${used ?? t}`;
   } catch (error) {
-    node.replaceChildren(el('div', { class: 'plot-message' }, `${view} view: ${error.message}`));
+    node.replaceChildren(el('div', { class: 'plot-message' }, `${what}: ${error.message}`));
   }
 }
 
