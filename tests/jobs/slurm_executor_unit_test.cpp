@@ -5,13 +5,16 @@
 #include <catch2/catch.hpp>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <iterator>
 #include <limits>
 
 #include "jobs/run_files.hpp"
 #include "jobs/run_task.hpp"
 #include "jobs/slurm.hpp"
+#include "jobs/slurm_executor.hpp"
 #include "jobs/store.hpp"
 #include "jobs_test_support.hpp"
 
@@ -197,4 +200,44 @@ TEST_CASE("a task whose run has no readable input fails that run alone, with the
     CHECK(outcome->first.state == RunState::Failed);
     CHECK_THAT(outcome->first.error, Catch::Contains("could not read the run's input"));
   }
+}
+
+TEST_CASE("a local service cancels the Slurm tasks an earlier run left, and waits until Slurm lets go",
+          "[jobs][slurm]") {
+  // scancel and squeue stand-ins on PATH: scancel logs its arguments; squeue shows task 42_0 running for its
+  // first two calls (a task that takes a moment to die, writing its checkpoint), then nothing.
+  ServiceDir dir("leftover-tasks");
+  const std::filesystem::path bin = dir.path / "bin", log = dir.path / "calls.log", count = dir.path / "count";
+  std::filesystem::create_directories(bin);
+  std::ofstream(bin / "scancel") << "#!/bin/sh\necho \"scancel $*\" >> '" << log.string() << "'\n";
+  std::ofstream(bin / "squeue") << "#!/bin/sh\nn=$(cat '" << count.string() << "' 2>/dev/null || echo 0)\n"
+                                << "echo $((n + 1)) > '" << count.string() << "'\necho \"squeue\" >> '"
+                                << log.string() << "'\n[ \"$n\" -lt 2 ] && echo '42_0|ballast-x|RUNNING|vm|None'\n"
+                                << "exit 0\n";
+  for (const char* name : {"scancel", "squeue"})
+    std::filesystem::permissions(bin / name, std::filesystem::perms::owner_all);
+  const std::string old_path = std::getenv("PATH") ? std::getenv("PATH") : "";
+  ::setenv("PATH", (bin.string() + ":" + old_path).c_str(), 1);
+
+  Store store(dir.db());
+  const auto job = store.create_job(JobKind::Calibration, "a", 0, "{}", "design", 2,
+                                    {plan("design", 1), plan("design", 2)}, "v");
+  const auto claimed = store.claim_stage_runs("v", 2, "batch:tok");
+  REQUIRE(claimed.size() == 2);
+  store.set_executor_task(claimed[0].id, "42_0");  // sbatch named it; the other is still the batch's marker
+  const auto start = std::chrono::steady_clock::now();
+  SlurmExecutor::cancel_leftover_tasks(store);
+  const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  ::setenv("PATH", old_path.c_str(), 1);
+
+  std::ifstream in(log);
+  const std::string calls{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  CHECK_THAT(calls, Catch::Contains("scancel --name=ballast-tok\n") && Catch::Contains("scancel 42_0\n"));
+  // Three looks at the queue: running, running, gone; half a second between them.
+  std::size_t looks = 0;
+  for (std::size_t at = calls.find("squeue\n"); at != std::string::npos; at = calls.find("squeue\n", at + 1)) ++looks;
+  CHECK(looks == 3);
+  CHECK(waited >= 1.0);
+  CHECK(waited < 30.0);
+  CHECK(store.job(job)->state != JobState::Failed);
 }
