@@ -159,6 +159,16 @@ void normalise_loop(const json& doc, JobRequest& r, json& full) {
   }
   if (doc.contains("calibration_job")) full["calibration_job"] = doc["calibration_job"];  // resolved at submission
   if (doc.contains("calibration")) full["calibration"] = doc["calibration"];  // where a resolved model came from
+  // A resolved calibration's surface gradient (with_calibration_model), read back from the stored request.
+  if (doc.contains("free_surface")) {
+    const json& gradient = doc["free_surface"].is_object() ? doc["free_surface"].value("gradient", json()) : json();
+    if (!gradient.is_object()) throw RequestError("/free_surface/gradient", "must be an object of numbers by pointer");
+    for (const auto& [pointer, value] : gradient.items()) {
+      if (!value.is_number() || !std::isfinite(value.get<double>()))
+        throw RequestError("/free_surface/gradient" + scene::child_pointer("", pointer), "must be a finite number");
+    }
+    full["free_surface"] = doc["free_surface"];
+  }
   const json data = doc.at("data");
   if (!checked_file_names(data, "/data")) build_data_set(data, "");
   const auto knob_list = [&](const char* field) {

@@ -1,6 +1,7 @@
 // A loop job's stages (pipeline.hpp): the predictions, the candidates' sensitivities and the effect added,
 // each planned by loop/ from the request and the runs made so far, so that the service's report is the one
 // `ballast loop --json` writes for the same data, model, seeds and knobs.
+#include <Eigen/Core>
 #include <algorithm>
 #include <map>
 
@@ -14,6 +15,7 @@
 #include "loop/stages.hpp"
 #include "scene/measured_data.hpp"
 #include "stats/errors.hpp"
+#include "stats/term.hpp"
 
 namespace ballast::jobs {
 
@@ -42,10 +44,13 @@ LoopSetup loop_setup(const JobRequest& r) {
   s.alpha = r.full.at("alpha").get<double>();
   if (r.full.at("catalogue").get<bool>()) s.knobs = loop::repose_catalogue();
   for (const json& k : r.full.at("knobs")) s.knobs.push_back(loop::parse_knob(k.get<std::string>()));
+  const json gradient = r.full.contains("free_surface") ? r.full["free_surface"].at("gradient") : json::object();
   for (const json& k : r.full.at("free")) {
     s.knobs.push_back(loop::parse_knob(k.get<std::string>()));
-    s.knobs.back().free = true;
-    s.knobs.back().moves = "a model parameter free to move with each candidate";
+    loop::Knob& knob = s.knobs.back();
+    knob.free = true;
+    knob.moves = "a model parameter free to move with each candidate";
+    if (gradient.contains(knob.pointer)) knob.surface_gradient = gradient[knob.pointer].get<double>();
   }
   return s;
 }
@@ -80,7 +85,29 @@ std::vector<loop::PredictedHeap> stage_heaps(const std::string& stage, const std
 
 }  // namespace
 
-JobRequest with_calibration_model(const JobRequest& loop_request, const std::optional<JobRow>& calibration) {
+namespace {
+
+// The fitted surface's gradient at `parameters` by each factor's parameter, per unit of it (actual units),
+// keyed by the free knob's pointer: d/dx of sum c_t prod x_i^p_i, term by term.
+json surface_gradient(const SurfaceRow& surface, const std::vector<FactorSpec>& factors, const json& parameters) {
+  const json coefficients = json::parse(surface.coefficients).at("actual");
+  Eigen::VectorXd at = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(stats::kMaxFactors));
+  for (const FactorSpec& f : factors) at[f.letter.at(0) - 'A'] = parameters.at(f.parameter).get<double>();
+  json gradient = json::object();
+  for (const FactorSpec& f : factors) {
+    const auto factor = static_cast<std::size_t>(f.letter.at(0) - 'A');
+    double g = 0.0;
+    for (const auto& [term, c] : coefficients.items())
+      g += c.at("estimate").get<double>() * stats::parse_term(term).derivative(at, factor);
+    gradient["/parameters/" + f.parameter] = g;
+  }
+  return {{"response", surface.response}, {"gradient", gradient}, {"at", parameters}};
+}
+
+}  // namespace
+
+JobRequest with_calibration_model(const JobRequest& loop_request, const std::optional<JobRow>& calibration,
+                                  const std::optional<SurfaceRow>& surface) {
   const std::int64_t id = loop_request.full.at("calibration_job").get<std::int64_t>();
   const std::string job = "job " + std::to_string(id);
   if (!calibration) throw RequestError("/calibration_job", "there is no " + job);
@@ -105,6 +132,7 @@ JobRequest with_calibration_model(const JobRequest& loop_request, const std::opt
     if (!given) free.push_back(pointer + "=" + json(f.low).dump() + ":" + json(f.high).dump());
   }
   doc["free"] = free;
+  if (surface) doc["free_surface"] = surface_gradient(*surface, fitted.factors, result.at("parameters"));
   doc["calibration"] = {{"job", id},
                         {"name", calibration->name},
                         {"parameters", result.at("parameters")},

@@ -53,9 +53,11 @@ std::int64_t loop_planned_run_count(const JobRequest& request);
 /// A loop request naming a calibration job ("calibration_job": ID) with that calibration's model put in:
 /// its optimum's parameters, its repose config, and each of its factors free to move within its limits
 /// (a bias the calibration absorbed is then not named as a missing effect); "calibration" records where
-/// the model came from. Throws RequestError at /calibration_job for a job that is missing, of another
-/// kind, or not succeeded.
-JobRequest with_calibration_model(const JobRequest& loop_request, const std::optional<JobRow>& calibration);
+/// the model came from. With the calibration's fitted `surface`, "free_surface" gives its gradient at the
+/// optimum by each factor, and the factors move only along its solution set (loop::Knob::surface_gradient).
+/// Throws RequestError at /calibration_job for a job that is missing, of another kind, or not succeeded.
+JobRequest with_calibration_model(const JobRequest& loop_request, const std::optional<JobRow>& calibration,
+                                  const std::optional<SurfaceRow>& surface = std::nullopt);
 
 /// What a loop stage's end leads to: the next stage's runs, or the job's report.
 struct LoopStep {

@@ -135,7 +135,8 @@ std::int64_t Service::submit(const JobRequest& given) {
   // A loop may take its model from a finished calibration of this service.
   JobRequest request =
       given.kind == JobKind::Loop && given.full.contains("calibration_job")
-          ? with_calibration_model(given, store_.job(given.full.at("calibration_job").get<std::int64_t>()))
+          ? with_calibration_model(given, store_.job(given.full.at("calibration_job").get<std::int64_t>()),
+                                   store_.surface(given.full.at("calibration_job").get<std::int64_t>()))
           : given;
   request.stl_dir = stl_folder(options_.data_dir);
   check_request_files(request, request.stl_dir);

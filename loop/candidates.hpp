@@ -2,6 +2,7 @@
 /// The catalogue of candidate effects: knobs of the repose config that a laboratory may have got other
 /// than it declared, each with its declared value, a plausible range and what it moves.
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,9 @@ struct Knob {
   /// Not a candidate but one of the model's own (calibrated) parameters, free to move with every candidate,
   /// so that a bias the calibration absorbed is not mistaken for a missing effect.
   bool free = false;
+  /// A free knob's derivative of the calibration's fitted response (its surface) at the optimum, per unit of
+  /// the knob. When free knobs have one, they move jointly only along the calibration's solution set.
+  std::optional<double> surface_gradient;
 };
 
 /// The repose test's knobs: the ballast-floor friction, the tube wall's friction, the floor's restitution

@@ -222,6 +222,29 @@ SensitivityPlan plan_sensitivities(const std::vector<PredictionRun>& predictions
   return plan;
 }
 
+namespace {
+
+// The directions the free parameters may move in, as columns over them (F x D). Where a calibration's fitted
+// surface gives free parameters' gradients at the optimum, only along its solution set: locally the
+// directions orthogonal to the gradient (D = F - 1; a free knob the surface does not hold counts as 0 in it),
+// so that no shift undoes the angle the calibration fitted. Otherwise every direction (the identity).
+Eigen::MatrixXd free_directions(const SensitivityPlan& plan, const std::vector<std::size_t>& free_knobs) {
+  const Eigen::Index f = static_cast<Eigen::Index>(free_knobs.size());
+  Eigen::VectorXd gradient = Eigen::VectorXd::Zero(f);
+  for (Eigen::Index j = 0; j < f; ++j) {
+    const std::optional<double>& g = plan.knobs[free_knobs[static_cast<std::size_t>(j)]].surface_gradient;
+    if (g) gradient[j] = *g;
+  }
+  if (f == 0 || !(gradient.norm() > 0.0)) return Eigen::MatrixXd::Identity(f, f);
+  // The last F - 1 columns of Q in gradient = Q R are an orthonormal basis of its orthogonal complement.
+  const Eigen::MatrixXd column = gradient;
+  const Eigen::HouseholderQR<Eigen::MatrixXd> qr(column);
+  const Eigen::MatrixXd q = qr.householderQ() * Eigen::MatrixXd::Identity(f, f);
+  return q.rightCols(f - 1);
+}
+
+}  // namespace
+
 Comparison compare_candidates(
     const std::vector<ConditionData>& conditions, const SensitivityPlan& plan,
     const std::vector<std::vector<std::array<std::vector<HeapObservables>, 3>>>& predicted, double alpha,
@@ -277,9 +300,12 @@ Comparison compare_candidates(
           curves[free_knobs[j]].secant(c);
     }
   }
+  const Eigen::MatrixXd along = free_directions(plan, free_knobs);
+  out.free_on_surface = along.cols() < static_cast<Eigen::Index>(free_knobs.size());
+  problem.free = problem.free * along;
   // The score's noise is estimated from both scatters: Student's t with the smaller of their degrees of
-  // freedom, less one per free parameter (conservative), stands in for the normal reference.
-  const double score_df = std::max(1.0, std::min(lab_df, model_df) - static_cast<double>(free_knobs.size()));
+  // freedom, less one per free direction (conservative), stands in for the normal reference.
+  const double score_df = std::max(1.0, std::min(lab_df, model_df) - static_cast<double>(along.cols()));
   const double z_alpha =
       stats::t_quantile(1.0 - 0.5 * alpha / std::max<std::size_t>(1, candidate_knobs.size()), kNormalDf);
   const double z_power = stats::t_quantile(power, kNormalDf);
@@ -296,7 +322,10 @@ Comparison compare_candidates(
     r.chi2_declared = problem.deviance(curve, r.declared, all);
     Eigen::VectorXd shift;
     r.chi2_best = std::min(problem.deviance(curve, r.best, all, &shift), r.chi2_declared);
-    for (Eigen::Index j = 0; j < shift.size(); ++j) r.free_shift.push_back(shift[j]);
+    if (shift.size() > 0) {
+      const Eigen::VectorXd moved = along * shift;  // back from the free directions to the parameters
+      for (Eigen::Index j = 0; j < moved.size(); ++j) r.free_shift.push_back(moved[j]);
+    }
     r.interval_low = r.interval_high = r.best;
     const double step = (curve.levels[2] - curve.levels[0]) / kGrid;
     for (int g = 0; g <= kGrid; ++g) {
@@ -402,19 +431,27 @@ json comparison_json(const Comparison& comparison) {
   json free = json::array();
   for (const Knob& k : comparison.free) {
     free.push_back({{"name", k.name}, {"pointer", k.pointer}, {"range", {k.low, k.high}}});
+    if (k.surface_gradient) free.back()["surface_gradient"] = *k.surface_gradient;
   }
-  return {{"candidates", candidates},
-          {"free", free},
-          {"named", named},
-          {"indistinguishable", tied},
-          {"verdict", comparison.verdict},
-          {"notes", comparison.notes},
-          {"method",
-           "each knob at three values (declared and two more), the same seeds; H and mean L of every "
-           "condition at once, their covariance from both scatters; a score test of the residuals along the "
-           "knob's sensitivity with the free parameters' directions projected out (one-sided at an end of "
-           "the range), Holm over the candidates; the value and its interval from the likelihood of the "
-           "curve through the three levels, the free parameters at their best"}};
+  json out = {{"candidates", candidates},
+              {"free", free},
+              {"named", named},
+              {"indistinguishable", tied},
+              {"verdict", comparison.verdict},
+              {"notes", comparison.notes},
+              {"method",
+               "each knob at three values (declared and two more), the same seeds; H and mean L of every "
+               "condition at once, their covariance from both scatters; a score test of the residuals along the "
+               "knob's sensitivity with the free parameters' directions projected out (one-sided at an end of "
+               "the range), Holm over the candidates; the value and its interval from the likelihood of the "
+               "curve through the three levels, the free parameters at their best"}};
+  if (!comparison.free.empty()) {
+    out["free_moves"] = comparison.free_on_surface
+                            ? "jointly along the calibration's solution set: orthogonal to its fitted surface's "
+                              "gradient at the optimum, so the calibrated angle stays"
+                            : "jointly, by their local sensitivities, within their ranges";
+  }
+  return out;
 }
 
 }  // namespace ballast::loop

@@ -67,6 +67,8 @@ struct CandidateResult {
 struct Comparison {
   std::vector<CandidateResult> candidates;  ///< in catalogue order, the free knobs left out
   std::vector<Knob> free;                   ///< the model's parameters allowed to move with each candidate
+  /// They move only along the calibration's solution set (free knobs had a surface_gradient).
+  bool free_on_surface = false;
   std::optional<std::size_t> named;         ///< the candidate with the best evidence, if significant
   std::vector<std::size_t>
       indistinguishable;  ///< other significant candidates fitting within 2 of its deviance

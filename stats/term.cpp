@@ -39,6 +39,13 @@ double Term::evaluate(const Eigen::Ref<const Eigen::VectorXd>& point) const {
   return value;
 }
 
+double Term::derivative(const Eigen::Ref<const Eigen::VectorXd>& point, std::size_t factor) const {
+  if (factor >= powers.size() || powers[factor] == 0) return 0.0;
+  Term rest = *this;
+  --rest.powers[factor];
+  return powers[factor] * rest.evaluate(point);
+}
+
 Term parse_term(const std::string& text) {
   Term term;
   if (text == "1") return term;

@@ -30,6 +30,8 @@ struct Term {
   bool divides(const Term& other) const;
   /// The term's value at one point (one value per factor, in whatever coding the point is).
   double evaluate(const Eigen::Ref<const Eigen::VectorXd>& point) const;
+  /// The term's partial derivative with respect to factor `factor` at `point` (A2B by A at (a, b): 2 a b).
+  double derivative(const Eigen::Ref<const Eigen::VectorXd>& point, std::size_t factor) const;
 
   /// Equality and an arbitrary total order (for maps); the order models are printed in is model_order.
   friend auto operator<=>(const Term&, const Term&) = default;

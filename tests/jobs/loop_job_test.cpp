@@ -199,4 +199,29 @@ TEST_CASE("a loop takes its model from a finished calibration, its factors free 
   const auto runs = service.store().runs_of(id);
   REQUIRE_FALSE(runs.empty());
   CHECK(json::parse(runs.front().input).at("parameters") == optimum);
+  CHECK_FALSE(stored.contains("free_surface"));  // this calibration has no surface stored
+
+  // With the calibration's fitted surface, angle = 30 + 10 A + 5 B^2 - 20 C + 4 A C in actual units, the
+  // factors move along its solution set: its gradient at the optimum (0.61, 0.73, 0.12) is
+  // (10 + 4 C, 10 B, -20 + 4 A) = (10.48, 7.3, -17.56).
+  SurfaceRow surface;
+  surface.job_id = calibration_id;
+  surface.response = "angle_of_repose_deg";
+  surface.coefficients = json{{"actual",
+                               {{"1", {{"estimate", 30.0}}},
+                                {"A", {{"estimate", 10.0}}},
+                                {"B2", {{"estimate", 5.0}}},
+                                {"C", {{"estimate", -20.0}}},
+                                {"AC", {{"estimate", 4.0}}}}}}
+                             .dump();
+  for (std::string* part : {&surface.terms, &surface.anova, &surface.statistics, &surface.selection, &surface.optimum,
+                            &surface.grid, &surface.data})
+    *part = "{}";
+  service.store().save_surface(surface);
+  const json tied = json::parse(service.store().job(service.submit(normalise_request(loop)))->request);
+  const json& gradient = tied.at("free_surface").at("gradient");
+  CHECK(gradient.at("/parameters/restitution").get<double>() == Approx(10.48).epsilon(1e-12));
+  CHECK(gradient.at("/parameters/static_friction").get<double>() == Approx(7.3).epsilon(1e-12));
+  CHECK(gradient.at("/parameters/rolling_friction").get<double>() == Approx(-17.56).epsilon(1e-12));
+  CHECK(tied.at("free_surface").at("at") == optimum);
 }

@@ -154,3 +154,55 @@ TEST_CASE("a bias along a free parameter's sensitivity is not taken for a missin
   REQUIRE(free.candidates[0].free_shift.size() == 1);
   CHECK(free.candidates[0].free_shift[0] == Approx(0.3).margin(0.1));  // the parameter's offset, recovered
 }
+
+TEST_CASE("free parameters tied by a calibration's surface move only along its solution set", "[loop]") {
+  // As above, with two free parameters (B and C) of the same H sensitivity, +0.02 per unit: the lab's 0.006 m
+  // bias is 0.3 units of either. A surface gradient (1, 1) at the optimum lets them move only as C = -B, which
+  // moves H not at all, so knob A takes the bias as when nothing is free; a gradient (1, 0) freezes B and lets
+  // C absorb the bias. Either way the fitted shift is orthogonal to the gradient.
+  stats::RandomStream noise(5);
+  Constructed c = constructed(0.5, noise);
+  for (ConditionData& d : c.conditions) {
+    for (HeapObservables& h : d.measured) h.value[static_cast<std::size_t>(Observable::Height)] += 0.006;
+  }
+  c.plan.knobs[1].free = true;
+  c.plan.knobs.push_back(c.plan.knobs[1]);
+  c.plan.knobs[2].name = "knob C";
+  c.plan.knobs[2].pointer = "/c";
+  c.plan.levels.push_back(c.plan.levels[1]);
+  c.plan.declared_level.push_back(1);
+  for (std::size_t index = 0; index < 2; ++index) {
+    for (std::size_t level : {std::size_t{0}, std::size_t{2}}) {
+      for (HeapObservables& h : c.predicted[1][index][level])
+        h.value[static_cast<std::size_t>(Observable::Height)] += 0.02 * (c.plan.levels[1][level] - 0.5);
+    }
+  }
+  c.predicted.push_back(c.predicted[1]);
+
+  const auto tied = [&](double gb, double gc) {
+    Constructed t = c;
+    t.plan.knobs[1].surface_gradient = gb;
+    t.plan.knobs[2].surface_gradient = gc;
+    return compare_candidates(t.conditions, t.plan, t.predicted);
+  };
+  const Comparison along = tied(1.0, 1.0);
+  INFO(comparison_json(along).dump(1));
+  CHECK(along.free_on_surface);
+  REQUIRE(along.named);
+  CHECK(*along.named == 0);
+  const std::vector<double>& s = along.candidates[0].free_shift;
+  REQUIRE(s.size() == 2);
+  CHECK(std::abs(s[0] + s[1]) < 1e-12);
+  CHECK(comparison_json(along).at("free_moves").get<std::string>().find("solution set") != std::string::npos);
+
+  const Comparison c_only = tied(1.0, 0.0);
+  CHECK_FALSE(c_only.named);
+  REQUIRE(c_only.candidates[0].free_shift.size() == 2);
+  CHECK(std::abs(c_only.candidates[0].free_shift[0]) < 1e-12);
+  CHECK(c_only.candidates[0].free_shift[1] == Approx(0.3).margin(0.1));
+
+  // Without gradients both move freely and absorb the bias between them.
+  const Comparison untied = compare_candidates(c.conditions, c.plan, c.predicted);
+  CHECK_FALSE(untied.free_on_surface);
+  CHECK_FALSE(untied.named);
+}

@@ -101,3 +101,25 @@ TEST_CASE("with noise of sd 0.6 deg, Eq. 20's coefficients fall within 3 standar
   CHECK(fit.statistics.sd > 0.3);
   CHECK(fit.statistics.sd < 1.2);
 }
+
+TEST_CASE("the terms' derivatives give Eq. (20)'s gradient, as its central differences do", "[stats][term]") {
+  // The analytic derivative of each term, summed with Eq. (20)'s coefficients, against a central difference
+  // of eq20 itself (step 1e-6: its error is of order 1e-9 for this quartic).
+  std::vector<Term> terms;
+  for (const char* name : {"1", "B", "C", "AB", "BC", "B2", "A2B", "AB2", "B2C", "A2B2"}) terms.push_back(parse_term(name));
+  REQUIRE(terms.size() == std::size(kEq20));
+  const Eigen::Vector3d at(0.72, 0.56, 0.27);  // the paper's optimum
+  for (std::size_t factor = 0; factor < 3; ++factor) {
+    double analytic = 0.0;
+    for (std::size_t t = 0; t < terms.size(); ++t) analytic += kEq20[t] * terms[t].derivative(at, factor);
+    Eigen::Vector3d up = at, down = at;
+    up[static_cast<Eigen::Index>(factor)] += 1e-6;
+    down[static_cast<Eigen::Index>(factor)] -= 1e-6;
+    const double numeric = (eq20(up[0], up[1], up[2]) - eq20(down[0], down[1], down[2])) / 2e-6;
+    INFO("factor " << factor);
+    CHECK(analytic == Approx(numeric).margin(1e-6));
+  }
+  CHECK(parse_term("A2B").derivative(Eigen::Vector2d(2.0, 3.0), 0) == 12.0);  // 2 a b
+  CHECK(parse_term("A2B").derivative(Eigen::Vector2d(2.0, 3.0), 1) == 4.0);   // a^2
+  CHECK(parse_term("1").derivative(Eigen::Vector2d(2.0, 3.0), 0) == 0.0);
+}
