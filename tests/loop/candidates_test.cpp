@@ -155,16 +155,10 @@ TEST_CASE("a bias along a free parameter's sensitivity is not taken for a missin
   CHECK(free.candidates[0].free_shift[0] == Approx(0.3).margin(0.1));  // the parameter's offset, recovered
 }
 
-TEST_CASE("free parameters tied by a calibration's surface move only along its solution set", "[loop]") {
-  // As above, with two free parameters (B and C) of the same H sensitivity, +0.02 per unit: the lab's 0.006 m
-  // bias is 0.3 units of either. A surface gradient (1, 1) at the optimum lets them move only as C = -B, which
-  // moves H not at all, so knob A takes the bias as when nothing is free; a gradient (1, 0) freezes B and lets
-  // C absorb the bias. Either way the fitted shift is orthogonal to the gradient.
-  stats::RandomStream noise(5);
-  Constructed c = constructed(0.5, noise);
-  for (ConditionData& d : c.conditions) {
-    for (HeapObservables& h : d.measured) h.value[static_cast<std::size_t>(Observable::Height)] += 0.006;
-  }
+namespace {
+
+// `c` with knob B free and carrying an H sensitivity of +0.02 per unit, and knob C a copy of it.
+Constructed with_two_free(Constructed c) {
   c.plan.knobs[1].free = true;
   c.plan.knobs.push_back(c.plan.knobs[1]);
   c.plan.knobs[2].name = "knob C";
@@ -178,6 +172,21 @@ TEST_CASE("free parameters tied by a calibration's surface move only along its s
     }
   }
   c.predicted.push_back(c.predicted[1]);
+  return c;
+}
+
+}  // namespace
+
+TEST_CASE("free parameters tied by a calibration's surface move only along its solution set", "[loop]") {
+  // As above, with two free parameters (B and C) of the same H sensitivity, +0.02 per unit: the lab's 0.006 m
+  // bias is 0.3 units of either. A surface gradient (1, 1) at the optimum lets them move only as C = -B, which
+  // moves H not at all, so knob A takes the bias as when nothing is free; a gradient (1, 0) freezes B and lets
+  // C absorb the bias. Either way the fitted shift is orthogonal to the gradient.
+  stats::RandomStream noise(5);
+  Constructed c = with_two_free(constructed(0.5, noise));
+  for (ConditionData& d : c.conditions) {
+    for (HeapObservables& h : d.measured) h.value[static_cast<std::size_t>(Observable::Height)] += 0.006;
+  }
 
   const auto tied = [&](double gb, double gc) {
     Constructed t = c;
@@ -205,4 +214,20 @@ TEST_CASE("free parameters tied by a calibration's surface move only along its s
   const Comparison untied = compare_candidates(c.conditions, c.plan, c.predicted);
   CHECK_FALSE(untied.free_on_surface);
   CHECK_FALSE(untied.named);
+}
+
+TEST_CASE("under the null, free parameters tied by a surface leave the comparison at its level", "[loop]") {
+  // The same 300 constructed null data sets as above, with two free parameters tied by a gradient (1, 2):
+  // the score test, with one free direction projected out and one degree of freedom less, still names a
+  // knob at most about alpha of the time.
+  stats::RandomStream noise(11);
+  int named = 0;
+  for (int k = 0; k < 300; ++k) {
+    Constructed c = with_two_free(constructed(0.5, noise));
+    c.plan.knobs[1].surface_gradient = 1.0;
+    c.plan.knobs[2].surface_gradient = 2.0;
+    named += compare_candidates(c.conditions, c.plan, c.predicted).named.has_value();
+  }
+  INFO("named under the null: " << named << " of 300");
+  CHECK(named < 27);  // beyond 9% would be beyond chance (binomial sd 1.3% at 5%)
 }
