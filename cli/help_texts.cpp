@@ -130,8 +130,8 @@ difference; --margin D adds the equivalence test (TOST) with margin D.
 The laboratory angle of repose from raw H and L_i (schemas/lab_repose.schema.json, units explicit): each
 test's angle (Eq. 2), the mean, sd, se and relative error (Eqs. 3-7).
 )"},
-    {"loop", R"(usage: ballast loop DATA.json [--model MODEL] [--seeds N] [--first-seed S] [--jobs N] [--alpha A]
-                   [--json OUT.json]
+    {"loop", R"(usage: ballast loop DATA.json [--model MODEL | --calibration DIR] [--seeds N] [--first-seed S]
+                   [--jobs N] [--alpha A] [--json OUT.json]
 
 Checks a model against measured data it was not fitted to. DATA.json is a measured data set
 (schemas/measured_data.schema.json; a `ballast lab repose` file is one of a single condition): tests with the
@@ -154,6 +154,10 @@ effect these data detect (alpha over the family, power 0.8).
                       that a bias the calibration absorbed is not named as an effect, such as
                       /parameters/rolling_friction=0:0.4:0.27 (same syntax; give :DECLARED, the model's
                       value, unless MODEL sets the field)
+  --calibration DIR   the model of a finished calibration that scripts/export-job copied to DIR (job.json,
+                      surface.json), as a loop job's "calibration_job" takes it: its optimum's parameters and
+                      repose config, each of its factors free within its limits (after your own --free), and
+                      with its fitted surface they move only along its solution set (instead of --model)
   --no-catalogue      only the --knob candidates (default: also the floor friction, tube wall friction,
                       floor restitution and lift speed factor)
   --json OUT.json     the whole report: conditions, residuals, tests, candidates, the effect added, cost

@@ -14,6 +14,9 @@
 #include "cli/commands.hpp"
 #include "cli/local_runs.hpp"
 #include "engine/simulation.hpp"
+#include "jobs/errors.hpp"
+#include "jobs/job_restore.hpp"
+#include "jobs/pipeline.hpp"
 #include "loop/candidates.hpp"
 #include "loop/comparison.hpp"
 #include "loop/predictions.hpp"
@@ -85,7 +88,8 @@ std::vector<loop::PredictedHeap> run_all(const std::vector<json>& configs,
 }  // namespace
 
 int loop_command(const std::vector<std::string>& args) {
-  std::optional<std::string> data_path, model_text, json_path;
+  std::optional<std::string> data_path, model_text, json_path, calibration_dir;
+  std::vector<std::string> free_specs;  // as given, for a calibration's model to add its factors to
   int seeds = 6, first_seed = 1, jobs = default_jobs();
   double alpha = 0.05;
   bool catalogue = true;
@@ -114,9 +118,12 @@ int loop_command(const std::vector<std::string>& args) {
       } catch (const stats::InputError& error) {
         throw UsageError(std::string("loop: --knob: ") + error.what());
       }
+    } else if (a == "--calibration") {
+      calibration_dir = value();
     } else if (a == "--free") {
+      free_specs.push_back(value());
       try {
-        knobs.push_back(loop::parse_knob(value()));
+        knobs.push_back(loop::parse_knob(free_specs.back()));
       } catch (const stats::InputError& error) {
         throw UsageError(std::string("loop: --free: ") + error.what());
       }
@@ -140,7 +147,29 @@ int loop_command(const std::vector<std::string>& args) {
     throw SceneInputError("data set " + *data_path + ": " + error.what());
   }
   for (const std::string& w : data.warnings) std::cerr << "warning: " << w << "\n";
-  const json model = model_text ? json_argument(*model_text, "--model") : json::object();
+  json model = model_text ? json_argument(*model_text, "--model") : json::object();
+  json calibration_record;
+  if (calibration_dir) {
+    if (model_text) throw UsageError("loop: give --model or --calibration, not both");
+    // The service's own resolution of a loop on a calibration job, on the calibration's export: its optimum
+    // and repose config, its factors free, tied by its fitted surface.
+    std::ifstream in(*data_path);
+    json request = {{"kind", "loop"}, {"data", json::parse(in)}, {"free", free_specs}};
+    jobs::JobRequest resolved;
+    try {
+      const jobs::RestoredJob exported = jobs::read_export(*calibration_dir);
+      request["calibration_job"] = exported.job.id;
+      resolved = jobs::with_calibration_model(jobs::normalise_request(request), exported.job, exported.surface);
+    } catch (const std::runtime_error& error) {
+      throw SceneInputError("loop: --calibration " + *calibration_dir + ": " + error.what());
+    }
+    jobs::LoopModel resolved_model = jobs::loop_model(resolved);
+    model = std::move(resolved_model.model);
+    std::erase_if(knobs, [](const loop::Knob& k) { return k.free; });
+    knobs.insert(knobs.end(), resolved_model.free.begin(), resolved_model.free.end());
+    calibration_record = resolved.full.at("calibration");
+    if (resolved.full.contains("free_surface")) calibration_record["free_surface"] = resolved.full["free_surface"];
+  }
   std::vector<std::uint64_t> seed_list;
   for (int k = 0; k < seeds; ++k) seed_list.push_back(static_cast<std::uint64_t>(first_seed + k));
 
@@ -236,6 +265,7 @@ int loop_command(const std::vector<std::string>& args) {
 
     doc["data_set"] = {{"path", *data_path}, {"source", data.source}, {"warnings", data.warnings}};
     doc["model"] = model;
+    if (!calibration_record.is_null()) doc["calibration"] = calibration_record;
     doc["seeds"] = seed_list;
     doc["cost"] = {{"runs", run_count}, {"wall_time", wall}};
     doc["engine_version"] = engine::engine_version();

@@ -95,7 +95,7 @@ constexpr Command kCommands[] = {
      "a PNG picture (OSMesa) and/or ParaView .vtu of a particle state", render_command},
     {"measure-heap", "FILE [--format csv|liggghts] [--json]", "a heap from any code measured by the repose rule",
      measure_heap_command},
-    {"loop", "DATA.json [--model MODEL.json] [--seeds N] [--json OUT]",
+    {"loop", "DATA.json [--model MODEL.json | --calibration DIR] [--seeds N] [--json OUT]",
      "a model against measured data: residuals, bias, trends, scatter", loop_command},
     {"synth", "--out DATA.json [--condition J].. [--actual J] [--replicates N]",
      "a measured data set made by the engine, with undeclared effects", synth_command},

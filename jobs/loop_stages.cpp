@@ -36,22 +36,14 @@ struct LoopSetup {
 LoopSetup loop_setup(const JobRequest& r) {
   LoopSetup s;
   s.data = scene::parse_measured_data(r.full.at("data"), r.stl_dir.string());
-  s.model = r.repose;
-  s.model["parameters"] = r.parameters;
-  s.model.erase("seed");
+  LoopModel model = loop_model(r);
+  s.model = std::move(model.model);
   const int seeds = r.full.at("seeds").get<int>(), first = r.full.at("first_seed").get<int>();
   for (int k = 0; k < seeds; ++k) s.seeds.push_back(static_cast<std::uint64_t>(first + k));
   s.alpha = r.full.at("alpha").get<double>();
   if (r.full.at("catalogue").get<bool>()) s.knobs = loop::repose_catalogue();
   for (const json& k : r.full.at("knobs")) s.knobs.push_back(loop::parse_knob(k.get<std::string>()));
-  const json gradient = r.full.contains("free_surface") ? r.full["free_surface"].at("gradient") : json::object();
-  for (const json& k : r.full.at("free")) {
-    s.knobs.push_back(loop::parse_knob(k.get<std::string>()));
-    loop::Knob& knob = s.knobs.back();
-    knob.free = true;
-    knob.moves = "a model parameter free to move with each candidate";
-    if (gradient.contains(knob.pointer)) knob.surface_gradient = gradient[knob.pointer].get<double>();
-  }
+  s.knobs.insert(s.knobs.end(), model.free.begin(), model.free.end());
   return s;
 }
 
@@ -105,6 +97,22 @@ json surface_gradient(const SurfaceRow& surface, const std::vector<FactorSpec>& 
 }
 
 }  // namespace
+
+LoopModel loop_model(const JobRequest& r) {
+  LoopModel out;
+  out.model = r.repose;
+  out.model["parameters"] = r.parameters;
+  out.model.erase("seed");
+  const json gradient = r.full.contains("free_surface") ? r.full["free_surface"].at("gradient") : json::object();
+  for (const json& k : r.full.at("free")) {
+    out.free.push_back(loop::parse_knob(k.get<std::string>()));
+    loop::Knob& knob = out.free.back();
+    knob.free = true;
+    knob.moves = "a model parameter free to move with each candidate";
+    if (gradient.contains(knob.pointer)) knob.surface_gradient = gradient[knob.pointer].get<double>();
+  }
+  return out;
+}
 
 JobRequest with_calibration_model(const JobRequest& loop_request, const std::optional<JobRow>& calibration,
                                   const std::optional<SurfaceRow>& surface) {

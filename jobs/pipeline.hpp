@@ -9,6 +9,7 @@
 #include "jobs/job_request.hpp"
 #include "jobs/job_types.hpp"
 #include "jobs/store.hpp"
+#include "loop/candidates.hpp"
 
 namespace ballast::jobs {
 
@@ -58,6 +59,15 @@ std::int64_t loop_planned_run_count(const JobRequest& request);
 /// Throws RequestError at /calibration_job for a job that is missing, of another kind, or not succeeded.
 JobRequest with_calibration_model(const JobRequest& loop_request, const std::optional<JobRow>& calibration,
                                   const std::optional<SurfaceRow>& surface = std::nullopt);
+
+/// A loop request's model (its repose config with its parameters, without a seed) and its free parameters
+/// as knobs, each with the calibration surface's gradient when the request carries one (free_surface).
+/// `ballast loop --calibration` resolves an exported calibration to the same.
+struct LoopModel {
+  nlohmann::json model;
+  std::vector<loop::Knob> free;
+};
+LoopModel loop_model(const JobRequest& request);
 
 /// What a loop stage's end leads to: the next stage's runs, or the job's report.
 struct LoopStep {

@@ -92,3 +92,62 @@ TEST_CASE("loop and synth refuse bad input by name", "[loop]") {
   CHECK(out.exit_code == 2);
   CHECK_THAT(out.err, Catch::Contains("--out"));
 }
+
+TEST_CASE("the loop takes its model from an exported calibration, its factors tied by the surface",
+          "[loop][e2e]") {
+  // An export as scripts/export-job writes one for a finished calibration of the tiny heaps, its surface
+  // angle = 30 + 10 A - 20 C (actual units; A restitution, C rolling friction), its optimum below.
+  TempDir temp("loop-calibration");
+  const fs::path export_dir = temp.path / "calibration";
+  fs::create_directories(export_dir);
+  const json optimum = {{"restitution", 0.6}, {"static_friction", 0.75}, {"rolling_friction", 0.2}};
+  const json request = json::parse(read_text(kData + "/jobs/tiny_calibration.json"));
+  std::ofstream(export_dir / "job.json")
+      << json{{"id", 7}, {"kind", "calibration"}, {"state", "succeeded"}, {"name", "tiny"}, {"priority", 0},
+              {"stage", "verification"}, {"request", request}, {"created_at", "2026-12-22T00:00:00Z"},
+              {"started_at", nullptr}, {"finished_at", nullptr}, {"error", nullptr},
+              {"result", {{"parameters", optimum}}}, {"engine_version", "test"}}
+             .dump();
+  std::ofstream(export_dir / "runs.json") << "[]";
+  std::ofstream(export_dir / "surface.json")
+      << json{{"response", "angle_of_repose_deg"},
+              {"terms", {"1", "A", "C"}},
+              {"coefficients", {{"actual", {{"1", {{"estimate", 30.0}}}, {"A", {{"estimate", 10.0}}},
+                                            {"C", {{"estimate", -20.0}}}}}}},
+              {"anova", json::object()}, {"statistics", json::object()}, {"selection", json::object()},
+              {"optimum", json::object()}, {"grids", json::object()}, {"factors", json::array()},
+              {"runs", json::array()}, {"warnings", json::array()}, {"created_at", "2026-12-22T00:00:00Z"},
+              {"engine_version", "test"}}
+             .dump();
+  const std::string data = (temp.path / "data.json").string(), report = (temp.path / "report.json").string();
+  std::ofstream(data) << R"({"units": "cm", "tests": [{"test": 1, "H": 5.0, "L": [9.0, 10.0, 9.5, 10.5]},
+                                                      {"test": 2, "H": 5.5, "L": [9.5, 10.0, 10.0, 10.5]}]})";
+  // The rolling friction's own narrower range: towards the calibration's limit of 0 these heaps roll away.
+  const Outcome loop = run_ballast(temp, {"loop", data, "--calibration", export_dir.string(), "--free",
+                                          "/parameters/rolling_friction=0.15:0.3", "--seeds", "2",
+                                          "--no-catalogue", "--json", report});
+  INFO(loop.out << loop.err);
+  REQUIRE(loop.exit_code == 0);
+  const json r = json::parse(read_text(report));
+  CHECK(r.at("model").at("parameters") == optimum);
+  CHECK(r.at("calibration").at("job") == 7);
+  const json& gradient = r.at("calibration").at("free_surface").at("gradient");
+  CHECK(gradient.at("/parameters/restitution") == 10.0);
+  CHECK(gradient.at("/parameters/static_friction") == 0.0);
+  CHECK(gradient.at("/parameters/rolling_friction") == -20.0);
+  const json& free = r.at("comparison").at("free");
+  REQUIRE(free.size() == 3);  // the calibration's three factors, within its limits
+  CHECK(free.at(0).at("pointer") == "/parameters/rolling_friction");
+  CHECK(free.at(0).at("range") == json({0.15, 0.3}));
+  CHECK(free.at(0).at("surface_gradient") == -20.0);
+  CHECK(free.at(1).at("pointer") == "/parameters/restitution");
+  CHECK(free.at(1).at("surface_gradient") == 10.0);
+  CHECK_THAT(r.at("comparison").at("free_moves").get<std::string>(), Catch::Contains("solution set"));
+
+  const Outcome both = run_ballast(temp, {"loop", data, "--calibration", export_dir.string(), "--model", "{}"});
+  CHECK(both.exit_code == 2);
+  CHECK_THAT(both.err, Catch::Contains("not both"));
+  const Outcome missing = run_ballast(temp, {"loop", data, "--calibration", (temp.path / "none").string()});
+  CHECK(missing.exit_code == 2);
+  CHECK_THAT(missing.err, Catch::Contains("--calibration"));
+}
