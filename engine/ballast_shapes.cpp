@@ -33,10 +33,14 @@
 #include <cmath>
 #include <cstdint>
 #include <functional>
+#include <iomanip>
 #include <limits>
 #include <map>
+#include <mutex>
 #include <numbers>
+#include <optional>
 #include <queue>
+#include <sstream>
 #include <utility>
 
 #include "engine/clump_template.hpp"
@@ -742,8 +746,50 @@ TriangleMesh builtin_shape_mesh(const std::string& name) {
   throw SceneError("unknown ballast shape '" + name + "' (known: " + known_names() + ")");
 }
 
+namespace {
+
+// Built-in stones filled so far, by name and settings. A fill takes some 40 ms (seconds under the sanitizers)
+// and every repose config naming a stone makes one: a loop data set of many conditions, each parsed on its
+// own, made the same fill again for each (a fuzzed request of ten conditions took over 10 s to validate).
+// The fill is deterministic, so a copy of the first is the same bits. Bounded: fuzzed settings differ without end.
+class FillCache {
+ public:
+  std::optional<FilledShape> find(const std::string& key) {
+    std::lock_guard lock(mutex_);
+    const auto it = fills_.find(key);
+    if (it == fills_.end()) return std::nullopt;
+    return it->second;
+  }
+  void keep(const std::string& key, const FilledShape& shape) {
+    std::lock_guard lock(mutex_);
+    if (fills_.size() >= kMaxFills) fills_.clear();
+    fills_.emplace(key, shape);
+  }
+
+ private:
+  static constexpr std::size_t kMaxFills = 32;
+  std::mutex mutex_;
+  std::map<std::string, FilledShape> fills_;
+};
+
+std::string fill_key(const std::string& name, const ShapeFillSettings& s) {
+  std::ostringstream key;
+  key << std::setprecision(17) << name << '|' << s.spheres << '|' << s.grid_cells << '|' << s.min_radius_cells
+      << '|' << s.min_radius_ratio;
+  return key.str();
+}
+
+}  // namespace
+
 FilledShape builtin_shape(const std::string& name, const ShapeFillSettings& settings) {
-  if (name != kSphereName) return fill_with_spheres(builtin_shape_mesh(name), name, settings);
+  if (name != kSphereName) {
+    static FillCache cache;
+    const std::string key = fill_key(name, settings);
+    if (std::optional<FilledShape> kept = cache.find(key)) return *kept;
+    FilledShape shape = fill_with_spheres(builtin_shape_mesh(name), name, settings);
+    cache.keep(key, shape);
+    return shape;
+  }
   FilledShape shape;
   shape.clump = {kSphereName, {{Vec3::Zero(), 0.5}}};
   shape.mesh_volume = kPi / 6.0;  // the sphere itself, not its icosphere picture

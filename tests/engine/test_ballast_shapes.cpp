@@ -269,6 +269,25 @@ TEST_CASE("the fill is deterministic and does not depend on the mesh's orientati
   CHECK(c.mesh_volume == Approx(a.mesh_volume));
 }
 
+TEST_CASE("a built-in stone's fill, kept after the first, is the fill made afresh", "[shapes]") {
+  // builtin_shape keeps each stone's fill by its settings; what it gives again must be what a fresh fill of
+  // the same mesh gives, and other settings must not get the kept one.
+  const ShapeFillSettings ten{10, 40, 1.0, 0.7};
+  const FilledShape first = builtin_shape("ballast_blocky", ten), again = builtin_shape("ballast_blocky", ten);
+  const FilledShape fresh = fill_with_spheres(builtin_shape_mesh("ballast_blocky"), "ballast_blocky", ten);
+  REQUIRE(again.clump.spheres.size() == fresh.clump.spheres.size());
+  for (std::size_t i = 0; i < fresh.clump.spheres.size(); ++i) {
+    CHECK(first.clump.spheres[i].centre == fresh.clump.spheres[i].centre);
+    CHECK(again.clump.spheres[i].centre == fresh.clump.spheres[i].centre);
+    CHECK(again.clump.spheres[i].radius == fresh.clump.spheres[i].radius);
+  }
+  CHECK(again.clump_volume == fresh.clump_volume);
+  CHECK(again.clump.name == "ballast_blocky");
+  const FilledShape twenty = builtin_shape("ballast_blocky", {20, 40, 1.0, 0.7});
+  CHECK(twenty.clump.spheres.size() > again.clump.spheres.size());
+  CHECK(builtin_shape("ballast_flaky", ten).clump.name == "ballast_flaky");
+}
+
 TEST_CASE("a non-convex mesh is filled without spheres entering its notch", "[shapes]") {
   // Expected: an L-shaped prism (volume 3 h, h = 1: two arms of 1 x 1 section) is filled like any other
   // mesh: no sphere crosses the outer box [0, 2]^2 x [0, h] nor reaches into the missing quarter [1, 2]^2
