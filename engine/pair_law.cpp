@@ -139,14 +139,14 @@ void BALLAST_PAIR_LAW_NAME(Lanes& in, double dt) {
     const V torque = load(in.rolling_friction + l) * load_n;
     const V spin_change_per_torque = dt * (lever_i * inverse_inertia_i + lever_j * inverse_inertia_j);
     const V magnitude =
-        capped & (torque * spin_change_per_torque > spin) ? spin / spin_change_per_torque : torque;
+        (capped & (torque * spin_change_per_torque > spin)) ? spin / spin_change_per_torque : torque;
     const V per_spin = magnitude / spin;
     const V on_i = -per_spin * lever_i, on_j = per_spin * lever_j;
     // The effective lever (constant_torque_effective): M = mu_r F_el R* w/|w| less its part along n, -M on i
     // and +M on j.
     const V torque_e = load(in.rolling_friction + l) * elastic_normal * load(in.effective_radius + l);
     const V spin_change_e = dt * (inverse_inertia_i + inverse_inertia_j);
-    const V magnitude_e = capped & (torque_e * spin_change_e > spin) ? spin / spin_change_e : torque_e;
+    const V magnitude_e = (capped & (torque_e * spin_change_e > spin)) ? spin / spin_change_e : torque_e;
     const V per_spin_e = magnitude_e / spin;
     const V mx0 = ox * per_spin_e, my0 = oy * per_spin_e, mz0 = oz * per_spin_e;
     const V m_along = nx * mx0 + ny * my0 + nz * mz0;
