@@ -1,7 +1,10 @@
 #include "engine/checkpoint_file.hpp"
 
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <sstream>
 #include <system_error>
 #include <utility>
 
@@ -9,6 +12,23 @@
 #include "engine/simulation.hpp"
 
 namespace ballast::engine {
+
+namespace {
+
+// FNV-1a, 64 bits (Fowler, Noll and Vo): a checksum of the whole file, so that a checkpoint damaged on disk
+// (a bad sector, a copy cut short) is refused as a whole rather than read part of the way.
+std::uint64_t checksum(const std::string& bytes) {
+  std::uint64_t h = 14695981039346656037ull;
+  for (const unsigned char c : bytes) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+constexpr std::size_t kChecksumBytes = sizeof(std::uint64_t);
+
+}  // namespace
 
 CheckpointFile::CheckpointFile(std::string path, double interval_seconds, std::string magic, std::uint32_t format,
                                std::string key)
@@ -33,16 +53,24 @@ void CheckpointFile::write(double wall_time, const std::function<void(StateWrite
   const std::filesystem::path part = file.string() + ".part";
   std::error_code error;
   {
-    std::ofstream out(part, std::ios::binary | std::ios::trunc);
-    StateWriter io(out);
+    std::ostringstream buffer;
+    StateWriter io(buffer);
     io(magic_), io(format_), io(std::string(engine_version())), io(key_), io(wall_time);
+    bool made = true;
     try {
-      if (out) body(io, out);
+      body(io, buffer);
     } catch (const SimulationError&) {
-      out.setstate(std::ios::badbit);
+      made = false;
     }
-    out.flush();
-    if (!out) error = std::make_error_code(std::errc::io_error);
+    const std::string bytes = buffer.str();
+    const std::uint64_t sum = checksum(bytes);
+    std::ofstream out(part, std::ios::binary | std::ios::trunc);
+    if (made) {
+      out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+      out.write(reinterpret_cast<const char*>(&sum), kChecksumBytes);
+      out.flush();
+    }
+    if (!made || !out) error = std::make_error_code(std::errc::io_error);
   }
   // A reader sees the old checkpoint or the new one, never half of one.
   if (!error) std::filesystem::rename(part, file, error);
@@ -57,19 +85,28 @@ void CheckpointFile::write(double wall_time, const std::function<void(StateWrite
 bool CheckpointFile::read(double& earlier_wall_time,
                           const std::function<void(StateReader&, std::istream&, std::uint64_t)>& body) {
   if (!enabled() || !std::filesystem::exists(path_)) return false;
-  std::error_code error;
-  const std::uint64_t bytes = std::filesystem::file_size(path_, error);
-  if (error) throw SceneError("checkpoint: cannot read its size");
-  std::ifstream in(path_, std::ios::binary);
-  StateReader io(in, bytes);
+  std::string bytes;
+  {
+    std::ifstream file(path_, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>());
+    if (file.bad()) throw SceneError("checkpoint: cannot be read");
+  }
+  if (bytes.size() < kChecksumBytes) throw SceneError("checkpoint: damaged (shorter than its checksum)");
+  std::uint64_t stored = 0;
+  std::memcpy(&stored, bytes.data() + bytes.size() - kChecksumBytes, kChecksumBytes);
+  bytes.resize(bytes.size() - kChecksumBytes);
+  // The header first, so that another test, format, version or config is named as such, then the checksum.
+  std::istringstream in(bytes);
+  StateReader io(in, bytes.size());
   std::string magic;
   io(magic);
   if (magic != magic_) throw SceneError("checkpoint: not a checkpoint of this test");
   io.expect(format_, "the checkpoint's format");
   io.expect(std::string(engine_version()), "the engine version");
   io.expect(key_, "the config");
+  if (checksum(bytes) != stored) throw SceneError("checkpoint: damaged (its checksum does not match)");
   io(earlier_wall_time);
-  body(io, in, bytes);
+  body(io, in, bytes.size());
   return true;
 }
 

@@ -23,13 +23,15 @@ class CheckpointFile {
   /// True once `interval` seconds of wall time have passed since the last write (or since construction);
   /// restarts the clock when it answers true.
   bool due();
-  /// Writes the header, the wall time spent so far and then `body` to PATH.part, and renames it over PATH.
+  /// Writes the header, the wall time spent so far, `body` and a checksum of them to PATH.part, and renames
+  /// it over PATH.
   /// A file that cannot be written costs only the ability to resume: one warning, the first time.
   void write(double wall_time, const std::function<void(StateWriter&, std::ostream&)>& body,
              std::vector<std::string>& warnings);
   /// False when there is no file. Otherwise reads the header (refusing another test, format, engine version
-  /// or config), the wall time spent before it, and `body` (given the stream and its length). Throws
-  /// SceneError saying what did not match or that the file is damaged.
+  /// or config), checks the checksum (refusing a damaged file before any of its state is read), then the
+  /// wall time spent before it, and `body` (given the stream and its length). Throws SceneError saying what
+  /// did not match or that the file is damaged.
   bool read(double& earlier_wall_time, const std::function<void(StateReader&, std::istream&, std::uint64_t)>& body);
   /// Renames a file that read refused to PATH.refused and returns the warning to report.
   std::string set_aside(const std::string& reason);

@@ -338,8 +338,8 @@ double lateral_plateau(const std::vector<LateralSample>& curve, const PushSpec& 
 namespace {
 
 constexpr char kCheckpointMagic[] = "ballast lateral checkpoint";
-// 2: snapshots keep their walls' turns (a tilted sleeper is drawn tilted).
-constexpr std::uint32_t kCheckpointFormat = 2;
+// 2: snapshots keep their walls' turns (a tilted sleeper is drawn tilted). 3: a checksum closes the file.
+constexpr std::uint32_t kCheckpointFormat = 3;
 
 // The test as a sequence of stretches, as ReposeRun: a checkpoint between two of them resumes to the bit.
 class LateralRun {

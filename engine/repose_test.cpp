@@ -140,8 +140,8 @@ std::vector<std::uint32_t> struck_off_bodies(const ParticleArrays& bodies, const
 namespace {
 
 constexpr char kCheckpointMagic[] = "ballast repose checkpoint";
-// 2: snapshots keep their walls' turns (a tilted sleeper is drawn tilted).
-constexpr std::uint32_t kCheckpointFormat = 2;
+// 2: snapshots keep their walls' turns (a tilted sleeper is drawn tilted). 3: a checksum closes the file.
+constexpr std::uint32_t kCheckpointFormat = 3;
 
 // The test as a sequence of stretches (a fill batch, a look at the lift or the settle), so that it can
 // write a checkpoint between two of them and a later run can resume there with the same bits.

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 
 #include "engine/errors.hpp"
@@ -154,6 +155,44 @@ TEST_CASE("a checkpoint of another config is set aside and the run starts again"
   const ReposeResult g = run_repose_test(other);
   CHECK(g.heap.angle_of_repose_deg == r.heap.angle_of_repose_deg);
   CHECK_THAT(g.warnings.front(), Catch::Contains("was not resumed"));
+}
+
+TEST_CASE("a checkpoint damaged on disk is set aside whole, wherever the damage, and the run starts again",
+          "[checkpoint][repose]") {
+  // A checkpoint of the lift (the protocol's state, the fill's and the simulation's), then one byte flipped
+  // in its header, in its middle and in its last byte, and the file cut short: each is refused by its
+  // checksum (or its header) before any state is read, and the run gives the angle of a run without one.
+  ReposeTest t = small_test(0.56, 0.27, 3, false);
+  t.checkpoint_file = scratch_file("damaged.checkpoint").string();
+  t.checkpoint_interval = 0.0;
+  t.checkpoint_key = "config A";
+  REQUIRE(run_until_stopped(t, 0.3));
+  std::string good;
+  {
+    std::ifstream in(t.checkpoint_file, std::ios::binary);
+    good.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  REQUIRE(good.size() > 1000);
+  ReposeTest plain = t;
+  plain.checkpoint_file.clear();
+  const double angle = run_repose_test(plain).heap.angle_of_repose_deg;
+  for (const std::size_t at : {std::size_t{3}, good.size() / 2, good.size() - 1, std::size_t{0}}) {
+    std::string bad = good;
+    if (at == 0) {
+      bad.resize(good.size() - 100);  // cut short
+    } else {
+      bad[at] = static_cast<char>(bad[at] ^ 0x10);
+    }
+    { std::ofstream(t.checkpoint_file, std::ios::binary | std::ios::trunc) << bad; }
+    INFO("damaged at byte " << at);
+    const ReposeResult r = run_repose_test(t);
+    CHECK(r.checkpoint_resumes == 0);
+    REQUIRE_FALSE(r.warnings.empty());
+    CHECK_THAT(r.warnings.front(), Catch::Contains("was not resumed"));
+    if (at == good.size() / 2 || at == good.size() - 1 || at == 0)
+      CHECK_THAT(r.warnings.front(), Catch::Contains("checksum"));
+    CHECK(r.heap.angle_of_repose_deg == angle);
+  }
 }
 
 TEST_CASE("a checkpoint that cannot be written costs a warning, not the run", "[checkpoint][repose]") {
