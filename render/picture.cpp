@@ -30,9 +30,9 @@ Image render_picture(Renderer& renderer, const ParticleState& state, const Pictu
   if (request.width < 1 || request.height < 1) throw std::invalid_argument("picture size must be positive");
   const std::vector<engine::WallSpec> walls = request.cut ? walls_in_cut(state.walls, *request.cut) : state.walls;
   if (request.cut) {
+    const Bounds all = sphere_bounds(spheres);
     spheres = spheres_in_cut(spheres, *request.cut);
     if (spheres.count() == 0) {
-      const Bounds all = sphere_bounds(expand_spheres(state));
       const int a = request.cut->axis;
       throw EmptyCut("no particle's centre lies in the cut " + cut_text(*request.cut) + "; the particles span " +
                      std::to_string(all.min[a]) + " to " + std::to_string(all.max[a]) + " m along it");
