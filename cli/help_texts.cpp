@@ -135,15 +135,17 @@ test's angle (Eq. 2), the mean, sd, se and relative error (Eqs. 3-7).
 
 Checks a model against measured data it was not fitted to. DATA.json is a measured data set
 (schemas/measured_data.schema.json; a `ballast lab repose` file is one of a single condition): tests with the
-conditions the laboratory declares and their H and L_i. Each condition is run under the model with N seeds
-(the same seeds in every condition); per condition and observable (angle, H, mean L) the residual measured -
-predicted and its standard error from the laboratory's replicate scatter and the model's seed scatter
+conditions the laboratory declares and their H and L_i, or lateral rounds of force against displacement.
+Each condition is run under the model with N seeds (the same seeds in every condition); per condition and
+observable (angle, H, mean L; for rounds the resistance at 2 mm and the plateau, read from the measured and
+the simulated curves alike) the residual measured - predicted and its standard error from the laboratory's replicate scatter and the model's seed scatter
 (Welch); then a family of tests, Holm-adjusted: a bias per observable, a trend against each config field that
 varies across the conditions, and a scatter of the residuals beyond their noise; each with the smallest
 effect these data detect (alpha over the family, power 0.8).
-  --model MODEL       a repose config (file or inline JSON) with the model's own fields, such as
-                      {"parameters": {"restitution": 0.72, "static_friction": 0.56, "rolling_friction": 0.27}};
-                      the conditions' declared fields are merged over it (default: the repose defaults)
+  --model MODEL       a repose config (for rounds a lateral config; file or inline JSON) with the model's own
+                      fields, such as {"parameters": {"restitution": 0.72, "static_friction": 0.56,
+                      "rolling_friction": 0.27}}; the conditions' declared fields are merged over it (default:
+                      the schema's defaults)
   --seeds N           model runs per condition (default 6, at least 2)
   --first-seed S      the seeds are S .. S+N-1 (default 1)
   --jobs N            runs at once, one engine thread each (default: the cores)
@@ -159,20 +161,24 @@ effect these data detect (alpha over the family, power 0.8).
                       repose config, each of its factors free within its limits (after your own --free), and
                       with its fitted surface they move only along its solution set (instead of --model)
   --no-catalogue      only the --knob candidates (default: also the floor friction, tube wall friction,
-                      floor restitution and lift speed factor)
+                      floor restitution and lift speed factor; for rounds the sleeper friction, the bed's
+                      compaction and the push speed factor)
   --json OUT.json     the whole report: conditions, residuals, tests, candidates, the effect added, cost
 Then the candidates: each knob run at two more values in every condition (the same seeds); a score test of
-the residuals of H and mean L of all conditions along the knob's sensitivity (Holm over the candidates)
+the residuals of H and mean L (of the 2 mm reading and the plateau) of all conditions along the knob's sensitivity (Holm over the candidates)
 says which show an effect, and the one whose fit within its range explains most is named, with its value,
 interval and held-out error; else none is detectable, with the change each knob would need to be. A named
 effect is run again with fresh seeds: the residuals before and after.
 Cost: conditions x seeds x (2 x knobs + 2) runs.
 )"},
-    {"synth", R"(usage: ballast synth --out DATA.json [--declared J] [--condition J].. [--actual J] [--model J]
-                    [--replicates N] [--first-seed S] [--units cm] [--round R] [--jobs N]
+    {"synth", R"(usage: ballast synth --out DATA.json [--test repose|lateral] [--declared J] [--condition J]..
+                    [--actual J] [--model J] [--replicates N] [--first-seed S] [--units cm] [--round R]
+                    [--force-units N] [--read-every D] [--jobs N]
 
 Makes a measured data set with the engine, as a laboratory would measure it: each condition run with
-N independent fills, H and L_i rounded to R units. J is a repose config (file or inline JSON):
+N independent fills (heaps, or lateral beds pushed), H and L_i rounded to R units, or a round's force read
+every D units of displacement and rounded to R force units. J is a repose config, or with --test lateral a
+lateral config (file or inline JSON):
   --declared J     the conditions common to all tests, written to the set as declared (default {})
   --condition J    one condition's fields over --declared (repeat for several; default one condition)
   --actual J       fields set in the runs but not declared: the undeclared effect, such as
@@ -180,7 +186,10 @@ N independent fills, H and L_i rounded to R units. J is a repose config (file or
   --model J        the material's own fields (contact parameters, shape), not written as declared
   --replicates N   tests per condition (default 5)
   --first-seed S   the fills' seeds are S, S+1, ... (default 1001, apart from the loop's 1..N)
-  --units U        m, cm or mm (default cm);  --round R: readings to R units (default 0.5; 0: none)
+  --units U        m, cm or mm (default cm; mm for lateral rounds);  --round R: readings to R units
+                   (default 0.5; 0: none)
+  --test T         repose (default) or lateral: rounds of the middle sleeper's force against displacement
+  --force-units F  lateral: N (default) or kN;  --read-every D: a reading every D units (default 0.5)
 )"},
     {"serve", R"(usage: ballast serve [options]
 

@@ -1,6 +1,6 @@
 #pragma once
-/// Repose runs made in this process, several at once (one engine thread each), for commands that need a
-/// batch of heaps without the service: `ballast loop` and `ballast synth`.
+/// Repose and lateral runs made in this process, several at once (one engine thread each), for commands
+/// that need a batch of heaps or pushes without the service: `ballast loop` and `ballast synth`.
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -21,6 +21,19 @@ struct LocalHeap {
 /// LocalHeap without a heap.
 std::vector<LocalHeap> run_repose_configs(const std::vector<nlohmann::json>& configs,
                                           const std::string& base_dir, int jobs);
+
+/// What one lateral run measured: its curve (the pushed sleeper's displacement, m, and the bed's lateral
+/// resistance, N), or why it has none.
+struct LocalPush {
+  bool pushed = false;
+  std::vector<double> displacement_m, force_n;
+  std::string reason;  ///< not pushed: the error that stopped the run
+  double wall_time = 0.0;
+};
+
+/// Runs each lateral config (STL paths relative to `base_dir`) on `jobs` threads, as run_repose_configs.
+std::vector<LocalPush> run_lateral_configs(const std::vector<nlohmann::json>& configs, const std::string& base_dir,
+                                           int jobs);
 
 /// A JSON argument given inline ("{...}") or as a file name; `what` names it in errors.
 nlohmann::json json_argument(const std::string& text, const std::string& what);

@@ -19,6 +19,7 @@
 #include "jobs/pipeline.hpp"
 #include "loop/candidates.hpp"
 #include "loop/comparison.hpp"
+#include "loop/lateral_rounds.hpp"
 #include "loop/predictions.hpp"
 #include "loop/report_json.hpp"
 #include "loop/residuals.hpp"
@@ -45,12 +46,17 @@ void write_json(const std::string& path, const json& doc) {
   std::filesystem::rename(part, path);
 }
 
+// How an observable is printed: a heap's angle in degrees and lengths in cm, a push's forces in N.
+std::pair<double, const char*> display_unit(const loop::ObservableSet& set, loop::Observable o) {
+  if (set.test == "lateral") return {1.0, "N"};
+  return o == loop::kAngle ? std::pair{1.0, "deg"} : std::pair{100.0, "cm"};
+}
+
 void print_report(const loop::LoopInput& input, const loop::ResidualReport& report) {
   std::cout << std::fixed;
   std::cout << "residuals (measured - predicted), by condition:\n";
   for (const loop::Residual& r : report.residuals) {
-    const double scale = r.observable == loop::kAngle ? 1.0 : 100.0;  // lengths in cm
-    const char* unit = r.observable == loop::kAngle ? "deg" : "cm";
+    const auto [scale, unit] = display_unit(report.observables, r.observable);
     std::cout << "  " << std::left << std::setw(28) << input.conditions[r.condition].name << std::setw(20)
               << report.observables.names[r.observable] << std::right << std::setprecision(2) << std::setw(8)
               << r.residual * scale << " +- " << std::setw(5) << r.standard_error * scale << " " << unit
@@ -73,15 +79,29 @@ void print_report(const loop::LoopInput& input, const loop::ResidualReport& repo
                                     : "verdict: no residual beyond the noise of these data\n");
 }
 
-// Runs configs and returns each one's heap; `condition[k]` is run k's condition.
-std::vector<loop::PredictedHeap> run_all(const std::vector<json>& configs,
-                                         const std::vector<std::size_t>& condition,
-                                         const std::string& base_dir, int jobs) {
-  const std::vector<LocalHeap> heaps = run_repose_configs(configs, base_dir, jobs);
-  std::vector<loop::PredictedHeap> out;
-  for (std::size_t k = 0; k < heaps.size(); ++k) {
-    out.push_back({condition[k], heaps[k].heap, heaps[k].height_m, heaps[k].radii_m});
+// Runs configs of the data set's kind and returns what each one measured; `condition[k]` is run k's.
+std::vector<loop::PredictedTest> run_all(const scene::MeasuredDataSet& data, const std::vector<json>& configs,
+                                         const std::vector<std::size_t>& condition, const std::string& base_dir,
+                                         int jobs) {
+  std::vector<loop::PredictedTest> out;
+  if (data.kind == "lateral") {
+    const std::vector<LocalPush> pushes = run_lateral_configs(configs, base_dir, jobs);
+    for (std::size_t k = 0; k < pushes.size(); ++k) {
+      loop::PredictedTest t{condition[k], false, {}};
+      if (pushes[k].pushed) {
+        try {
+          t = loop::predicted_push(condition[k], data, pushes[k].displacement_m, pushes[k].force_n);
+        } catch (const stats::InputError& error) {
+          throw SceneInputError("loop: run " + std::to_string(k + 1) + "'s curve: " + error.what());
+        }
+      }
+      out.push_back(std::move(t));
+    }
+    return out;
   }
+  const std::vector<LocalHeap> heaps = run_repose_configs(configs, base_dir, jobs);
+  for (std::size_t k = 0; k < heaps.size(); ++k)
+    out.push_back(loop::predicted_heap(condition[k], heaps[k].heap, heaps[k].height_m, heaps[k].radii_m));
   return out;
 }
 
@@ -147,6 +167,11 @@ int loop_command(const std::vector<std::string>& args) {
     throw SceneInputError("data set " + *data_path + ": " + error.what());
   }
   for (const std::string& w : data.warnings) std::cerr << "warning: " << w << "\n";
+  try {
+    (void)loop::loop_input(data, {});  // every measured test readable as the loop reads it, before any run
+  } catch (const scene::SceneFileError& error) {
+    throw SceneInputError("data set " + *data_path + ": " + error.what());
+  }
   json model = model_text ? json_argument(*model_text, "--model") : json::object();
   json calibration_record;
   if (calibration_dir) {
@@ -182,11 +207,11 @@ int loop_command(const std::vector<std::string>& args) {
   const std::string base_dir = std::filesystem::path(*data_path).parent_path().string();
   std::vector<std::size_t> run_condition;
   for (const loop::PredictionRun& r : runs) run_condition.push_back(r.condition);
-  const loop::LoopInput input = loop::loop_input(data, run_all(configs, run_condition, base_dir, jobs));
+  const loop::LoopInput input = loop::loop_input(data, run_all(data, configs, run_condition, base_dir, jobs));
   std::size_t run_count = runs.size();
   loop::ResidualReport report;
   try {
-    report = loop::analyse_residuals(input.conditions, alpha);
+    report = loop::analyse_residuals(input.conditions, alpha, 0.8, input.observables);
   } catch (const stats::InputError& error) {
     throw SceneInputError(std::string("loop: ") + error.what());
   }
@@ -194,7 +219,7 @@ int loop_command(const std::vector<std::string>& args) {
 
   // The candidates: each knob at two more values in every condition, with the same seeds.
   if (catalogue) {
-    std::vector<loop::Knob> all = loop::repose_catalogue();
+    std::vector<loop::Knob> all = loop::catalogue_of(data.kind);
     all.insert(all.end(), knobs.begin(), knobs.end());
     knobs = all;
   }
@@ -214,17 +239,18 @@ int loop_command(const std::vector<std::string>& args) {
       sensitivity_configs.push_back(r.config);
       sensitivity_condition.push_back(r.condition);
     }
-    const std::vector<loop::PredictedHeap> heaps =
-        run_all(sensitivity_configs, sensitivity_condition, base_dir, jobs);
-    run_count += heaps.size();
-    const auto sensitivities = loop::arrange_sensitivities(plan, data.conditions.size(), heaps);
+    const std::vector<loop::PredictedTest> tests =
+        run_all(data, sensitivity_configs, sensitivity_condition, base_dir, jobs);
+    run_count += tests.size();
+    const auto sensitivities = loop::arrange_sensitivities(plan, data.conditions.size(), tests);
     loop::Comparison comparison;
     try {
-      comparison = loop::compare_candidates(input.conditions, plan, sensitivities, alpha);
+      comparison = loop::compare_candidates(input.conditions, plan, sensitivities, alpha, 0.8, input.observables);
     } catch (const stats::InputError& error) {
       throw SceneInputError(std::string("loop: ") + error.what());
     }
-    std::cout << "candidates (H and mean L of every condition; Holm over " << comparison.candidates.size()
+    std::cout << "candidates (" << input.observables.independent_name << " of every condition; Holm over "
+              << comparison.candidates.size()
               << "):\n";
     for (const loop::CandidateResult& c : comparison.candidates) {
       std::cout << "  " << std::left << std::setw(20) << c.knob.name << std::right << std::setprecision(3)
@@ -243,9 +269,10 @@ int loop_command(const std::vector<std::string>& args) {
       std::vector<json> fresh;
       for (const loop::PredictionRun& r : loop::effect_runs(runs, named.knob, named.best)) fresh.push_back(r.config);
       const loop::LoopInput after_input =
-          loop::loop_input(data, run_all(fresh, run_condition, base_dir, jobs));
+          loop::loop_input(data, run_all(data, fresh, run_condition, base_dir, jobs));
       run_count += fresh.size();
-      const loop::ResidualReport after = loop::analyse_residuals(after_input.conditions, alpha);
+      const loop::ResidualReport after =
+          loop::analyse_residuals(after_input.conditions, alpha, 0.8, after_input.observables);
       std::cout << "with " << named.knob.name << " = " << named.best << " (fresh seeds):\n";
       for (loop::Observable o = 0; o < report.observables.size(); ++o) {
         std::cout << "  rms residual of " << report.observables.names[o] << ": " << std::setprecision(4)
@@ -274,13 +301,64 @@ int loop_command(const std::vector<std::string>& args) {
   return kExitOk;
 }
 
+namespace {
+
+// What synth writes and how it reads each run as a laboratory would.
+struct SynthOptions {
+  std::string test = "repose";  ///< or "lateral"
+  std::string units = "cm", force_units = "N";
+  double rounding = 0.5;        ///< of a length (repose) or a force (lateral), in the file's unit; 0: none
+  double read_every = 0.5;      ///< lateral: a reading every this many `units` of displacement
+  bool units_given = false;
+};
+
+double unit_metres(const std::string& units) { return units == "cm" ? 0.01 : units == "mm" ? 0.001 : 1.0; }
+
+// v to the nearest multiple of `to`; for a step of 1/n (0.1, 0.5) as v n rounded over n, so that 27.2 is
+// written 27.2 and not 27.200000000000003.
+double rounded(double v, double to) {
+  if (!(to > 0.0)) return v;
+  const double per_unit = std::round(1.0 / to);
+  if (per_unit >= 1.0 && std::abs(per_unit * to - 1.0) < 1e-12) return std::round(v * per_unit) / per_unit;
+  return std::round(v / to) * to;
+}
+
+// One heap's test entry, its readings rounded.
+json heap_test(const LocalHeap& heap, const SynthOptions& o) {
+  const double metres = unit_metres(o.units);
+  json l = json::array();
+  for (double r : heap.radii_m) l.push_back(rounded(r / metres, o.rounding));
+  return {{"H", rounded(heap.height_m / metres, o.rounding)}, {"L", l}};
+}
+
+// One push's round: the curve read every `read_every` of displacement over the span it covers (interpolated
+// between the samples), forces rounded.
+json round_test(const LocalPush& push, const SynthOptions& o) {
+  std::vector<engine::LateralSample> curve(push.displacement_m.size());
+  for (std::size_t k = 0; k < curve.size(); ++k) {
+    curve[k].displacement = push.displacement_m[k];
+    curve[k].lateral_force = push.force_n[k];
+  }
+  const double metres = unit_metres(o.units), newtons = o.force_units == "kN" ? 1000.0 : 1.0;
+  json d = json::array(), f = json::array();
+  for (int k = 1; !curve.empty() && k * o.read_every * metres <= curve.back().displacement; ++k) {
+    const double at = k * o.read_every;
+    const std::optional<double> force = loop::curve_force_at(curve, at * metres);
+    if (!force) continue;  // before the first sample
+    d.push_back(at);
+    f.push_back(rounded(*force / newtons, o.rounding));
+  }
+  return {{"kind", "lateral"}, {"displacement", d}, {"force", f}};
+}
+
+}  // namespace
+
 int synth_command(const std::vector<std::string>& args) {
   std::optional<std::string> out_path;
   json declared = json::object(), actual = json::object(), model = json::object();
   std::vector<json> conditions;
   int replicates = 5, first_seed = 1001, jobs = default_jobs();
-  std::string units = "cm";
-  double rounding = 0.5;
+  SynthOptions o;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
     auto value = [&]() -> const std::string& {
@@ -295,16 +373,26 @@ int synth_command(const std::vector<std::string>& args) {
       actual = json_argument(value(), "--actual");
     } else if (a == "--model") {
       model = json_argument(value(), "--model");
+    } else if (a == "--test") {
+      o.test = value();
+      if (o.test != "repose" && o.test != "lateral") throw UsageError("synth: --test is repose or lateral");
     } else if (a == "--replicates") {
       replicates = parse_whole("--replicates", value(), 1, 1000000);
     } else if (a == "--first-seed") {
       first_seed = parse_whole("--first-seed", value(), 0, 1000000);
     } else if (a == "--units") {
-      units = value();
-      if (units != "m" && units != "cm" && units != "mm") throw UsageError("synth: --units is m, cm or mm");
+      o.units = value();
+      o.units_given = true;
+      if (o.units != "m" && o.units != "cm" && o.units != "mm") throw UsageError("synth: --units is m, cm or mm");
+    } else if (a == "--force-units") {
+      o.force_units = value();
+      if (o.force_units != "N" && o.force_units != "kN") throw UsageError("synth: --force-units is N or kN");
     } else if (a == "--round") {
-      rounding = parse_number("--round", value());
-      if (rounding < 0.0) throw UsageError("synth: --round must be >= 0");
+      o.rounding = parse_number("--round", value());
+      if (o.rounding < 0.0) throw UsageError("synth: --round must be >= 0");
+    } else if (a == "--read-every") {
+      o.read_every = parse_number("--read-every", value());
+      if (!(o.read_every > 0.0)) throw UsageError("synth: --read-every must be > 0");
     } else if (a == "--jobs") {
       jobs = parse_whole("--jobs", value(), 1, 1000000);
     } else if (a == "--out") {
@@ -314,8 +402,9 @@ int synth_command(const std::vector<std::string>& args) {
     }
   }
   if (!out_path) throw UsageError("synth needs --out DATA.json");
+  const bool lateral = o.test == "lateral";
+  if (lateral && !o.units_given) o.units = "mm";  // a round's displacements, as field crews read them
   if (conditions.empty()) conditions.push_back(json::object());
-  const double metres = units == "cm" ? 0.01 : units == "mm" ? 0.001 : 1.0;
 
   // The runs: the model, the declared conditions, each condition, then what the laboratory did not
   // declare, then the seed.
@@ -336,38 +425,48 @@ int synth_command(const std::vector<std::string>& args) {
     }
   }
   std::cerr << "synth: " << conditions.size() << " condition(s) x " << replicates
-            << " replicates = " << configs.size() << " runs on " << jobs << " thread(s)\n";
-  const std::vector<LocalHeap> heaps = run_repose_configs(configs, ".", jobs);
-  // Readings as a laboratory takes them: to the nearest `rounding` of the unit.
-  auto reading = [&](double metres_value) {
-    const double v = metres_value / metres;
-    return rounding > 0.0 ? std::round(v / rounding) * rounding : v;
-  };
+            << " replicates = " << configs.size() << " " << o.test << " runs on " << jobs << " thread(s)\n";
   json tests = json::array();
-  std::size_t without_heap = 0;
-  for (std::size_t k = 0; k < heaps.size(); ++k) {
-    if (!heaps[k].heap) {
-      ++without_heap;
-      continue;
-    }
-    json l = json::array();
-    for (double r : heaps[k].radii_m) l.push_back(reading(r));
-    json test = {{"test", tests.size() + 1}, {"H", reading(heaps[k].height_m)}, {"L", l}};
+  std::size_t without = 0;
+  const auto add = [&](std::size_t k, json test) {
+    test["test"] = tests.size() + 1;
     if (!conditions[condition_of[k]].empty()) test["conditions"] = conditions[condition_of[k]];
-    tests.push_back(test);
+    tests.push_back(std::move(test));
+  };
+  if (lateral) {
+    const std::vector<LocalPush> pushes = run_lateral_configs(configs, ".", jobs);
+    for (std::size_t k = 0; k < pushes.size(); ++k) {
+      if (pushes[k].pushed) {
+        add(k, round_test(pushes[k], o));
+      } else {
+        ++without;
+      }
+    }
+  } else {
+    const std::vector<LocalHeap> heaps = run_repose_configs(configs, ".", jobs);
+    for (std::size_t k = 0; k < heaps.size(); ++k) {
+      if (heaps[k].heap) {
+        add(k, heap_test(heaps[k], o));
+      } else {
+        ++without;
+      }
+    }
   }
-  if (tests.empty()) throw SceneInputError("synth: no run made a heap");
-  json doc = {{"units", units},
-              {"source", "ballast synth: engine-made heaps (" + std::string(engine::engine_version()) + ")"},
+  if (tests.empty()) throw SceneInputError(lateral ? "synth: no run finished its push" : "synth: no run made a heap");
+  json synthetic = {{"model", model},
+                    {"actual", actual},
+                    {"seeds", seeds},
+                    {"rounding", o.rounding},
+                    {lateral ? "runs_without_push" : "runs_without_heap", without},
+                    {"engine_version", engine::engine_version()}};
+  if (lateral) synthetic["read_every"] = o.read_every;
+  json doc = {{"units", o.units},
+              {"source", "ballast synth: engine-made " + std::string(lateral ? "lateral rounds" : "heaps") + " (" +
+                             std::string(engine::engine_version()) + ")"},
               {"declared", declared},
               {"tests", tests},
-              {"synthetic",
-               {{"model", model},
-                {"actual", actual},
-                {"seeds", seeds},
-                {"rounding", rounding},
-                {"runs_without_heap", without_heap},
-                {"engine_version", engine::engine_version()}}}};
+              {"synthetic", synthetic}};
+  if (lateral) doc["force_units"] = o.force_units;
   write_json(*out_path, doc);
   std::cout << *out_path << "\n";
   return kExitOk;

@@ -7,6 +7,7 @@
 #include "jobs/data_folder.hpp"
 #include "jobs/errors.hpp"
 #include "loop/candidates.hpp"
+#include "loop/predictions.hpp"
 #include "scene/measured_data.hpp"
 #include "scene/json_fields.hpp"
 #include "scene/lateral_config.hpp"
@@ -145,7 +146,8 @@ bool checked_file_names(const json& data, const std::string& at) {
 
 void build_data_set(const json& data, const std::filesystem::path& stl_dir) {
   try {
-    (void)scene::parse_measured_data(data, stl_dir.string());
+    // Parsed, and every test readable as the loop reads it (a round covers its readings' stretches).
+    (void)loop::loop_input(scene::parse_measured_data(data, stl_dir.string()), {});
   } catch (const scene::SceneFileError& error) {
     throw RequestError("/data" + error.pointer(), error.reason());
   }
@@ -184,6 +186,7 @@ void normalise_loop(const json& doc, JobRequest& r, json& full) {
   };
   full["parameters"] = r.parameters;
   full["data"] = data;
+  if (doc.contains("lateral")) full["lateral"] = r.lateral;  // the model's own lateral fields, for lateral data
   full["seeds"] = doc.value("seeds", 6);
   full["first_seed"] = doc.value("first_seed", 1);
   full["alpha"] = doc.value("alpha", 0.05);

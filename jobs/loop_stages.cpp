@@ -41,38 +41,50 @@ LoopSetup loop_setup(const JobRequest& r) {
   const int seeds = r.full.at("seeds").get<int>(), first = r.full.at("first_seed").get<int>();
   for (int k = 0; k < seeds; ++k) s.seeds.push_back(static_cast<std::uint64_t>(first + k));
   s.alpha = r.full.at("alpha").get<double>();
-  if (r.full.at("catalogue").get<bool>()) s.knobs = loop::repose_catalogue();
+  if (r.full.at("catalogue").get<bool>()) s.knobs = loop::catalogue_of(s.data.kind);
   for (const json& k : r.full.at("knobs")) s.knobs.push_back(loop::parse_knob(k.get<std::string>()));
   s.knobs.insert(s.knobs.end(), model.free.begin(), model.free.end());
   return s;
 }
 
-RunPlan run_plan(const std::string& stage, const json& config, std::uint64_t seed, const json& point) {
-  return {stage, config.value("parameters", json::object()).dump(), static_cast<std::int64_t>(seed), config.dump(),
+// A run of the data set's kind: a repose config as it is, a lateral one in the envelope run_test reads.
+RunPlan run_plan(const LoopSetup& s, const std::string& stage, const json& config, std::uint64_t seed,
+                 const json& point) {
+  const json input = s.data.kind == "lateral" ? json{{"lateral", config}} : config;
+  return {stage, config.value("parameters", json::object()).dump(), static_cast<std::int64_t>(seed), input.dump(),
           point.dump()};
 }
 
-// The heaps of one stage's runs, in run order, each in the condition its point names.
-std::vector<loop::PredictedHeap> stage_heaps(const std::string& stage, const std::vector<RunRow>& runs,
-                                             const std::vector<std::string>& results) {
-  std::vector<std::pair<std::int64_t, loop::PredictedHeap>> indexed;
+// What one finished run measured: a repose run's heap, or a lateral run's push read from its stored curve.
+loop::PredictedTest run_test_result(const LoopSetup& s, std::size_t condition, const RunRow& run,
+                                    const std::string& result_text) {
+  loop::PredictedTest none{condition, false, {}};
+  if (run.state != RunState::Succeeded || result_text.empty()) return none;
+  const json result = json::parse(result_text);
+  if (s.data.kind == "lateral") {
+    const json& curve = result.at("curve");
+    return loop::predicted_push(condition, s.data, curve.at("displacement").get<std::vector<double>>(),
+                                curve.at("lateral_force").get<std::vector<double>>());
+  }
+  if (!run.heap) return none;
+  return loop::predicted_heap(condition, true, result.at("apex_height").get<double>(),
+                              result.at("base_radii").get<std::vector<double>>());
+}
+
+// What one stage's runs measured, in run order, each in the condition its point names.
+std::vector<loop::PredictedTest> stage_tests(const LoopSetup& s, const std::string& stage,
+                                             const std::vector<RunRow>& runs, const std::vector<std::string>& results) {
+  std::vector<std::pair<std::int64_t, loop::PredictedTest>> indexed;
   for (std::size_t k = 0; k < runs.size(); ++k) {
     const RunRow& run = runs[k];
     if (run.stage != stage) continue;
-    loop::PredictedHeap heap;
-    heap.condition = json::parse(run.point).at("condition").get<std::size_t>();
-    if (run.state == RunState::Succeeded && run.heap && !results[k].empty()) {
-      const json result = json::parse(results[k]);
-      heap.heap = true;
-      heap.height_m = result.at("apex_height").get<double>();
-      heap.radii_m = result.at("base_radii").get<std::vector<double>>();
-    }
-    indexed.emplace_back(run.index, heap);
+    const auto condition = json::parse(run.point).at("condition").get<std::size_t>();
+    indexed.emplace_back(run.index, run_test_result(s, condition, run, results[k]));
   }
   std::sort(indexed.begin(), indexed.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-  std::vector<loop::PredictedHeap> heaps;
-  for (auto& [index, heap] : indexed) heaps.push_back(std::move(heap));
-  return heaps;
+  std::vector<loop::PredictedTest> tests;
+  for (auto& [index, test] : indexed) tests.push_back(std::move(test));
+  return tests;
 }
 
 }  // namespace
@@ -100,7 +112,18 @@ json surface_gradient(const SurfaceRow& surface, const std::vector<FactorSpec>& 
 
 LoopModel loop_model(const JobRequest& r) {
   LoopModel out;
-  out.model = r.repose;
+  const json& tests = r.full.at("data").at("tests");
+  if (!tests.empty() && tests.at(0).value("kind", "repose") == "lateral") {
+    // A lateral data set: the request's lateral fields, over the particles of its repose config (a
+    // calibration's: its stones and their stiffness are the model's; its cylinder and floor are not).
+    out.model = json::object();
+    for (const char* shared : {"shape", "templates", "grading", "youngs_modulus", "rayleigh_fraction"}) {
+      if (r.repose.contains(shared)) out.model[shared] = r.repose[shared];
+    }
+    out.model.merge_patch(r.lateral);
+  } else {
+    out.model = r.repose;
+  }
   out.model["parameters"] = r.parameters;
   out.model.erase("seed");
   const json gradient = r.full.contains("free_surface") ? r.full["free_surface"].at("gradient") : json::object();
@@ -153,7 +176,7 @@ std::vector<RunPlan> loop_prediction_runs(const JobRequest& r) {
   const LoopSetup s = loop_setup(r);
   std::vector<RunPlan> runs;
   for (const loop::PredictionRun& p : loop::plan_predictions(s.data, s.model, s.seeds)) {
-    runs.push_back(run_plan("predictions", p.config, p.seed,
+    runs.push_back(run_plan(s, "predictions", p.config, p.seed,
                             {{"condition", p.condition}, {"condition_name", s.data.conditions[p.condition].name}}));
   }
   return runs;
@@ -180,8 +203,8 @@ LoopStep advance_loop(const JobRequest& r, const std::string& stage, const std::
   }
   const LoopSetup s = loop_setup(r);
   const std::vector<loop::PredictionRun> predictions = loop::plan_predictions(s.data, s.model, s.seeds);
-  const loop::LoopInput input = loop::loop_input(s.data, stage_heaps("predictions", runs, results));
-  const loop::ResidualReport report = loop::analyse_residuals(input.conditions, s.alpha);
+  const loop::LoopInput input = loop::loop_input(s.data, stage_tests(s, "predictions", runs, results));
+  const loop::ResidualReport report = loop::analyse_residuals(input.conditions, s.alpha, 0.8, input.observables);
   LoopStep step;
   json comparison_doc, after_doc;
   const loop::SensitivityPlan plan =
@@ -194,7 +217,7 @@ LoopStep advance_loop(const JobRequest& r, const std::string& stage, const std::
   if (stage == "predictions" && !plan.runs.empty()) {
     step.next_stage = "sensitivities";
     for (const loop::SensitivityRun& run : plan.runs) {
-      step.runs.push_back(run_plan("sensitivities", run.config, run.seed,
+      step.runs.push_back(run_plan(s, "sensitivities", run.config, run.seed,
                                    {{"condition", run.condition}, {"knob", plan.knobs[run.knob].name},
                                     {"knob_index", run.knob}, {"level", run.level},
                                     {"value", plan.levels[run.knob][run.level]}}));
@@ -204,8 +227,8 @@ LoopStep advance_loop(const JobRequest& r, const std::string& stage, const std::
   if (stage == "sensitivities" || stage == "effect") {
     const loop::Comparison comparison = loop::compare_candidates(
         input.conditions, plan,
-        loop::arrange_sensitivities(plan, s.data.conditions.size(), stage_heaps("sensitivities", runs, results)),
-        s.alpha);
+        loop::arrange_sensitivities(plan, s.data.conditions.size(), stage_tests(s, "sensitivities", runs, results)),
+        s.alpha, 0.8, input.observables);
     comparison_doc = loop::comparison_json(comparison);
     if (comparison.named) {
       const loop::CandidateResult& named = comparison.candidates[*comparison.named];
@@ -213,13 +236,14 @@ LoopStep advance_loop(const JobRequest& r, const std::string& stage, const std::
       if (stage == "sensitivities") {
         step.next_stage = "effect";
         for (const loop::PredictionRun& p : fresh) {
-          step.runs.push_back(run_plan("effect", p.config, p.seed,
+          step.runs.push_back(run_plan(s, "effect", p.config, p.seed,
                                        {{"condition", p.condition}, {"knob", named.knob.name}, {"value", named.best}}));
         }
         return step;
       }
-      const loop::LoopInput after_input = loop::loop_input(s.data, stage_heaps("effect", runs, results));
-      const loop::ResidualReport after = loop::analyse_residuals(after_input.conditions, s.alpha);
+      const loop::LoopInput after_input = loop::loop_input(s.data, stage_tests(s, "effect", runs, results));
+      const loop::ResidualReport after =
+          loop::analyse_residuals(after_input.conditions, s.alpha, 0.8, after_input.observables);
       after_doc = loop::effect_added_json(report, after_input, after, named.knob, named.best);
     }
   }

@@ -25,6 +25,25 @@ std::vector<Knob> repose_catalogue() {
   };
 }
 
+std::vector<Knob> lateral_catalogue() {
+  // Declared values are the lateral schema's defaults. A concrete sleeper's grip on granite lies between a
+  // smooth and a rough face; a bed rained in at 0 packs densest and at the ballast's own friction loosest;
+  // a jack or actuator off by half or twice its setting. In a small bed the resistance rose 18% from 1 to
+  // 2 mm/s (docs/lateral.md), so the speed is a candidate, not a detail.
+  return {
+      {"sleeper friction", "/sleeper/static_friction", false, 0.56, "/parameters/static_friction", 0.2, 0.9,
+       "the sleeper's grip on the stones: the base and crib shares, at 2 mm and on the plateau"},
+      {"bed compaction", "/compaction/fill_static_friction", false, 0.1, "", 0.0, 0.56,
+       "the friction the bed was rained in at: its density, and the resistance with it"},
+      {"push speed factor", "/push/speed", true, 0.001, "", 0.5, 2.0,
+       "the actual push over the declared one: the resistance rises with the speed"},
+  };
+}
+
+std::vector<Knob> catalogue_of(const std::string& test) {
+  return test == "lateral" ? lateral_catalogue() : repose_catalogue();
+}
+
 Knob parse_knob(const std::string& text) {
   const auto equals = text.find('=');
   if (equals == std::string::npos || equals == 0 || text[0] != '/')

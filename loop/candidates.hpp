@@ -1,6 +1,7 @@
 #pragma once
-/// The catalogue of candidate effects: knobs of the repose config that a laboratory may have got other
-/// than it declared, each with its declared value, a plausible range and what it moves.
+/// The catalogue of candidate effects: knobs of the repose or lateral config that a laboratory or a field
+/// crew may have got other than it declared, each with its declared value, a plausible range and what it
+/// moves.
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -33,6 +34,15 @@ struct Knob {
 /// The repose test's knobs: the ballast-floor friction, the tube wall's friction, the floor's restitution
 /// and the actual lift speed against the declared one.
 std::vector<Knob> repose_catalogue();
+
+/// The lateral test's knobs: the ballast-sleeper friction, the bed's compaction (the friction it was rained
+/// in at, which sets its density) and the actual push speed against the declared one. How the push is
+/// driven (a constant speed or a jack's load steps) is not a number and so not a knob: a round's
+/// `conditions` declare it.
+std::vector<Knob> lateral_catalogue();
+
+/// The catalogue of a kind of test ("repose" or "lateral").
+std::vector<Knob> catalogue_of(const std::string& test);
 
 /// A user's knob from "POINTER=LOW:HIGH[:DECLARED]" ("/cylinder/static_friction=0:0.6:0"), or
 /// "POINTER*=LOW:HIGH" for a scale. Throws stats::InputError naming what is wrong.

@@ -19,33 +19,34 @@ namespace {
 constexpr double kNormalDf = 1e7;  // Student's t with these degrees of freedom is the normal distribution
 constexpr int kGrid = 400;
 
-// The measured quantities a heap gives independently: H and the mean L (the angle follows from them).
-Eigen::Vector2d measured_pair(const HeapObservables& h) {
-  return {h[kHeight], h[kMeanRadius]};
-}
+// The two observables a test measures independently (a heap's H and mean L, whose angle follows; a push's
+// resistance at 2 mm and plateau): the likelihood's pair.
+using Pair = std::array<Observable, 2>;
 
-Eigen::Vector2d mean_pair(const std::vector<HeapObservables>& heaps) {
+Eigen::Vector2d measured_pair(const Observations& t, const Pair& pick) { return {t[pick[0]], t[pick[1]]}; }
+
+Eigen::Vector2d mean_pair(const std::vector<Observations>& tests, const Pair& pick) {
   Eigen::Vector2d m = Eigen::Vector2d::Zero();
-  for (const HeapObservables& h : heaps) m += measured_pair(h);
-  return m / static_cast<double>(heaps.size());
+  for (const Observations& t : tests) m += measured_pair(t, pick);
+  return m / static_cast<double>(tests.size());
 }
 
-// The pooled within-condition covariance of (H, mean L), over conditions with two heaps or more, and its
+// The pooled within-condition covariance of the pair, over conditions with two tests or more, and its
 // degrees of freedom.
-Eigen::Matrix2d pooled_covariance(const std::vector<const std::vector<HeapObservables>*>& groups,
+Eigen::Matrix2d pooled_covariance(const std::vector<const std::vector<Observations>*>& groups, const Pair& pick,
                                   double& df) {
   Eigen::Matrix2d sum = Eigen::Matrix2d::Zero();
   df = 0.0;
-  for (const auto* heaps : groups) {
-    if (heaps->size() < 2) continue;
-    const Eigen::Vector2d m = mean_pair(*heaps);
-    for (const HeapObservables& h : *heaps) {
-      const Eigen::Vector2d d = measured_pair(h) - m;
+  for (const auto* tests : groups) {
+    if (tests->size() < 2) continue;
+    const Eigen::Vector2d m = mean_pair(*tests, pick);
+    for (const Observations& t : *tests) {
+      const Eigen::Vector2d d = measured_pair(t, pick) - m;
       sum += d * d.transpose();
     }
-    df += static_cast<double>(heaps->size() - 1);
+    df += static_cast<double>(tests->size() - 1);
   }
-  if (!(df > 0.0)) throw stats::InputError("no condition has two heaps: the scatter of H and L is unknown");
+  if (!(df > 0.0)) throw stats::InputError("no condition has two tests: the scatter of the observables is unknown");
   return sum / df;
 }
 
@@ -247,18 +248,20 @@ Eigen::MatrixXd free_directions(const SensitivityPlan& plan, const std::vector<s
 
 Comparison compare_candidates(
     const std::vector<ConditionData>& conditions, const SensitivityPlan& plan,
-    const std::vector<std::vector<std::array<std::vector<HeapObservables>, 3>>>& predicted, double alpha,
-    double power) {
+    const std::vector<std::vector<std::array<std::vector<Observations>, 3>>>& predicted, double alpha,
+    double power, const ObservableSet& observables) {
   Comparison out;
   out.notes = plan.notes;
-  std::vector<const std::vector<HeapObservables>*> lab, model;
+  out.observables = observables;
+  const Pair& pick = observables.independent;
+  std::vector<const std::vector<Observations>*> lab, model;
   for (const ConditionData& c : conditions) {
     lab.push_back(&c.measured);
     model.push_back(&c.predicted);
   }
   double lab_df = 0.0, model_df = 0.0;
-  const Eigen::Matrix2d lab_covariance = pooled_covariance(lab, lab_df);
-  const Eigen::Matrix2d model_covariance = pooled_covariance(model, model_df);
+  const Eigen::Matrix2d lab_covariance = pooled_covariance(lab, pick, lab_df);
+  const Eigen::Matrix2d model_covariance = pooled_covariance(model, pick, model_df);
   if (predicted.size() != plan.knobs.size())
     throw stats::InputError("the sensitivities do not match the plan");
 
@@ -272,14 +275,14 @@ Comparison compare_candidates(
       std::array<Eigen::Vector2d, 3> means;
       std::array<Eigen::Matrix2d, 3> noise;
       for (std::size_t l = 0; l < 3; ++l) {
-        const std::vector<HeapObservables>& heaps =
+        const std::vector<Observations>& tests =
             l == plan.declared_level[k] ? conditions[c].predicted : predicted[k].at(c)[l];
-        if (heaps.empty()) {
-          throw stats::InputError("condition '" + conditions[c].name + "': no heap with " +
+        if (tests.empty()) {
+          throw stats::InputError("condition '" + conditions[c].name + "': no run made its test with " +
                                   plan.knobs[k].name + " = " + std::to_string(curve.levels[l]));
         }
-        means[l] = mean_pair(heaps);
-        noise[l] = model_covariance / static_cast<double>(heaps.size());
+        means[l] = mean_pair(tests, pick);
+        noise[l] = model_covariance / static_cast<double>(tests.size());
       }
       curve.model.push_back(means);
       curve.model_noise.push_back(noise);
@@ -293,7 +296,7 @@ Comparison compare_candidates(
   problem.free.resize(static_cast<Eigen::Index>(2 * conditions.size()),
                       static_cast<Eigen::Index>(free_knobs.size()));
   for (std::size_t c = 0; c < conditions.size(); ++c) {
-    problem.measured.push_back(mean_pair(conditions[c].measured));
+    problem.measured.push_back(mean_pair(conditions[c].measured, pick));
     problem.lab_noise.push_back(lab_covariance / static_cast<double>(conditions[c].measured.size()));
     for (std::size_t j = 0; j < free_knobs.size(); ++j) {
       problem.free.block<2, 1>(static_cast<Eigen::Index>(2 * c), static_cast<Eigen::Index>(j)) =
@@ -388,7 +391,7 @@ Comparison compare_candidates(
     if (!out.indistinguishable.empty()) {
       verdict << "; these data cannot tell it from";
       for (std::size_t k : out.indistinguishable) verdict << " " << out.candidates[k].knob.name;
-      verdict << " (a condition that moves them differently would: another lift speed, H and L apart)";
+      verdict << " (a condition that moves them differently would: " << out.observables.separating_tests << ")";
     }
   } else {
     verdict << "no missing effect detectable with these data; the smallest changes they could show:";
@@ -440,8 +443,9 @@ json comparison_json(const Comparison& comparison) {
               {"verdict", comparison.verdict},
               {"notes", comparison.notes},
               {"method",
-               "each knob at three values (declared and two more), the same seeds; H and mean L of every "
-               "condition at once, their covariance from both scatters; a score test of the residuals along the "
+               "each knob at three values (declared and two more), the same seeds; " +
+                   comparison.observables.independent_name +
+                   " of every condition at once, their covariance from both scatters; a score test of the residuals along the "
                "knob's sensitivity with the free parameters' directions projected out (one-sided at an end of "
                "the range), Holm over the candidates; the value and its interval from the likelihood of the "
                "curve through the three levels, the free parameters at their best"}};

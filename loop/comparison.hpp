@@ -46,7 +46,7 @@ struct CandidateResult {
   std::array<double, 3> levels{};
   double declared = 0.0, best = 0.0;               ///< the knob's value: declared and fitted
   double interval_low = 0.0, interval_high = 0.0;  ///< 95% profile interval, within the range
-  /// -2 log likelihood of H and mean L over the conditions, at the declared and the fitted value (the
+  /// -2 log likelihood of the independent pair (H and mean L; at 2 mm and plateau) over the conditions, at the declared and the fitted value (the
   /// model's curve through its three levels), whose difference gives the interval.
   double chi2_declared = 0.0, chi2_best = 0.0;
   /// The squared score statistic of the residuals along the knob's sensitivity (chi-square(1) under the
@@ -65,6 +65,7 @@ struct CandidateResult {
 
 /// The comparison's verdict.
 struct Comparison {
+  ObservableSet observables;                ///< of the conditions' tests
   std::vector<CandidateResult> candidates;  ///< in catalogue order, the free knobs left out
   std::vector<Knob> free;                   ///< the model's parameters allowed to move with each candidate
   /// They move only along the calibration's solution set (free knobs had a surface_gradient).
@@ -76,12 +77,13 @@ struct Comparison {
   std::vector<std::string> notes;
 };
 
-/// `conditions` hold the measured heaps and the predictions at the declared values; `predicted[k][c][l]`
-/// the heaps of knob k at level l in condition c (the declared level is the predictions themselves).
+/// `conditions` hold the measured tests and the predictions at the declared values; `predicted[k][c][l]`
+/// the tests of knob k at level l in condition c (the declared level is the predictions themselves), all
+/// observations of `observables`.
 Comparison compare_candidates(
     const std::vector<ConditionData>& conditions, const SensitivityPlan& plan,
-    const std::vector<std::vector<std::array<std::vector<HeapObservables>, 3>>>& predicted,
-    double alpha = 0.05, double power = 0.8);
+    const std::vector<std::vector<std::array<std::vector<Observations>, 3>>>& predicted,
+    double alpha = 0.05, double power = 0.8, const ObservableSet& observables = repose_observables());
 
 /// The comparison as JSON.
 nlohmann::json comparison_json(const Comparison& comparison);

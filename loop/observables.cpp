@@ -1,6 +1,7 @@
 #include "loop/observables.hpp"
 
 #include <cmath>
+#include <sstream>
 
 #include "stats/errors.hpp"
 #include "stats/lab_repose.hpp"
@@ -8,17 +9,24 @@
 namespace ballast::loop {
 
 const ObservableSet& repose_observables() {
-  static const ObservableSet set{
-      "repose", {"angle_of_repose_deg", "height_m", "mean_radius_m"}, {kHeight, kMeanRadius}};
+  static const ObservableSet set{"repose",
+                                 {"angle_of_repose_deg", "height_m", "mean_radius_m"},
+                                 {kHeight, kMeanRadius},
+                                 "H and mean L",
+                                 "another lift speed, H and L apart"};
   return set;
 }
 
 const ObservableSet& lateral_observables() {
-  static const ObservableSet set{"lateral", {"resistance_at_2mm_n", "plateau_n"}, {kResistanceAt2mm, kPlateau}};
+  static const ObservableSet set{"lateral",
+                                 {"resistance_at_2mm_n", "plateau_n"},
+                                 {kResistanceAt2mm, kPlateau},
+                                 "the resistance at 2 mm and the plateau",
+                                 "another push speed, the base, crib and shoulder shares apart"};
   return set;
 }
 
-HeapObservables observe_heap(double height_m, const std::vector<double>& radii_m) {
+Observations observe_heap(double height_m, const std::vector<double>& radii_m) {
   if (radii_m.empty()) throw stats::InputError("a heap needs at least one distance L");
   if (!(height_m > 0.0) || !std::isfinite(height_m)) throw stats::InputError("a heap's H must be > 0");
   double sum = 0.0;
@@ -27,7 +35,7 @@ HeapObservables observe_heap(double height_m, const std::vector<double>& radii_m
     sum += l;
   }
   const double n = static_cast<double>(radii_m.size());
-  HeapObservables h;
+  Observations h;
   h.value.resize(repose_observables().size());
   h.value[kAngle] = stats::repose_angle_deg(height_m, radii_m);
   h.value[kHeight] = height_m;
@@ -44,6 +52,51 @@ Observations observe_push(double resistance_at_2mm_n, double plateau_n) {
   o.value[kResistanceAt2mm] = resistance_at_2mm_n;
   o.value[kPlateau] = plateau_n;
   return o;
+}
+
+namespace {
+
+std::string mm(double metres) {
+  std::ostringstream out;
+  out << metres * 1000.0;
+  return out.str();
+}
+
+}  // namespace
+
+Observations observe_push_curve(const std::vector<double>& displacement_m, const std::vector<double>& force_n,
+                                const engine::PushSpec& push) {
+  std::vector<engine::LateralSample> curve(displacement_m.size());
+  for (std::size_t k = 0; k < curve.size(); ++k) {
+    curve[k].displacement = displacement_m[k];
+    curve[k].lateral_force = force_n.at(k);
+  }
+  engine::PushSpec at_2mm = push;
+  at_2mm.readings = {0.002};
+  const engine::LateralReading reading = engine::lateral_readings(curve, at_2mm).at(0);
+  if (reading.samples == 0) {
+    throw stats::InputError("no reading within " + mm(reading.window_low) + "-" + mm(reading.window_high) +
+                            " mm, where the resistance at 2 mm is read");
+  }
+  // The plateau's stretch is the push's, whatever length a round covers, so that a measured round and the
+  // model's curve are averaged over the same displacements.
+  const double from = push.distance * (1.0 - push.plateau_fraction);
+  const double to = push.distance * (1.0 + 1e-9);  // a reading of exactly the distance, in the file's unit
+  double sum = 0.0;
+  std::size_t n = 0;
+  for (const engine::LateralSample& s : curve) {
+    if (s.displacement < from * (1.0 - 1e-9) || s.displacement > to) continue;
+    sum += s.lateral_force;
+    ++n;
+  }
+  if (n == 0) {
+    std::ostringstream fraction;
+    fraction << push.plateau_fraction;
+    throw stats::InputError("no reading within the plateau's stretch, " + mm(from) + "-" + mm(push.distance) +
+                            " mm (the last " + fraction.str() +
+                            " of the push's distance: set push.distance to what the rounds cover)");
+  }
+  return observe_push(reading.force, sum / static_cast<double>(n));
 }
 
 }  // namespace ballast::loop

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "engine/lateral_test.hpp"
+
 namespace ballast::loop {
 
 /// An observable: its index in its test's ObservableSet.
@@ -22,6 +24,9 @@ struct ObservableSet {
   std::string test;  ///< "repose" or "lateral"
   std::vector<std::string> names;
   std::array<Observable, 2> independent{};
+  std::string independent_name;  ///< the pair in words, for reports: "H and mean L"
+  /// Tests that would tell apart effects that move these observables alike, for reports.
+  std::string separating_tests;
 
   std::size_t size() const { return names.size(); }
 };
@@ -36,14 +41,19 @@ struct Observations {
   std::vector<double> value;
   double operator[](Observable o) const { return value[o]; }
 };
-/// The name the loop has long used for a repose heap's observations.
-using HeapObservables = Observations;
 
 /// A heap of height H (m) and distances L_1..L_n (m): alpha = arctan(n H / sum L_i) (Eq. 2), H, sum L_i / n.
 /// Throws stats::InputError for no distance or a non-positive length.
-HeapObservables observe_heap(double height_m, const std::vector<double>& radii_m);
+Observations observe_heap(double height_m, const std::vector<double>& radii_m);
 
 /// A push's resistance at 2 mm and its plateau (N). Throws stats::InputError for a value that is not finite.
 Observations observe_push(double resistance_at_2mm_n, double plateau_n);
+
+/// A push read from its curve (displacements rising, m; forces per sleeper, N), a measured round and a
+/// simulated curve alike: the resistance at 2 mm as the lateral test reads it (a straight line over
+/// push.reading_window) and the plateau, the mean force from (1 - plateau_fraction) of push.distance to
+/// push.distance. Throws stats::InputError when no reading falls in either stretch.
+Observations observe_push_curve(const std::vector<double>& displacement_m, const std::vector<double>& force_n,
+                                const engine::PushSpec& push);
 
 }  // namespace ballast::loop

@@ -16,9 +16,9 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // Degrees of freedom that stand for the normal distribution.
 constexpr double kNormalDf = 1e7;
 
-std::vector<double> values(const std::vector<HeapObservables>& heaps, Observable o) {
+std::vector<double> values(const std::vector<Observations>& heaps, Observable o) {
   std::vector<double> v;
-  for (const HeapObservables& h : heaps) v.push_back(h[o]);
+  for (const Observations& h : heaps) v.push_back(h[o]);
   return v;
 }
 
@@ -99,8 +99,8 @@ ResidualReport analyse_residuals(const std::vector<ConditionData>& conditions, d
   if (!(power > 0.0 && power < 1.0)) throw stats::InputError("power must be in (0, 1)");
   if (conditions.empty()) throw stats::InputError("no condition to compare");
   for (const ConditionData& c : conditions) {
-    if (c.measured.empty()) throw stats::InputError("condition '" + c.name + "': no measured heap");
-    if (c.predicted.empty()) throw stats::InputError("condition '" + c.name + "': no predicted heap");
+    if (c.measured.empty()) throw stats::InputError("condition '" + c.name + "': no measured test");
+    if (c.predicted.empty()) throw stats::InputError("condition '" + c.name + "': no predicted test (every run of it stopped)");
     for (const auto* tests : {&c.measured, &c.predicted}) {
       for (const Observations& o : *tests) {
         if (o.value.size() != observables.size()) {
@@ -119,9 +119,9 @@ ResidualReport analyse_residuals(const std::vector<ConditionData>& conditions, d
     const auto pooled_measured = pooled_variance(conditions, o, true);
     const auto pooled_predicted = pooled_variance(conditions, o, false);
     if (!(pooled_measured.second > 0.0))
-      throw stats::InputError("no condition has two measured heaps: the laboratory's scatter is unknown");
+      throw stats::InputError("no condition has two measured tests: the laboratory's scatter is unknown");
     if (!(pooled_predicted.second > 0.0))
-      throw stats::InputError("no condition has two predicted heaps (seeds): the model's scatter is unknown");
+      throw stats::InputError("no condition has two predicted tests (seeds): the model's scatter is unknown");
     for (std::size_t c = 0; c < conditions.size(); ++c) {
       Residual r;
       r.condition = c;

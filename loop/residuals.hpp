@@ -15,7 +15,7 @@ namespace ballast::loop {
 /// One condition: the laboratory's heaps, the model's heaps (one per seed) and the condition's covariates.
 struct ConditionData {
   std::string name;
-  std::vector<HeapObservables> measured, predicted;
+  std::vector<Observations> measured, predicted;
   /// The values of the fields that vary across the conditions (JSON pointers into the config: the lift speed
   /// "/cylinder/lift_speed" in m/s, ...); the same names in every condition.
   std::vector<std::pair<std::string, double>> covariates;

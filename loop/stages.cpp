@@ -8,14 +8,14 @@ namespace ballast::loop {
 
 using nlohmann::json;
 
-std::vector<std::vector<std::array<std::vector<HeapObservables>, 3>>> arrange_sensitivities(
-    const SensitivityPlan& plan, std::size_t condition_count, const std::vector<PredictedHeap>& heaps) {
-  std::vector<std::vector<std::array<std::vector<HeapObservables>, 3>>> out(
-      plan.knobs.size(), std::vector<std::array<std::vector<HeapObservables>, 3>>(condition_count));
-  for (std::size_t k = 0; k < heaps.size() && k < plan.runs.size(); ++k) {
-    if (!heaps[k].heap) continue;
+std::vector<std::vector<std::array<std::vector<Observations>, 3>>> arrange_sensitivities(
+    const SensitivityPlan& plan, std::size_t condition_count, const std::vector<PredictedTest>& tests) {
+  std::vector<std::vector<std::array<std::vector<Observations>, 3>>> out(
+      plan.knobs.size(), std::vector<std::array<std::vector<Observations>, 3>>(condition_count));
+  for (std::size_t k = 0; k < tests.size() && k < plan.runs.size(); ++k) {
+    if (!tests[k].made) continue;
     const SensitivityRun& run = plan.runs[k];
-    out[run.knob][run.condition][run.level].push_back(observe_heap(heaps[k].height_m, heaps[k].radii_m));
+    out[run.knob][run.condition][run.level].push_back(tests[k].observed);
   }
   return out;
 }

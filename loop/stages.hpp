@@ -14,10 +14,10 @@
 
 namespace ballast::loop {
 
-/// The sensitivity runs' heaps by knob, condition and level, as compare_candidates takes them; `heaps` are
-/// in the order of `plan.runs`, and a run without a heap is left out.
-std::vector<std::vector<std::array<std::vector<HeapObservables>, 3>>> arrange_sensitivities(
-    const SensitivityPlan& plan, std::size_t condition_count, const std::vector<PredictedHeap>& heaps);
+/// The sensitivity runs' observations by knob, condition and level, as compare_candidates takes them;
+/// `tests` are in the order of `plan.runs`, and a run that made no test is left out.
+std::vector<std::vector<std::array<std::vector<Observations>, 3>>> arrange_sensitivities(
+    const SensitivityPlan& plan, std::size_t condition_count, const std::vector<PredictedTest>& tests);
 
 /// Seeds of the runs that check an added effect are the predictions' seeds plus this: fresh fills.
 inline constexpr std::uint64_t kEffectSeedOffset = 1000;

@@ -14,6 +14,7 @@
 
 #include "jobs/errors.hpp"
 #include "jobs/job_request.hpp"
+#include "jobs/pipeline.hpp"
 #include "jobs/service.hpp"
 #include "jobs_test_support.hpp"
 
@@ -125,6 +126,19 @@ TEST_CASE("a loop request is refused with the field named: its data set, its kno
   stone["declared"] = {{"shape", {{"stl", "/etc/passwd"}, {"scale", 0.1}, {"spheres", 5}}}};
   CHECK_THAT(refusal({{"kind", "loop"}, {"data", stone}}), Catch::Contains("/data/declared/shape/stl") &&
                                                                Catch::Contains("absolute path"));
+  // Lateral rounds: one that stops before the push's plateau stretch (the last fifth of its 10 mm) cannot be
+  // read as the model's pushes are, and is refused at submission, before any run; a heap among rounds too.
+  const json rounds = {{"units", "mm"},
+                       {"force_units", "kN"},
+                       {"tests",
+                        {{{"kind", "lateral"}, {"displacement", {1.0, 2.0, 9.0, 10.0}}, {"force", {5, 7, 9, 9}}},
+                         {{"kind", "lateral"}, {"displacement", {1.0, 2.0, 4.0}}, {"force", {5, 7, 8}}}}}};
+  CHECK_THAT(refusal({{"kind", "loop"}, {"data", rounds}}),
+             Catch::Contains("/data/tests/1/displacement") && Catch::Contains("plateau's stretch, 8-10 mm"));
+  json mixed = rounds;
+  mixed["tests"][1] = data["tests"][0];
+  CHECK_THAT(refusal({{"kind", "loop"}, {"data", mixed}}),
+             Catch::Contains("/data/tests/1/kind") && Catch::Contains("one kind"));
 }
 
 TEST_CASE("a loop job's data set names its STL stones in the server's DATA/stl", "[jobs][loop]") {
@@ -224,4 +238,79 @@ TEST_CASE("a loop takes its model from a finished calibration, its factors free 
   CHECK(gradient.at("/parameters/static_friction").get<double>() == Approx(7.3).epsilon(1e-12));
   CHECK(gradient.at("/parameters/rolling_friction").get<double>() == Approx(-17.56).epsilon(1e-12));
   CHECK(tied.at("free_surface").at("at") == optimum);
+}
+
+TEST_CASE("a loop job on lateral rounds runs lateral tests and reads their stored curves", "[jobs][loop][lateral]") {
+  // Two rounds of the tiny bed pushed 2 mm (made up for the test, in mm and N), the model's lateral fields,
+  // one knob. The runs are not made here: each stage's results are written as a worker stores a lateral
+  // run's (its curve), so that what is checked is the plumbing between the queue and loop/.
+  json bed = ballast::test::job_data("tiny_lateral_job.json").at("lateral");
+  bed.erase("seed");
+  bed.erase("threads");
+  const json data = {{"units", "mm"},
+                     {"force_units", "N"},
+                     {"declared", {{"push", bed.at("push")}}},
+                     {"tests",
+                      {{{"kind", "lateral"}, {"displacement", {0.5, 1.0, 1.5, 2.0}}, {"force", {40, 41, 42, 43}}},
+                       {{"kind", "lateral"}, {"displacement", {0.5, 1.0, 1.5, 2.0}}, {"force", {42, 43, 44, 45}}}}}};
+  json model = bed;
+  model.erase("push");
+  const json parameters = {{"restitution", 0.72}, {"static_friction", 0.56}, {"rolling_friction", 0.27}};
+  const JobRequest r = normalise_request({{"kind", "loop"}, {"data", data}, {"lateral", model},
+                                          {"parameters", parameters}, {"seeds", 2}, {"catalogue", false},
+                                          {"knobs", {"/sleeper/static_friction=0.2:0.9:0.56"}}});
+  // The model's curve: F = base + 20 (mu - 0.56) + seed + 2 d (d in mm), sampled every 0.1 mm to 2 mm.
+  const auto curve_result = [](double base, double friction, std::int64_t seed) {
+    json d = json::array(), f = json::array();
+    for (int k = 1; k <= 20; ++k) {
+      d.push_back(1e-4 * k);
+      f.push_back(base + 20.0 * (friction - 0.56) + static_cast<double>(seed) + 2.0 * 0.1 * k);
+    }
+    return json{{"test", "lateral"}, {"curve", {{"displacement", d}, {"lateral_force", f}}}}.dump();
+  };
+  std::vector<RunRow> rows;
+  std::vector<std::string> results;
+  const auto add_stage = [&](const std::vector<RunPlan>& plans) {
+    for (std::size_t k = 0; k < plans.size(); ++k) {
+      const json input = json::parse(plans[k].input);
+      REQUIRE(input.size() == 1);  // the envelope run_test reads as a lateral run
+      const json& config = input.at("lateral");
+      CHECK(config.at("parameters") == parameters);
+      CHECK(config.at("sleeper").at("length") == 0.3);  // the model's bed
+      RunRow row;
+      row.stage = plans[k].stage;
+      row.index = static_cast<std::int64_t>(k);
+      row.state = RunState::Succeeded;
+      row.point = plans[k].point;
+      row.seed = plans[k].seed;
+      rows.push_back(row);
+      const double friction = config.at("sleeper").value("static_friction", 0.56);
+      results.push_back(curve_result(40.0, friction, plans[k].seed));
+    }
+  };
+  add_stage(loop_prediction_runs(r));
+  REQUIRE(rows.size() == 2);
+  const LoopStep sensitivities = advance_loop(r, "predictions", rows, results);
+  CHECK(sensitivities.next_stage == "sensitivities");
+  REQUIRE(sensitivities.runs.size() == 4);  // two more frictions, two seeds
+  add_stage(sensitivities.runs);
+  const LoopStep next = advance_loop(r, "sensitivities", rows, results);
+  json report = next.report;
+  if (next.next_stage == "effect") {
+    add_stage(next.runs);
+    report = advance_loop(r, "effect", rows, results).report;
+  }
+  REQUIRE(report.is_object());
+  // The rounds read where the model's pushes are: a line over 1.5-2.5 mm (here 1.5-2 mm, the rounds' end)
+  // at 2 mm, the mean over the push's last fifth (1.6-2 mm) for the plateau.
+  const json& measured = report.at("conditions").at(0).at("measured");
+  CHECK(measured.at("resistance_at_2mm_n") == json({43.0, 45.0}));
+  CHECK(measured.at("plateau_n") == json({43.0, 45.0}));
+  // The model's: 40 + seed + 2 d at 2 mm with seeds 1 and 2, and over 1.6-2 mm a mean d of 1.8 mm.
+  const json& predicted = report.at("conditions").at(0).at("predicted");
+  CHECK(predicted.at("resistance_at_2mm_n").at(0).get<double>() == Approx(45.0));
+  CHECK(predicted.at("plateau_n").at(1).get<double>() == Approx(45.6));
+  CHECK(report.at("residuals").at(0).at("observable") == "resistance_at_2mm_n");
+  CHECK_THAT(report.at("comparison").at("method").get<std::string>(),
+             Catch::Contains("the resistance at 2 mm and the plateau"));
 }

@@ -44,14 +44,14 @@ TEST_CASE("knobs read, set and scale config fields", "[loop]") {
 
 namespace {
 
-HeapObservables heap(double h, double l) { return observe_heap(h, {l, l, l, l}); }
+Observations heap(double h, double l) { return observe_heap(h, {l, l, l, l}); }
 
 // Two conditions; the model's H falls by 0.02 m per unit of knob A (and L rises 0.01), knob B moves nothing.
 // The lab's heaps are the model's at knob A = `truth` (its declared value is 0.5), plus noise.
 struct Constructed {
   std::vector<ConditionData> conditions;
   SensitivityPlan plan;
-  std::vector<std::vector<std::array<std::vector<HeapObservables>, 3>>> predicted;
+  std::vector<std::vector<std::array<std::vector<Observations>, 3>>> predicted;
 };
 
 Constructed constructed(double truth, stats::RandomStream& noise) {
@@ -62,13 +62,13 @@ Constructed constructed(double truth, stats::RandomStream& noise) {
   c.plan.levels = {knob_levels(a, 0.5), knob_levels(b, 0.5)};
   c.plan.declared_level = {1, 1};
   auto model = [&](double base, double knob_a) {
-    std::vector<HeapObservables> heaps;
+    std::vector<Observations> heaps;
     for (int k = 0; k < 5; ++k)
       heaps.push_back(
           heap(base - 0.02 * knob_a + sd * noise.normal(), 0.1 + 0.01 * knob_a + sd * noise.normal()));
     return heaps;
   };
-  c.predicted.assign(2, std::vector<std::array<std::vector<HeapObservables>, 3>>(2));
+  c.predicted.assign(2, std::vector<std::array<std::vector<Observations>, 3>>(2));
   for (double base : {0.06, 0.05}) {
     ConditionData d;
     d.name = std::to_string(base);
@@ -131,7 +131,7 @@ TEST_CASE("a bias along a free parameter's sensitivity is not taken for a missin
   stats::RandomStream noise(5);
   Constructed c = constructed(0.5, noise);
   for (ConditionData& d : c.conditions) {
-    for (HeapObservables& h : d.measured) h.value[kHeight] += 0.006;
+    for (Observations& h : d.measured) h.value[kHeight] += 0.006;
   }
   const Comparison fixed = compare_candidates(c.conditions, c.plan, c.predicted);
   REQUIRE(fixed.named);
@@ -142,7 +142,7 @@ TEST_CASE("a bias along a free parameter's sensitivity is not taken for a missin
   f.plan.knobs[1].free = true;
   for (std::size_t index = 0; index < 2; ++index) {
     for (std::size_t level : {std::size_t{0}, std::size_t{2}}) {
-      for (HeapObservables& h : f.predicted[1][index][level])
+      for (Observations& h : f.predicted[1][index][level])
         h.value[kHeight] += 0.02 * (f.plan.levels[1][level] - 0.5);
     }
   }
@@ -167,7 +167,7 @@ Constructed with_two_free(Constructed c) {
   c.plan.declared_level.push_back(1);
   for (std::size_t index = 0; index < 2; ++index) {
     for (std::size_t level : {std::size_t{0}, std::size_t{2}}) {
-      for (HeapObservables& h : c.predicted[1][index][level])
+      for (Observations& h : c.predicted[1][index][level])
         h.value[kHeight] += 0.02 * (c.plan.levels[1][level] - 0.5);
     }
   }
@@ -185,7 +185,7 @@ TEST_CASE("free parameters tied by a calibration's surface move only along its s
   stats::RandomStream noise(5);
   Constructed c = with_two_free(constructed(0.5, noise));
   for (ConditionData& d : c.conditions) {
-    for (HeapObservables& h : d.measured) h.value[kHeight] += 0.006;
+    for (Observations& h : d.measured) h.value[kHeight] += 0.006;
   }
 
   const auto tied = [&](double gb, double gc) {

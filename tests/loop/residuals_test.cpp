@@ -17,13 +17,13 @@ using namespace ballast::loop;
 namespace {
 
 // A heap with the given angle (H fixed at 0.3 m, four equal L), so that tests can set angles directly.
-HeapObservables heap_with_angle(double angle_deg) {
+Observations heap_with_angle(double angle_deg) {
   const double l = 0.3 / std::tan(angle_deg * M_PI / 180.0);
   return observe_heap(0.3, {l, l, l, l});
 }
 
-std::vector<HeapObservables> heaps(const std::vector<double>& angles) {
-  std::vector<HeapObservables> h;
+std::vector<Observations> heaps(const std::vector<double>& angles) {
+  std::vector<Observations> h;
   for (double a : angles) h.push_back(heap_with_angle(a));
   return h;
 }
@@ -41,7 +41,7 @@ const ResidualTest& find_test(const ResidualReport& r, const std::string& kind, 
 
 TEST_CASE("a heap's observables follow Eq. 2", "[loop]") {
   // The seed paper's Table 2, test 1 (cm): H 32.6, L 36.0 39.5 43.0 35.6: alpha = arctan(4 x 32.6 / 154.1).
-  const HeapObservables h = observe_heap(0.326, {0.360, 0.395, 0.430, 0.356});
+  const Observations h = observe_heap(0.326, {0.360, 0.395, 0.430, 0.356});
   CHECK(h[kAngle] == Approx(std::atan(4 * 32.6 / 154.1) * 180.0 / M_PI));
   CHECK(h[kAngle] == Approx(40.23).margin(0.01));
   CHECK(h[kMeanRadius] == Approx(0.38525));

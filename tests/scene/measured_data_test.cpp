@@ -152,10 +152,44 @@ TEST_CASE("bad lateral rounds are refused at the field", "[measured][lateral]") 
   json mixed = two_rounds();
   mixed["tests"].push_back({{"H", 30.0}, {"L", {36.0, 37.0}}});
   CHECK_THAT(rounds_refusal(mixed), Catch::Contains("/tests/2/kind") && Catch::Contains("repose test"));
-  // And the loop, which reads heaps, refuses a round by name.
+  // A data set for the loop holds one kind of test: a round among heaps is refused by name, and a heap
+  // among rounds.
   json heaps = three_speeds();
   heaps["tests"].push_back(two_rounds()["tests"][0]);
-  CHECK_THAT(refusal(heaps), Catch::Contains("/tests/6/kind") && Catch::Contains("lateral round"));
+  CHECK_THAT(refusal(heaps), Catch::Contains("/tests/6/kind") &&
+                                 Catch::Contains("a lateral test in a data set of repose tests"));
+  CHECK_THAT(refusal(mixed), Catch::Contains("/tests/2/kind") &&
+                                 Catch::Contains("a repose test in a data set of lateral tests"));
+  json no_force_units = two_rounds();
+  no_force_units.erase("force_units");
+  CHECK_THAT(refusal(no_force_units), Catch::Contains("/force_units"));
+}
+
+TEST_CASE("lateral rounds that declare the same conditions are replicates of one condition",
+          "[measured][lateral]") {
+  json doc = two_rounds();
+  doc["tests"].push_back(doc["tests"][0]);  // a second round pushed at 1 mm/s
+  doc["tests"][2]["test"] = 3;
+  doc["tests"][2]["force"] = {0.0, 6.0, 7.5, 8.8};
+  const MeasuredDataSet set = parse_measured_data(doc, ".");
+  CHECK(set.kind == "lateral");
+  CHECK(set.force_units == "kN");
+  REQUIRE(set.conditions.size() == 2);
+  const MeasuredCondition& steady = set.conditions[0];
+  CHECK(steady.kind == "lateral");
+  REQUIRE(steady.rounds.size() == 2);
+  CHECK(steady.heaps.empty());
+  CHECK(steady.rounds[1].label == 3);
+  CHECK(steady.rounds[1].force_n[3] == Approx(8800.0));
+  // The push as the lateral config reads it: the declared speed, the schema's readings and plateau.
+  CHECK(steady.push.speed == 0.001);
+  CHECK(steady.push.distance == Approx(0.01));
+  CHECK(steady.push.plateau_fraction == Approx(0.2));
+  CHECK(set.conditions[1].push.control == ballast::engine::PushControl::Force);
+  CHECK(set.conditions[1].name == "push/control = \"force\", push/load_steps/0 = 2000, push/load_steps/1 = 4000");
+  // The jacked round stands alone: its scatter is borrowed, and the set says so.
+  REQUIRE(set.warnings.size() == 1);
+  CHECK_THAT(set.warnings[0], Catch::Contains("single test"));
 }
 
 TEST_CASE("the example rounds file reads as one lateral round", "[measured][lateral]") {

@@ -408,9 +408,12 @@ function roundSummary(round) {
 
 // ---- loop: the model against measured data ---------------------------------------------------------------
 
-const OBSERVABLES = { angle_of_repose_deg: ['angle', '°', 1], height_m: ['H', 'cm', 100], mean_radius_m: ['mean L', 'cm', 100] };
+const OBSERVABLES = {
+  angle_of_repose_deg: ['angle', '°', 1], height_m: ['H', 'cm', 100], mean_radius_m: ['mean L', 'cm', 100],
+  resistance_at_2mm_n: ['resistance at 2 mm', 'N', 1], plateau_n: ['plateau', 'N', 1],
+};
 
-/** A residual-scale number with the observable's unit (lengths in cm, as the lab reads them). */
+/** A residual-scale number with the observable's unit (lengths in cm, as the lab reads them; forces in N). */
 function observableValue(observable, value, digits = 2) {
   const [, unit, scale] = OBSERVABLES[observable] ?? [observable, '', 1];
   return value === null || value === undefined ? '–' : `${num(value * scale, digits)} ${unit}`;
