@@ -23,6 +23,7 @@
 #include "loop/predictions.hpp"
 #include "loop/report_json.hpp"
 #include "loop/residuals.hpp"
+#include "loop/seed_pairing.hpp"
 #include "loop/stages.hpp"
 #include "scene/json_fields.hpp"
 #include "scene/measured_data.hpp"
@@ -262,6 +263,13 @@ int loop_command(const std::vector<std::string>& args) {
     for (const std::string& n : comparison.notes) std::cout << "note: " << n << "\n";
     std::cout << comparison.verdict << "\n";
     comparison_doc = loop::comparison_json(comparison);
+    comparison_doc["common_random_numbers"] =
+        loop::seed_pairing_json(loop::seed_pairings(plan, tests, input.observables), plan, input);
+    std::cout << "shared seeds leave of a sensitivity's variance (mean over knobs and conditions):";
+    for (const auto& [name, ratio] : comparison_doc["common_random_numbers"]["mean_variance_ratio"].items()) {
+      std::cout << " " << name << " " << (ratio.is_number() ? std::to_string(ratio.get<double>()) : "-");
+    }
+    std::cout << "\n";
 
     // The effect added: the named knob at its fitted value, fresh seeds, and the error before and after.
     if (comparison.named) {

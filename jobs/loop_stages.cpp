@@ -12,6 +12,7 @@
 #include "loop/predictions.hpp"
 #include "loop/report_json.hpp"
 #include "loop/residuals.hpp"
+#include "loop/seed_pairing.hpp"
 #include "loop/stages.hpp"
 #include "scene/measured_data.hpp"
 #include "stats/errors.hpp"
@@ -225,11 +226,13 @@ LoopStep advance_loop(const JobRequest& r, const std::string& stage, const std::
     return step;
   }
   if (stage == "sensitivities" || stage == "effect") {
+    const std::vector<loop::PredictedTest> tests = stage_tests(s, "sensitivities", runs, results);
     const loop::Comparison comparison = loop::compare_candidates(
-        input.conditions, plan,
-        loop::arrange_sensitivities(plan, s.data.conditions.size(), stage_tests(s, "sensitivities", runs, results)),
-        s.alpha, 0.8, input.observables);
+        input.conditions, plan, loop::arrange_sensitivities(plan, s.data.conditions.size(), tests), s.alpha, 0.8,
+        input.observables);
     comparison_doc = loop::comparison_json(comparison);
+    comparison_doc["common_random_numbers"] =
+        loop::seed_pairing_json(loop::seed_pairings(plan, tests, input.observables), plan, input);
     if (comparison.named) {
       const loop::CandidateResult& named = comparison.candidates[*comparison.named];
       const std::vector<loop::PredictionRun> fresh = loop::effect_runs(predictions, named.knob, named.best);

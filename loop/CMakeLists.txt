@@ -10,6 +10,7 @@ add_library(ballast_loop
   report_json.cpp
   stages.cpp
   residuals.cpp
+  seed_pairing.cpp
 )
 target_include_directories(ballast_loop PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(ballast_loop PUBLIC ballast_engine ballast_stats ballast_scene)

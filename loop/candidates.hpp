@@ -28,7 +28,7 @@ struct Knob {
   bool free = false;
   /// A free knob's derivative of the calibration's fitted response (its surface) at the optimum, per unit of
   /// the knob. When free knobs have one, they move jointly only along the calibration's solution set.
-  std::optional<double> surface_gradient;
+  std::optional<double> surface_gradient{};
 };
 
 /// The repose test's knobs: the ballast-floor friction, the tube wall's friction, the floor's restitution
