@@ -14,6 +14,7 @@ add_executable(ballast
   shapes_command.cpp
   stats_commands.cpp
   submit_command.cpp
+  synth_command.cpp
   task_command.cpp
   test_run_options.cpp
 )

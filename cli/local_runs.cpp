@@ -1,7 +1,10 @@
 #include "cli/local_runs.hpp"
 
 #include <atomic>
+#include <algorithm>
 #include <chrono>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <mutex>
 #include <thread>
@@ -17,6 +20,18 @@
 namespace ballast::cli {
 
 using nlohmann::json;
+
+int default_jobs() { return static_cast<int>(std::max(1u, std::thread::hardware_concurrency())); }
+
+void write_json(const std::string& path, const json& doc) {
+  const std::string part = path + ".part";
+  {
+    std::ofstream out(part);
+    out << doc.dump(2) << "\n";
+    if (!out) throw std::runtime_error("cannot write " + part);
+  }
+  std::filesystem::rename(part, path);
+}
 
 json json_argument(const std::string& text, const std::string& what) {
   try {

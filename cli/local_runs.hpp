@@ -35,6 +35,12 @@ struct LocalPush {
 std::vector<LocalPush> run_lateral_configs(const std::vector<nlohmann::json>& configs, const std::string& base_dir,
                                            int jobs);
 
+/// Runs at once by default: the machine's cores.
+int default_jobs();
+
+/// Writes `doc` to `path` whole or not at all (through PATH.part).
+void write_json(const std::string& path, const nlohmann::json& doc);
+
 /// A JSON argument given inline ("{...}") or as a file name; `what` names it in errors.
 nlohmann::json json_argument(const std::string& text, const std::string& what);
 

@@ -1,5 +1,6 @@
 #include "loop/predictions.hpp"
 
+#include <algorithm>
 #include <map>
 #include <set>
 
@@ -106,6 +107,11 @@ LoopInput loop_input(const scene::MeasuredDataSet& data, const std::vector<Predi
   }
 
   std::vector<std::size_t> missing(data.conditions.size(), 0);
+  if (std::none_of(data.conditions.begin(), data.conditions.end(),
+                   [](const scene::MeasuredCondition& c) { return c.test_count() >= 2; })) {
+    throw scene::SceneFileError("/tests", "no condition has two tests: the laboratory's scatter, against which "
+                                          "every residual is weighed, is unknown (replicate a condition)");
+  }
   for (std::size_t c = 0; c < data.conditions.size(); ++c) {
     ConditionData d;
     d.name = data.conditions[c].name;

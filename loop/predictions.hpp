@@ -47,8 +47,8 @@ const ObservableSet& observables_of(const scene::MeasuredDataSet& data);
 /// (the numeric config fields that differ between conditions; a field given in some conditions only is left
 /// out with a note, since its value elsewhere is a default this library does not know).
 /// A measured round that lacks a stretch the observables are read over throws scene::SceneFileError at it
-/// ("/tests/3/displacement: no reading within ..."); loop_input(data, {}) checks a data set so before any
-/// run is made.
+/// ("/tests/3/displacement: no reading within ..."), as does a data set in which no condition has two
+/// tests (at "/tests"); loop_input(data, {}) checks a data set so before any run is made.
 struct LoopInput {
   ObservableSet observables;  ///< what the conditions' observations are
   std::vector<ConditionData> conditions;

@@ -91,6 +91,39 @@ TEST_CASE("loop and synth refuse bad input by name", "[loop]") {
   const Outcome out = run_ballast(temp, {"synth", "--replicates", "2"});
   CHECK(out.exit_code == 2);
   CHECK_THAT(out.err, Catch::Contains("--out"));
+  const Outcome test = run_ballast(temp, {"synth", "--test", "triaxial", "--out", data});
+  CHECK(test.exit_code == 2);
+  CHECK_THAT(test.err, Catch::Contains("--test is repose or lateral"));
+}
+
+TEST_CASE("synth makes lateral rounds as a field crew reads them, and the loop reads them back", "[loop][lateral]") {
+  // One push of the test suite's tiny bed (2 mm at 20 mm/s), read every 0.5 mm and rounded to 0.1 N.
+  TempDir temp("synth-lateral");
+  json bed = json::parse(read_text(kData + "/jobs/tiny_lateral_job.json")).at("lateral");
+  bed.erase("seed");
+  bed.erase("threads");
+  const std::string data = (temp.path / "rounds.json").string();
+  const Outcome synth = run_ballast(temp, {"synth", "--test", "lateral", "--declared", bed.dump(), "--replicates", "1",
+                                           "--round", "0.1", "--jobs", "1", "--out", data});
+  INFO(synth.err);
+  REQUIRE(synth.exit_code == 0);
+  const json set = json::parse(read_text(data));
+  CHECK(set.at("units") == "mm");
+  CHECK(set.at("force_units") == "N");
+  REQUIRE(set.at("tests").size() == 1);
+  const json& round = set.at("tests").at(0);
+  CHECK(round.at("kind") == "lateral");
+  CHECK(round.at("displacement") == json({0.5, 1.0, 1.5, 2.0}));
+  for (const json& f : round.at("force")) {
+    const double tenths = f.get<double>() * 10.0;
+    CHECK(tenths == Approx(std::round(tenths)).margin(1e-9));
+    CHECK(f.get<double>() > 0.0);
+  }
+  // A single round cannot give the laboratory's scatter: the loop refuses it by name before any run.
+  const Outcome loop = run_ballast(temp, {"loop", data, "--seeds", "2"});
+  CHECK(loop.exit_code == 2);
+  CHECK_THAT(loop.err, Catch::Contains("/tests: no condition has two tests"));
+  CHECK_THAT(loop.err, !Catch::Contains("run 1 of"));
 }
 
 TEST_CASE("the loop takes its model from an exported calibration, its factors tied by the surface",
