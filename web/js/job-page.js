@@ -461,10 +461,22 @@ function renderLoop() {
     el('table', { class: 'data facts' }, el('tbody', {}, Object.entries(effect.rms_residual).map(([o, v]) => el('tr', {},
       el('td', {}, `rms residual of ${OBSERVABLES[o]?.[0] ?? o}`), el('td', { class: 'num' }, `${observableValue(o, v.before)} → ${observableValue(o, v.after)}`))))),
     el('div', { class: `callout ${effect.beyond_noise ? 'warn' : ''}` }, effect.beyond_noise ? 'Something is still beyond the noise.' : 'The residuals are now within the noise.'),
-  ) : '', el('p', { class: 'footnote' }, `${report.cost?.runs ?? '?'} DEM runs, seeds ${(report.seeds ?? []).join(', ')}.`));
+  ) : '', el('p', { class: 'footnote' }, `${report.cost?.runs ?? '?'} DEM runs, seeds ${(report.seeds ?? []).join(', ')}.${sharedSeeds(comparison)}`));
+}
+
+/** What the shared seeds leave of a sensitivity's variance, per observable, as the report measured it. */
+function sharedSeeds(comparison) {
+  const ratios = Object.entries(comparison?.common_random_numbers?.mean_variance_ratio ?? {}).filter(([, v]) => v !== null);
+  if (!ratios.length) return '';
+  return ` Shared seeds leave ${ratios.map(([o, v]) => `${num(v, 2)} of the variance of a sensitivity of ${OBSERVABLES[o]?.[0] ?? o}`).join(', ')} (1: nothing cancels).`;
 }
 
 // ---- heap pictures --------------------------------------------------------------------------------------
+
+/** Whether the job's runs are lateral beds (a lateral job, or a loop on lateral rounds), not heaps. */
+function pushesBeds() {
+  return state.job?.kind === 'lateral' || (state.job?.kind === 'loop' && state.job?.request?.data?.tests?.[0]?.kind === 'lateral');
+}
 
 function heapRuns() {
   return state.runs.filter((r) => r.state === 'succeeded');
@@ -481,14 +493,14 @@ function selectHeapRun(runId, scroll = false) {
 function renderHeapOptions() {
   // A lateral run keeps the bed ready to push and the bed after it, not a heap's moments.
   const moments = $('#heap-time');
-  if (state.job?.kind === 'lateral' && !moments.querySelector('option[value="bed"]')) {
+  if (pushesBeds() && !moments.querySelector('option[value="bed"]')) {
     moments.replaceChildren(el('option', { value: 'bed' }, 'bed, ready to push'), el('option', { value: 'final', selected: '' }, 'after the push'));
     moments.value = 'final';
     $('#heaps-card h2').textContent = 'Bed';
   }
   const runs = heapRuns();
   const select = $('#heap-run');
-  const options = runs.map((r) => el('option', { value: r.id }, `${runLabel(r)} · run #${r.id}${state.job?.kind === 'lateral' ? '' : r.heap ? ` · ${deg(r.angle_of_repose_deg)}` : ' · no heap'}`));
+  const options = runs.map((r) => el('option', { value: r.id }, `${runLabel(r)} · run #${r.id}${pushesBeds() ? '' : r.heap ? ` · ${deg(r.angle_of_repose_deg)}` : ' · no heap'}`));
   if (select.options.length !== options.length) select.replaceChildren(...options);
   if (state.heapRun === null && runs.length) {
     const first = runs.find((r) => r.stage === 'verification' && r.heap) ?? runs.find((r) => r.heap) ?? runs[0];
