@@ -9,6 +9,7 @@
 #include "cli/local_runs.hpp"
 #include "engine/simulation.hpp"
 #include "loop/lateral_rounds.hpp"
+#include "loop/observables.hpp"
 
 namespace ballast::cli {
 
@@ -47,11 +48,7 @@ json heap_test(const LocalHeap& heap, const SynthOptions& o) {
 // One push's round: the curve read every `read_every` of displacement over the span it covers (interpolated
 // between the samples), forces rounded.
 json round_test(const LocalPush& push, const SynthOptions& o) {
-  std::vector<engine::LateralSample> curve(push.displacement_m.size());
-  for (std::size_t k = 0; k < curve.size(); ++k) {
-    curve[k].displacement = push.displacement_m[k];
-    curve[k].lateral_force = push.force_n[k];
-  }
+  const std::vector<engine::LateralSample> curve = loop::push_curve(push.displacement_m, push.force_n);
   const double metres = unit_metres(o.units), newtons = o.force_units == "kN" ? 1000.0 : 1.0;
   json d = json::array(), f = json::array();
   for (int k = 1; !curve.empty() && k * o.read_every * metres <= curve.back().displacement; ++k) {

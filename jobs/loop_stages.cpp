@@ -113,8 +113,7 @@ json surface_gradient(const SurfaceRow& surface, const std::vector<FactorSpec>& 
 
 LoopModel loop_model(const JobRequest& r) {
   LoopModel out;
-  const json& tests = r.full.at("data").at("tests");
-  if (!tests.empty() && tests.at(0).value("kind", "repose") == "lateral") {
+  if (scene::measured_data_kind(r.full.at("data")) == "lateral") {
     // A lateral data set: the request's lateral fields, over the particles of its repose config (a
     // calibration's: its stones and their stiffness are the model's; its cylinder and floor are not).
     out.model = json::object();

@@ -64,13 +64,18 @@ std::string mm(double metres) {
 
 }  // namespace
 
-Observations observe_push_curve(const std::vector<double>& displacement_m, const std::vector<double>& force_n,
-                                const engine::PushSpec& push) {
+std::vector<engine::LateralSample> push_curve(const std::vector<double>& displacement_m, const std::vector<double>& force_n) {
   std::vector<engine::LateralSample> curve(displacement_m.size());
   for (std::size_t k = 0; k < curve.size(); ++k) {
     curve[k].displacement = displacement_m[k];
     curve[k].lateral_force = force_n.at(k);
   }
+  return curve;
+}
+
+Observations observe_push_curve(const std::vector<double>& displacement_m, const std::vector<double>& force_n,
+                                const engine::PushSpec& push) {
+  const std::vector<engine::LateralSample> curve = push_curve(displacement_m, force_n);
   engine::PushSpec at_2mm = push;
   at_2mm.readings = {0.002};
   const engine::LateralReading reading = engine::lateral_readings(curve, at_2mm).at(0);

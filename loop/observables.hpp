@@ -49,6 +49,9 @@ Observations observe_heap(double height_m, const std::vector<double>& radii_m);
 /// A push's resistance at 2 mm and its plateau (N). Throws stats::InputError for a value that is not finite.
 Observations observe_push(double resistance_at_2mm_n, double plateau_n);
 
+/// A curve of displacements (m) and forces (N) as the lateral test's samples, for reading it as the test does.
+std::vector<engine::LateralSample> push_curve(const std::vector<double>& displacement_m, const std::vector<double>& force_n);
+
 /// A push read from its curve (displacements rising, m; forces per sleeper, N), a measured round and a
 /// simulated curve alike: the resistance at 2 mm as the lateral test reads it (a straight line over
 /// push.reading_window) and the plateau, the mean force from (1 - plateau_fraction) of push.distance to

@@ -1,26 +1,15 @@
 #include "loop/seed_pairing.hpp"
 
+#include <array>
 #include <cmath>
 #include <limits>
-#include <array>
 #include <map>
+
+#include "stats/hypothesis_tests.hpp"
 
 namespace ballast::loop {
 
 using nlohmann::json;
-
-namespace {
-
-double sample_variance(const std::vector<double>& v) {
-  double mean = 0.0;
-  for (double x : v) mean += x;
-  mean /= static_cast<double>(v.size());
-  double ss = 0.0;
-  for (double x : v) ss += (x - mean) * (x - mean);
-  return ss / static_cast<double>(v.size() - 1);
-}
-
-}  // namespace
 
 std::vector<SeedPairing> seed_pairings(const SensitivityPlan& plan, const std::vector<PredictedTest>& tests,
                                        const ObservableSet& observables) {
@@ -50,7 +39,8 @@ std::vector<SeedPairing> seed_pairings(const SensitivityPlan& plan, const std::v
       p.condition = key.second;
       p.observable = o;
       p.pairs = low.size();
-      const double v_low = sample_variance(low), v_high = sample_variance(high), v_diff = sample_variance(difference);
+      const double v_low = stats::sample_variance(low), v_high = stats::sample_variance(high),
+                   v_diff = stats::sample_variance(difference);
       const double sum = v_low + v_high;
       p.variance_ratio = sum > 0.0 ? v_diff / sum : std::numeric_limits<double>::quiet_NaN();
       // cov = (v_low + v_high - v_diff) / 2, from var(H - L) = var H + var L - 2 cov.

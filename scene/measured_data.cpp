@@ -99,16 +99,22 @@ MeasuredHeap read_heap(const json& test, std::size_t entry, double metres, Measu
   return heap;
 }
 
-// A round in metres and newtons, its displacements rising and as many forces.
-MeasuredRound read_round(const json& test, std::size_t entry, const json& declared, double metres, double newtons) {
+// A test's conditions as a whole config: `declared` with its own `conditions` merged over it.
+json merged_conditions(const json& declared, const json& test) {
+  json config = declared;
+  if (test.contains("conditions")) config.merge_patch(test.at("conditions"));
+  return config;
+}
+
+// A round in metres and newtons, its displacements rising and as many forces; `config` its merged conditions.
+MeasuredRound read_round(const json& test, std::size_t entry, json config, double metres, double newtons) {
   const std::string at = "/tests/" + std::to_string(entry);
   MeasuredRound round;
   round.entry = entry;
   round.label = test.value("test", static_cast<int>(entry) + 1);
   round.condition = test.value("condition", "");
   round.notes = test.value("notes", "");
-  round.config = declared;
-  if (test.contains("conditions")) round.config.merge_patch(test.at("conditions"));
+  round.config = std::move(config);
   for (const json& d : test.at("displacement")) round.displacement_m.push_back(d.get<double>() * metres);
   for (const json& f : test.at("force")) round.force_n.push_back(f.get<double>() * newtons);
   if (round.force_n.size() != round.displacement_m.size()) {
@@ -130,6 +136,11 @@ std::vector<std::pair<std::string, double>> numeric_fields(const json& config) {
   return out;
 }
 
+std::string measured_data_kind(const json& doc) {
+  const json& tests = doc.at("tests");
+  return tests.empty() || !tests.at(0).is_object() ? "repose" : tests.at(0).value("kind", "repose");
+}
+
 MeasuredDataSet parse_measured_data(const json& doc, const std::string& base_dir) {
   static const SchemaValidator validator(measured_data_schema_text());
   validator.validate(doc);
@@ -140,7 +151,7 @@ MeasuredDataSet parse_measured_data(const json& doc, const std::string& base_dir
   const double metres = unit_metres(set.units);
   const json declared = doc.value("declared", json::object());
   const json& tests = doc.at("tests");
-  set.kind = tests.at(0).value("kind", "repose");
+  set.kind = measured_data_kind(doc);
   const bool lateral = set.kind == "lateral";
   double newtons = 1.0;
   if (lateral) newtons = force_newtons(doc, set.force_units);
@@ -153,12 +164,11 @@ MeasuredDataSet parse_measured_data(const json& doc, const std::string& base_dir
       throw SceneFileError(at + "/kind", "a " + test.value("kind", std::string("repose")) + " test in a data set of " +
                                              set.kind + " tests (the first test's kind): a data set holds one kind");
     }
-    json config = declared;
-    if (test.contains("conditions")) config.merge_patch(test.at("conditions"));
+    json config = merged_conditions(declared, test);
     MeasuredHeap heap;
     MeasuredRound round;
     if (lateral) {
-      round = read_round(test, entry, declared, metres, newtons);
+      round = read_round(test, entry, config, metres, newtons);
     } else {
       heap = read_heap(test, entry, metres, set, config);
     }
@@ -220,7 +230,7 @@ MeasuredRounds parse_measured_rounds(const json& doc, const std::string& base_di
       throw SceneFileError("/tests/" + std::to_string(entry) + "/kind",
                            "a repose test: only lateral rounds are compared with a lateral curve");
     }
-    MeasuredRound round = read_round(test, entry, declared, metres, newtons);
+    MeasuredRound round = read_round(test, entry, merged_conditions(declared, test), metres, newtons);
     try {
       (void)parse_lateral_config(round.config, base_dir);
     } catch (const SceneFileError& error) {

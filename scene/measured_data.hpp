@@ -71,6 +71,10 @@ struct MeasuredRounds {
 /// be > 0".
 MeasuredDataSet parse_measured_data(const nlohmann::json& doc, const std::string& base_dir);
 
+/// The kind of every test of a data set, as parse_measured_data reads it: its first test's ("repose" unless
+/// it says "lateral").
+std::string measured_data_kind(const nlohmann::json& doc);
+
 /// Reads and parses a file; STL paths are relative to its folder. Throws SceneFileError.
 MeasuredDataSet read_measured_data(const std::string& path);
 

@@ -37,14 +37,14 @@ TTestResult finish(double difference, double std_error, double df, double confid
   return result;
 }
 
+}  // namespace
+
 double sample_variance(const std::vector<double>& x) {
   const double m = mean_of(x);
   double sum = 0.0;
   for (double value : x) sum += (value - m) * (value - m);
   return sum / static_cast<double>(x.size() - 1);
 }
-
-}  // namespace
 
 double mean_of(const std::vector<double>& x) {
   double sum = 0.0;

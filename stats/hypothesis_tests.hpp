@@ -61,6 +61,9 @@ std::vector<double> holm_adjusted(const std::vector<double>& p);
 /// Sample mean.
 double mean_of(const std::vector<double>& x);
 
+/// Sample variance (n - 1 in the denominator).
+double sample_variance(const std::vector<double>& x);
+
 /// Sample standard deviation (n - 1 in the denominator).
 double sample_sd(const std::vector<double>& x);
 
