@@ -151,7 +151,9 @@ effect these data detect (alpha over the family, power 0.8).
   --jobs N            runs at once, one engine thread each (default: the cores)
   --alpha A           family-wise level (default 0.05)
   --knob SPEC         a candidate of your own: POINTER=LOW:HIGH[:DECLARED], or POINTER*=LOW:HIGH for a factor
-                      on the declared value ("/cylinder/static_friction=0:0.6:0")
+                      on the declared value ("/cylinder/static_friction=0:0.6:0"), or NAME={PATCH} for a
+                      discrete alternative, a JSON merge patch over each condition
+                      ('jack={"push":{"control":"force","load_steps":[20,40,60],"step_hold":0.1}}')
   --free SPEC         one of the model's own (calibrated) parameters, free to move with every candidate so
                       that a bias the calibration absorbed is not named as an effect, such as
                       /parameters/rolling_friction=0:0.4:0.27 (same syntax; give :DECLARED, the model's
@@ -162,13 +164,17 @@ effect these data detect (alpha over the family, power 0.8).
                       with its fitted surface they move only along its solution set (instead of --model)
   --no-catalogue      only the --knob candidates (default: also the floor friction, tube wall friction,
                       floor restitution and lift speed factor; for rounds the sleeper friction, the bed's
-                      compaction and the push speed factor)
+                      compaction, the push speed factor and jack loading: load steps of an eighth of the
+                      rounds' mean plateau, each held an eighth of the declared push's duration, where the
+                      rounds declare a constant speed)
   --json OUT.json     the whole report: conditions, residuals, tests, candidates, the effect added, cost
 Then the candidates: each knob run at two more values in every condition (the same seeds); a score test of
 the residuals of H and mean L (of the 2 mm reading and the plateau) of all conditions along the knob's sensitivity (Holm over the candidates)
 says which show an effect, and the one whose fit within its range explains most is named, with its value,
 interval and held-out error; else none is detectable, with the change each knob would need to be. A named
-effect is run again with fresh seeds: the residuals before and after.
+effect is run again with fresh seeds: the residuals before and after. A discrete alternative is run beside
+the declared protocol, both with fresh seeds; the fit is the weight of its effect (0 to 1, one-sided), and
+named, it is added whole.
 Cost: conditions x seeds x (2 x knobs + 2) runs.
 )"},
     {"synth", R"(usage: ballast synth --out DATA.json [--test repose|lateral] [--declared J] [--condition J]..

@@ -237,18 +237,18 @@ json effect_stage(LocalStage& stage, const std::vector<loop::PredictionRun>& pre
                   const loop::ResidualReport& report, const loop::CandidateResult& named, double alpha) {
   std::vector<json> fresh;
   std::vector<std::size_t> condition;
-  configs_of(loop::effect_runs(predictions, named.knob, named.best), fresh, condition);
+  configs_of(loop::effect_runs(predictions, named.knob, loop::effect_value(named)), fresh, condition);
   const loop::LoopInput after_input = loop::loop_input(stage.data, stage.run(fresh, condition));
   const loop::ResidualReport after =
       loop::analyse_residuals(after_input.conditions, alpha, 0.8, after_input.observables);
-  std::cout << "with " << named.knob.name << " = " << named.best << " (fresh seeds):\n";
+  std::cout << "with " << named.knob.name << " = " << loop::effect_value(named) << " (fresh seeds):\n";
   for (loop::Observable o = 0; o < report.observables.size(); ++o) {
     std::cout << "  rms residual of " << report.observables.names[o] << ": " << std::setprecision(4)
               << loop::rms_residual(report, o) << " -> " << loop::rms_residual(after, o) << "\n";
   }
   std::cout << (after.beyond_noise ? "  something is still beyond the noise\n"
                                    : "  the residuals are now within the noise\n");
-  return loop::effect_added_json(report, after_input, after, named.knob, named.best);
+  return loop::effect_added_json(report, after_input, after, named.knob, loop::effect_value(named));
 }
 
 // The candidates, each knob at two more values in every condition with the same seeds, and the effect
@@ -313,7 +313,7 @@ int loop_command(const std::vector<std::string>& args) {
   print_report(input, report);
 
   if (o.catalogue) {
-    std::vector<loop::Knob> all = loop::catalogue_of(data.kind);
+    std::vector<loop::Knob> all = loop::catalogue_of(data);
     all.insert(all.end(), knobs.begin(), knobs.end());
     knobs = all;
   }

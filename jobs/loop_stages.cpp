@@ -42,7 +42,7 @@ LoopSetup loop_setup(const JobRequest& r) {
   const int seeds = r.full.at("seeds").get<int>(), first = r.full.at("first_seed").get<int>();
   for (int k = 0; k < seeds; ++k) s.seeds.push_back(static_cast<std::uint64_t>(first + k));
   s.alpha = r.full.at("alpha").get<double>();
-  if (r.full.at("catalogue").get<bool>()) s.knobs = loop::catalogue_of(s.data.kind);
+  if (r.full.at("catalogue").get<bool>()) s.knobs = loop::catalogue_of(s.data);
   for (const json& k : r.full.at("knobs")) s.knobs.push_back(loop::parse_knob(k.get<std::string>()));
   s.knobs.insert(s.knobs.end(), model.free.begin(), model.free.end());
   return s;
@@ -234,19 +234,19 @@ LoopStep advance_loop(const JobRequest& r, const std::string& stage, const std::
         loop::seed_pairing_json(loop::seed_pairings(plan, tests, input.observables), plan, input);
     if (comparison.named) {
       const loop::CandidateResult& named = comparison.candidates[*comparison.named];
-      const std::vector<loop::PredictionRun> fresh = loop::effect_runs(predictions, named.knob, named.best);
+      const std::vector<loop::PredictionRun> fresh = loop::effect_runs(predictions, named.knob, loop::effect_value(named));
       if (stage == "sensitivities") {
         step.next_stage = "effect";
         for (const loop::PredictionRun& p : fresh) {
           step.runs.push_back(run_plan(s, "effect", p.config, p.seed,
-                                       {{"condition", p.condition}, {"knob", named.knob.name}, {"value", named.best}}));
+                                       {{"condition", p.condition}, {"knob", named.knob.name}, {"value", loop::effect_value(named)}}));
         }
         return step;
       }
       const loop::LoopInput after_input = loop::loop_input(s.data, stage_tests(s, "effect", runs, results));
       const loop::ResidualReport after =
           loop::analyse_residuals(after_input.conditions, s.alpha, 0.8, after_input.observables);
-      after_doc = loop::effect_added_json(report, after_input, after, named.knob, named.best);
+      after_doc = loop::effect_added_json(report, after_input, after, named.knob, loop::effect_value(named));
     }
   }
   double wall_time = 0.0;

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "loop/observables.hpp"
 #include "stats/errors.hpp"
 
 namespace ballast::loop {
@@ -40,14 +41,75 @@ std::vector<Knob> lateral_catalogue() {
   };
 }
 
-std::vector<Knob> catalogue_of(const std::string& test) {
-  return test == "lateral" ? lateral_catalogue() : repose_catalogue();
+std::optional<Knob> jack_loading_knob(const std::vector<double>& plateaus_n, const std::vector<json>& configs) {
+  double plateau = 0.0, duration = 0.0;
+  for (double p : plateaus_n) plateau += p / static_cast<double>(plateaus_n.size());
+  for (const json& config : configs) {
+    const json push = config.value("push", json::object());
+    if (push.value("control", "displacement") != "displacement") return std::nullopt;
+    duration += push.value("distance", 0.01) / push.value("speed", 0.001) / static_cast<double>(configs.size());
+  }
+  if (!(plateau > 0.0) || !(duration > 0.0)) return std::nullopt;
+  const double step = kJackStepFraction * plateau;
+  json steps = json::array();
+  for (double load = step; load <= 3.0 * plateau * (1.0 + 1e-9); load += step) steps.push_back(load);
+  Knob k;
+  k.name = "jack loading";
+  k.pointer = "/push/control";
+  k.moves = "load steps held where a constant speed is declared: the sleeper creeps under each step, then runs away";
+  k.low = 0.0;
+  k.high = 1.0;
+  k.alternative = {{"push", {{"control", "force"}, {"load_steps", steps}, {"step_hold", kJackStepFraction * duration}}}};
+  return k;
 }
+
+std::vector<Knob> catalogue_of(const scene::MeasuredDataSet& data) {
+  if (data.kind != "lateral") return repose_catalogue();
+  std::vector<Knob> out = lateral_catalogue();
+  std::vector<double> plateaus;
+  std::vector<json> configs;
+  for (const scene::MeasuredCondition& c : data.conditions) {
+    configs.push_back(c.config);
+    for (const scene::MeasuredRound& r : c.rounds) {
+      try {
+        plateaus.push_back(observe_push_curve(r.displacement_m, r.force_n, c.push)[kPlateau]);
+      } catch (const stats::InputError&) {
+        // A round that cannot be read is refused where the loop reads the data set.
+      }
+    }
+  }
+  if (std::optional<Knob> jack = jack_loading_knob(plateaus, configs)) out.push_back(*jack);
+  return out;
+}
+
+namespace {
+
+// "NAME={PATCH}": a discrete alternative.
+Knob parse_alternative(const std::string& text, std::size_t equals) {
+  Knob k;
+  k.name = text.substr(0, equals);
+  try {
+    k.alternative = json::parse(text.substr(equals + 1));
+  } catch (const json::exception& e) {
+    throw stats::InputError("knob '" + k.name + "': the alternative is not JSON (" + e.what() + ")");
+  }
+  if (!k.alternative.is_object() || k.alternative.empty())
+    throw stats::InputError("knob '" + k.name + "': the alternative must be a JSON object, a patch of the config");
+  k.low = 0.0;
+  k.high = 1.0;
+  k.moves = "a user's alternative";
+  return k;
+}
+
+}  // namespace
 
 Knob parse_knob(const std::string& text) {
   const auto equals = text.find('=');
+  if (equals != std::string::npos && equals > 0 && text[0] != '/' && text.compare(equals + 1, 1, "{") == 0)
+    return parse_alternative(text, equals);
   if (equals == std::string::npos || equals == 0 || text[0] != '/')
-    throw stats::InputError("knob '" + text + "': give POINTER=LOW:HIGH[:DECLARED] (POINTER*= for a factor)");
+    throw stats::InputError("knob '" + text +
+                            "': give POINTER=LOW:HIGH[:DECLARED] (POINTER*= for a factor) or NAME={PATCH}");
   Knob k;
   k.pointer = text.substr(0, equals);
   if (k.pointer.back() == '*') {
@@ -80,6 +142,7 @@ Knob parse_knob(const std::string& text) {
 }
 
 double declared_value(const Knob& knob, const json& config) {
+  if (knob.discrete()) return 0.0;
   if (knob.scale) return 1.0;
   for (const std::string& pointer : {knob.pointer, knob.declared_from}) {
     if (pointer.empty()) continue;
@@ -91,6 +154,13 @@ double declared_value(const Knob& knob, const json& config) {
 
 json with_knob(const json& config, const Knob& knob, double value) {
   json out = config;
+  if (knob.discrete()) {
+    if (value != 0.0 && value != 1.0)
+      throw stats::InputError("knob " + knob.name + ": an alternative is taken whole (0 or 1), not at " +
+                              std::to_string(value));
+    if (value == 1.0) out.merge_patch(knob.alternative);
+    return out;
+  }
   const json::json_pointer at(knob.pointer);
   if (knob.scale) {
     const double base = out.contains(at) && out.at(at).is_number() ? out.at(at).get<double>() : knob.declared;

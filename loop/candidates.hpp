@@ -7,9 +7,12 @@
 #include <string>
 #include <vector>
 
+#include "scene/measured_data.hpp"
+
 namespace ballast::loop {
 
-/// One knob: a field of the config, set to a value or scaled by a factor.
+/// One knob: a field of the config, set to a value or scaled by a factor; or a discrete alternative to what
+/// the conditions declare (a jack's load steps for a push at constant speed), a patch applied whole.
 struct Knob {
   std::string name;     ///< "floor friction"
   std::string pointer;  ///< the config field, a JSON pointer: "/floor/static_friction"
@@ -29,29 +32,49 @@ struct Knob {
   /// A free knob's derivative of the calibration's fitted response (its surface) at the optimum, per unit of
   /// the knob. When free knobs have one, they move jointly only along the calibration's solution set.
   std::optional<double> surface_gradient{};
+  /// A discrete knob's alternative: a JSON merge patch (RFC 7386) over each condition's config. Its value is
+  /// then 0 (as declared) or 1 (the alternative); between them the comparison fits the weight of the
+  /// alternative's effect, and an effect added is the alternative whole. Null for a numeric knob.
+  nlohmann::json alternative = nullptr;
+
+  bool discrete() const { return !alternative.is_null(); }
 };
 
 /// The repose test's knobs: the ballast-floor friction, the tube wall's friction, the floor's restitution
 /// and the actual lift speed against the declared one.
 std::vector<Knob> repose_catalogue();
 
-/// The lateral test's knobs: the ballast-sleeper friction, the bed's compaction (the friction it was rained
-/// in at, which sets its density) and the actual push speed against the declared one. How the push is
-/// driven (a constant speed or a jack's load steps) is not a number and so not a knob: a round's
-/// `conditions` declare it.
+/// The lateral test's numeric knobs: the ballast-sleeper friction, the bed's compaction (the friction it was
+/// rained in at, which sets its density) and the actual push speed against the declared one.
 std::vector<Knob> lateral_catalogue();
 
-/// The catalogue of a kind of test ("repose" or "lateral").
-std::vector<Knob> catalogue_of(const std::string& test);
+/// The lateral test's discrete knob: the rounds loaded by a jack in steps although they declare a push at
+/// constant speed (the seed paper's explanation for two of its three field rounds, section 6.2). The jack's
+/// steps are not declared, so they are sized from the data: `jack_step_fraction` of the rounds' mean
+/// plateau each, up to three times it (the sleeper runs away before), each held `jack_steps_per_push`-th of
+/// the mean declared push's duration (distance over speed), so that the jack reaches the plateau in about
+/// the time the declared push takes. None where a condition already declares force control, or without a
+/// plateau to size the steps from.
+inline constexpr double kJackStepFraction = 0.125;
+std::optional<Knob> jack_loading_knob(const std::vector<double>& plateaus_n, const std::vector<nlohmann::json>& configs);
 
-/// A user's knob from "POINTER=LOW:HIGH[:DECLARED]" ("/cylinder/static_friction=0:0.6:0"), or
-/// "POINTER*=LOW:HIGH" for a scale. Throws stats::InputError naming what is wrong.
+/// The catalogue for a data set of a kind of test: the repose knobs, or the lateral ones with the jack's
+/// steps sized from its rounds.
+std::vector<Knob> catalogue_of(const scene::MeasuredDataSet& data);
+
+/// A user's knob from "POINTER=LOW:HIGH[:DECLARED]" ("/cylinder/static_friction=0:0.6:0"),
+/// "POINTER*=LOW:HIGH" for a scale, or "NAME={PATCH}" for a discrete alternative (a JSON merge patch over
+/// each condition: 'jack={"push":{"control":"force","load_steps":[500,1000],"step_hold":2}}'). Throws
+/// stats::InputError naming what is wrong.
 Knob parse_knob(const std::string& text);
 
-/// The knob's value in a condition: the field's value there, or the knob's declared value (1 for a scale).
+/// The knob's value in a condition: the field's value there, or the knob's declared value (1 for a scale, 0
+/// for a discrete knob).
 double declared_value(const Knob& knob, const nlohmann::json& config);
 
-/// `config` with the knob at `value`: the field set to it, or for a scale the declared value times it.
+/// `config` with the knob at `value`: the field set to it, or for a scale the declared value times it; for
+/// a discrete knob the alternative merged over it at 1, `config` as it is at 0 (other values throw
+/// stats::InputError: an alternative is added whole).
 nlohmann::json with_knob(const nlohmann::json& config, const Knob& knob, double value);
 
 }  // namespace ballast::loop

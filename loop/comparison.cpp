@@ -65,18 +65,27 @@ std::array<double, 3> lagrange_weights(const std::array<double, 3>& x, double at
 // A knob's curve: the model's mean (H, mean L) in each condition at its three levels, and their noise. The
 // curve between levels is Lagrange's quadratic; its noise at a value is that combination's (the levels
 // taken as independent, which common seeds make conservative).
+//
+// A discrete knob's three "levels" are the declared protocol with fresh seeds (0), the predictions (1) and
+// the alternative with the same fresh seeds (2). Its curve is the predictions plus a weight theta of the
+// alternative's effect, the paired difference of levels 2 and 0: theta = 1 is the alternative.
 struct Curve {
   std::array<double, 3> levels{};
   std::size_t declared_level = 1;
+  bool discrete = false;
   std::vector<std::array<Eigen::Vector2d, 3>> model;
   std::vector<std::array<Eigen::Matrix2d, 3>> model_noise;
 
+  std::array<double, 3> weights(double theta) const {
+    if (discrete) return {-theta, 1.0, theta};
+    return lagrange_weights(levels, theta);
+  }
   Eigen::Vector2d at(std::size_t c, double theta) const {
-    const std::array<double, 3> w = lagrange_weights(levels, theta);
+    const std::array<double, 3> w = weights(theta);
     return w[0] * model[c][0] + w[1] * model[c][1] + w[2] * model[c][2];
   }
   Eigen::Matrix2d noise(std::size_t c, double theta) const {
-    const std::array<double, 3> w = lagrange_weights(levels, theta);
+    const std::array<double, 3> w = weights(theta);
     return w[0] * w[0] * model_noise[c][0] + w[1] * w[1] * model_noise[c][1] +
            w[2] * w[2] * model_noise[c][2];
   }
@@ -180,6 +189,7 @@ struct Problem {
 }  // namespace
 
 std::array<double, 3> knob_levels(const Knob& knob, double declared) {
+  if (knob.discrete()) return {0.0, 0.0, 1.0};
   const double span = knob.high - knob.low, tolerance = 1e-9 * span;
   if (declared < knob.low - tolerance || declared > knob.high + tolerance) {
     std::ostringstream m;
@@ -208,7 +218,9 @@ SensitivityPlan plan_sensitivities(const std::vector<PredictionRun>& predictions
     }
     const std::array<double, 3> levels = knob_levels(knob, declared.front());
     const std::size_t declared_level =
-        static_cast<std::size_t>(std::find(levels.begin(), levels.end(), declared.front()) - levels.begin());
+        knob.discrete() ? 1
+                        : static_cast<std::size_t>(std::find(levels.begin(), levels.end(), declared.front()) -
+                                                   levels.begin());
     const std::size_t k = plan.knobs.size();
     plan.knobs.push_back(knob);
     plan.levels.push_back(levels);
@@ -216,7 +228,14 @@ SensitivityPlan plan_sensitivities(const std::vector<PredictionRun>& predictions
     for (std::size_t level = 0; level < 3; ++level) {
       if (level == declared_level) continue;
       for (const PredictionRun& run : predictions) {
-        plan.runs.push_back({k, level, run.condition, run.seed, with_knob(run.config, knob, levels[level])});
+        SensitivityRun s{k, level, run.condition, run.seed, with_knob(run.config, knob, levels[level])};
+        // A discrete knob's two runs share fresh seeds, so that their difference is independent of the
+        // predictions' noise, as a numeric knob's secant is.
+        if (knob.discrete()) {
+          s.seed += kAlternativeSeedOffset;
+          s.config["seed"] = s.seed;
+        }
+        plan.runs.push_back(std::move(s));
       }
     }
   }
@@ -271,6 +290,7 @@ Comparison compare_candidates(
     Curve curve;
     curve.levels = plan.levels[k];
     curve.declared_level = plan.declared_level[k];
+    curve.discrete = plan.knobs[k].discrete();
     for (std::size_t c = 0; c < conditions.size(); ++c) {
       std::array<Eigen::Vector2d, 3> means;
       std::array<Eigen::Matrix2d, 3> noise;
@@ -320,7 +340,8 @@ Comparison compare_candidates(
     r.knob = plan.knobs[k];
     r.levels = curve.levels;
     r.declared = curve.levels[curve.declared_level];
-    r.at_boundary = curve.declared_level != 1;
+    // A discrete alternative is one-sided too: its weight runs from 0 (declared) to 1.
+    r.at_boundary = curve.declared_level != 1 || curve.discrete;
     r.best = problem.best(curve, all);
     r.chi2_declared = problem.deviance(curve, r.declared, all);
     Eigen::VectorXd shift;
@@ -349,7 +370,7 @@ Comparison compare_candidates(
     r.evidence = z * z;
     const double upper = stats::t_upper_tail(z, score_df);  // P(T > z)
     const std::size_t d = curve.declared_level;
-    r.p = d == 0 ? upper : d == 2 ? 1.0 - upper : stats::t_two_sided_p(z, score_df);
+    r.p = d == 0 || curve.discrete ? upper : d == 2 ? 1.0 - upper : stats::t_two_sided_p(z, score_df);
     r.detectable_change = information > 0.0 ? (z_alpha + z_power) / std::sqrt(information)
                                             : std::numeric_limits<double>::infinity();
     // Leave one condition out: the knob (and the free parameters) fitted to the others predict it.
@@ -384,10 +405,15 @@ Comparison compare_candidates(
       if (k != *out.named && out.candidates[k].significant && out.candidates[k].chi2_best - n.chi2_best < 2.0)
         out.indistinguishable.push_back(k);
     }
-    verdict << "missing effect: " << n.knob.name << " (" << n.knob.pointer
-            << (n.knob.scale ? ", a factor" : "") << ") " << n.best << " [" << n.interval_low << ", "
-            << n.interval_high << "], declared " << n.declared << "; evidence " << n.evidence << " (p "
-            << n.p_holm << " Holm)";
+    if (n.knob.discrete()) {
+      verdict << "missing effect: " << n.knob.name << " (an alternative to what is declared), its effect's weight "
+              << n.best << " [" << n.interval_low << ", " << n.interval_high << "] (1: the alternative whole)";
+    } else {
+      verdict << "missing effect: " << n.knob.name << " (" << n.knob.pointer << (n.knob.scale ? ", a factor" : "")
+              << ") " << n.best << " [" << n.interval_low << ", " << n.interval_high << "], declared "
+              << n.declared;
+    }
+    verdict << "; evidence " << n.evidence << " (p " << n.p_holm << " Holm)";
     if (!out.indistinguishable.empty()) {
       verdict << "; these data cannot tell it from";
       for (std::size_t k : out.indistinguishable) verdict << " " << out.candidates[k].knob.name;
@@ -396,12 +422,15 @@ Comparison compare_candidates(
   } else {
     verdict << "no missing effect detectable with these data; the smallest changes they could show:";
     for (const CandidateResult& r : out.candidates) {
-      verdict << " " << r.knob.name << " +-" << r.detectable_change << (r.knob.scale ? " (on the factor 1)" : "") << ";";
+      verdict << " " << r.knob.name << " +-" << r.detectable_change
+              << (r.knob.scale ? " (on the factor 1)" : r.knob.discrete() ? " (of its effect's weight)" : "") << ";";
     }
   }
   out.verdict = verdict.str();
   return out;
 }
+
+double effect_value(const CandidateResult& r) { return r.knob.discrete() ? 1.0 : r.best; }
 
 json comparison_json(const Comparison& comparison) {
   json candidates = json::array();
@@ -427,6 +456,10 @@ json comparison_json(const Comparison& comparison) {
          {"held_out_chi2_after", r.held_out_after},
          {"free_shift", r.free_shift},
          {"moves", r.knob.moves}});
+    if (r.knob.discrete()) {
+      candidates.back()["alternative"] = r.knob.alternative;
+      candidates.back()["added"] = effect_value(r);
+    }
   }
   json named = comparison.named ? json(comparison.candidates[*comparison.named].knob.name) : json(nullptr);
   json tied = json::array();
@@ -443,7 +476,9 @@ json comparison_json(const Comparison& comparison) {
               {"verdict", comparison.verdict},
               {"notes", comparison.notes},
               {"method",
-               "each knob at three values (declared and two more), the same seeds; " +
+               "each knob at three values (declared and two more), the same seeds; a discrete alternative "
+               "and the declared protocol once more, both with fresh seeds, its curve the weight of their "
+               "difference; " +
                    comparison.observables.independent_name +
                    " of every condition at once, their covariance from both scatters; a score test of the residuals along the "
                "knob's sensitivity with the free parameters' directions projected out (one-sided at an end of "

@@ -17,8 +17,13 @@
 namespace ballast::loop {
 
 /// The three values a knob is run at: its declared value and two others spanning its range (the declared
-/// value's runs are the predictions). Throws stats::InputError for a declared value outside the range.
+/// value's runs are the predictions); for a discrete knob {0, 0, 1} (see compare_candidates). Throws
+/// stats::InputError for a declared value outside the range.
 std::array<double, 3> knob_levels(const Knob& knob, double declared);
+
+/// A discrete knob's sensitivity runs (the declared protocol and the alternative) are seeded with the
+/// predictions' seeds plus this: fresh fills, paired between the two.
+inline constexpr std::uint64_t kAlternativeSeedOffset = 1u << 20;
 
 /// One sensitivity run: knob k at one of its two other levels, in one condition, with one seed.
 struct SensitivityRun {
@@ -84,6 +89,9 @@ Comparison compare_candidates(
     const std::vector<ConditionData>& conditions, const SensitivityPlan& plan,
     const std::vector<std::vector<std::array<std::vector<Observations>, 3>>>& predicted,
     double alpha = 0.05, double power = 0.8, const ObservableSet& observables = repose_observables());
+
+/// The value a named effect is added at: its fitted value, or 1 (the alternative whole) for a discrete knob.
+double effect_value(const CandidateResult& r);
 
 /// The comparison as JSON.
 nlohmann::json comparison_json(const Comparison& comparison);

@@ -51,7 +51,8 @@ json effect_added_json(const ResidualReport& before, const LoopInput& after_inpu
   }
   json doc = report_json(after_input, after);
   doc["rms_residual"] = rms;
-  doc["knob"] = {{"pointer", knob.pointer}, {"value", value}};
+  doc["knob"] = {{"name", knob.name}, {"pointer", knob.pointer}, {"value", value}};
+  if (knob.discrete()) doc["knob"]["alternative"] = knob.alternative;
   return doc;
 }
 

@@ -148,8 +148,11 @@ TEST_CASE("the comparison on lateral rounds names the knob whose sensitivity exp
   const Knob sleeper = catalogue[0];
   CHECK(declared_value(sleeper, {{"parameters", {{"static_friction", 0.6}}}}) == 0.6);  // the ballast's
   CHECK(declared_value(sleeper, json::object()) == 0.56);
-  CHECK(catalogue_of("lateral").size() == 3);
-  CHECK(catalogue_of("repose").size() == 4);
+  // A data set of rounds pushed at a constant speed adds the jack's loading, sized from its rounds.
+  const std::vector<Knob> for_rounds = catalogue_of(scene::parse_measured_data(rounds_doc(), "."));
+  REQUIRE(for_rounds.size() == 4);
+  CHECK(for_rounds[3].name == "jack loading");
+  CHECK(for_rounds[3].discrete());
   Knob idle{"idle knob", "/idle", false, 0.5, "", 0.0, 1.0, ""};
   SensitivityPlan plan;
   plan.knobs = {sleeper, idle};

@@ -452,12 +452,15 @@ function renderLoop() {
     el('tbody', {}, candidates.length === 0 ? el('tr', {}, el('td', { class: 'muted', colspan: 7 }, 'No candidates were compared.'))
       : candidates.map((c) => el('tr', { class: c.name === comparison.named ? 'selected' : '' },
         el('td', {}, c.name, c.name === comparison.named ? el('span', { class: 'badge yes' }, ' named') : ''),
-        el('td', { class: 'num' }, num(c.declared, 3)), el('td', { class: 'num' }, `${num(c.best, 3)} [${num(c.interval?.[0], 3)}, ${num(c.interval?.[1], 3)}]`),
+        el('td', { class: 'num' }, c.alternative ? 'as declared' : num(c.declared, 3)),
+        el('td', { class: 'num', title: c.alternative ? 'the weight of the alternative’s effect (1: the alternative whole)' : '' },
+          `${num(c.best, 3)} [${num(c.interval?.[0], 3)}, ${num(c.interval?.[1], 3)}]${c.alternative ? ' of it' : ''}`),
         el('td', { class: 'num' }, num(c.evidence, 2)), el('td', { class: 'num' }, pValue(c.p_holm)), el('td', { class: 'num' }, num(c.detectable_change, 3)),
         el('td', { class: 'num' }, `${num(c.held_out_chi2_before, 1)} → ${num(c.held_out_chi2_after, 1)}`)))));
   const effect = report.effect_added;
   $('#loop-effect').replaceChildren(effect ? el('div', {},
-    el('h3', {}, `With ${effect.knob.pointer} = ${num(effect.knob.value, 3)}, fresh seeds`),
+    el('h3', {}, effect.knob.alternative ? `With ${effect.knob.name} (the alternative whole), fresh seeds`
+      : `With ${effect.knob.pointer} = ${num(effect.knob.value, 3)}, fresh seeds`),
     el('table', { class: 'data facts' }, el('tbody', {}, Object.entries(effect.rms_residual).map(([o, v]) => el('tr', {},
       el('td', {}, `rms residual of ${OBSERVABLES[o]?.[0] ?? o}`), el('td', { class: 'num' }, `${observableValue(o, v.before)} → ${observableValue(o, v.after)}`))))),
     el('div', { class: `callout ${effect.beyond_noise ? 'warn' : ''}` }, effect.beyond_noise ? 'Something is still beyond the noise.' : 'The residuals are now within the noise.'),
