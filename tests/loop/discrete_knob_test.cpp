@@ -6,6 +6,7 @@
 
 #include "loop/candidates.hpp"
 #include "loop/comparison.hpp"
+#include "scene/lateral_config.hpp"
 #include "stats/errors.hpp"
 #include "stats/random.hpp"
 
@@ -33,8 +34,9 @@ TEST_CASE("a discrete knob applies its patch whole, or nothing", "[loop]") {
 TEST_CASE("the jack's steps are sized from the rounds' plateau and the declared push's duration", "[loop]") {
   // Plateaus of 40 and 48 N: steps of 44 / 8 = 5.5 N up to 3 x 44 = 132 N (24 steps). Pushes of 4 mm at 5
   // and 20 mm/s last 0.8 and 0.2 s: each step is held 0.5 / 8 = 0.0625 s.
-  const std::vector<json> configs = {{{"push", {{"speed", 0.005}, {"distance", 0.004}}}},
-                                     {{"push", {{"speed", 0.02}, {"distance", 0.004}}}}};
+  const json readings = {0.001, 0.002, 0.004};
+  const std::vector<json> configs = {{{"push", {{"speed", 0.005}, {"distance", 0.004}, {"readings", readings}}}},
+                                     {{"push", {{"speed", 0.02}, {"distance", 0.004}, {"readings", readings}}}}};
   const std::optional<Knob> jack = jack_loading_knob({40.0, 48.0}, configs);
   REQUIRE(jack);
   const json& push = jack->alternative.at("push");
@@ -43,6 +45,12 @@ TEST_CASE("the jack's steps are sized from the rounds' plateau and the declared 
   CHECK(push.at("load_steps").front().get<double>() == Approx(5.5));
   CHECK(push.at("load_steps").back().get<double>() == Approx(132.0));
   CHECK(push.at("step_hold").get<double>() == Approx(0.0625));
+  // The jacked config is one the lateral test reads: force control, the steps, the hold.
+  const scene::LateralConfig jacked_config = scene::parse_lateral_config(with_knob(configs[0], *jack, 1.0), ".");
+  CHECK(jacked_config.test.push.control == engine::PushControl::Force);
+  CHECK(jacked_config.test.push.load_steps.size() == 24);
+  CHECK(jacked_config.test.push.step_hold == Approx(0.0625));
+  CHECK(jacked_config.test.push.distance == 0.004);
   // Rounds that declare force control already declare their protocol: no candidate.
   std::vector<json> jacked = configs;
   jacked[1]["push"]["control"] = "force";
@@ -130,6 +138,6 @@ TEST_CASE("a discrete alternative is tested one-sided and at its level under the
   int named = 0;
   for (int k = 0; k < 300; ++k) named += compare(constructed(0.0, noise)).named.has_value();
   INFO("named under the null: " << named << " of 300");
-  CHECK(named < 27);
+  CHECK(named < 27);  // 11 of 300 (3.7%) with these seeds
   CHECK(named > 3);  // a one-sided test at 5% that never fires would not be at its level either
 }
