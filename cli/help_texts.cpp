@@ -167,6 +167,8 @@ effect these data detect (alpha over the family, power 0.8).
                       compaction, the push speed factor and jack loading: load steps of an eighth of the
                       rounds' mean plateau, each held an eighth of the declared push's duration, where the
                       rounds declare a constant speed)
+  --model-candidates  also what the model may lack: the stones' shape (clumps where MODEL has spheres), the
+                      rolling torque's other lever, and Young's modulus as a factor 0.5-2
   --json OUT.json     the whole report: conditions, residuals, tests, candidates, the effect added, cost
 Then the candidates: each knob run at two more values in every condition (the same seeds); a score test of
 the residuals of H and mean L (of the 2 mm reading and the plateau) of all conditions along the knob's sensitivity (Holm over the candidates)
@@ -174,7 +176,7 @@ says which show an effect, and the one whose fit within its range explains most 
 interval and held-out error; else none is detectable, with the change each knob would need to be. A named
 effect is run again with fresh seeds: the residuals before and after. A discrete alternative is run beside
 the declared protocol, both with fresh seeds; the fit is the weight of its effect (0 to 1, one-sided), and
-named, it is added whole.
+it is named only where its interval reaches 1, since it is added whole.
 Cost: conditions x seeds x (2 x knobs + 2) runs.
 )"},
     {"synth", R"(usage: ballast synth --out DATA.json [--test repose|lateral] [--declared J] [--condition J]..

@@ -101,7 +101,7 @@ struct LoopOptions {
   std::vector<std::string> free_specs;  // as given, for a calibration's model to add its factors to
   int seeds = 6, first_seed = 1, jobs = default_jobs();
   double alpha = 0.05;
-  bool catalogue = true;
+  bool catalogue = true, model_candidates = false;
   std::vector<loop::Knob> knobs;  // --knob and --free, in the order given
 };
 
@@ -144,6 +144,8 @@ LoopOptions parse_loop_options(const std::vector<std::string>& args) {
       o.knobs.back().moves = "a model parameter free to move with each candidate";
     } else if (a == "--no-catalogue") {
       o.catalogue = false;
+    } else if (a == "--model-candidates") {
+      o.model_candidates = true;
     } else if (!a.empty() && a[0] == '-') {
       throw UsageError("loop: unknown option '" + a + "'");
     } else if (o.data_path) {
@@ -312,11 +314,13 @@ int loop_command(const std::vector<std::string>& args) {
   }
   print_report(input, report);
 
-  if (o.catalogue) {
-    std::vector<loop::Knob> all = loop::catalogue_of(data);
-    all.insert(all.end(), knobs.begin(), knobs.end());
-    knobs = all;
+  std::vector<loop::Knob> all = o.catalogue ? loop::catalogue_of(data) : std::vector<loop::Knob>{};
+  if (o.model_candidates) {
+    const std::vector<loop::Knob> own = loop::model_catalogue(model);
+    all.insert(all.end(), own.begin(), own.end());
   }
+  all.insert(all.end(), knobs.begin(), knobs.end());
+  knobs = all;
   json comparison_doc, after_doc;
   if (!knobs.empty()) {
     std::tie(comparison_doc, after_doc) = candidate_stages(stage, predictions, input, report, knobs, o.alpha);

@@ -191,6 +191,7 @@ void normalise_loop(const json& doc, JobRequest& r, json& full) {
   full["first_seed"] = doc.value("first_seed", 1);
   full["alpha"] = doc.value("alpha", 0.05);
   full["catalogue"] = doc.value("catalogue", true);
+  full["model_candidates"] = doc.value("model_candidates", false);
   full["knobs"] = knob_list("knobs");
   full["free"] = knob_list("free");
 }

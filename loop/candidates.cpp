@@ -41,6 +41,34 @@ std::vector<Knob> lateral_catalogue() {
   };
 }
 
+std::vector<Knob> model_catalogue(const json& model) {
+  std::vector<Knob> out;
+  const auto alternative = [&](std::string name, json patch, std::string moves) {
+    Knob k;
+    k.name = std::move(name);
+    k.low = 0.0;
+    k.high = 1.0;
+    k.alternative = std::move(patch);
+    k.moves = std::move(moves);
+    out.push_back(std::move(k));
+  };
+  // The schemas' defaults: ballast_blocky stones, the contact lever, 5.45e8 Pa.
+  if (model.value("shape", json("ballast_blocky")) == "sphere") {
+    alternative("stone shape: clumps", {{"shape", "ballast_blocky"}},
+                "interlocking stones in place of spheres: a steeper heap, a stiffer bed");
+  }
+  const json parameters = model.value("parameters", json::object());
+  const std::string lever = parameters.value("rolling_lever", "contact");
+  alternative(std::string("rolling lever: ") + (lever == "contact" ? "effective" : "contact"),
+              {{"parameters", {{"rolling_lever", lever == "contact" ? "effective" : "contact"}}}},
+              "the rolling torque's lever (LIGGGHTS's effective radius, or EDEM's contact distance): the "
+              "rolling friction's reach");
+  Knob stiffness{"Young's modulus factor", "/youngs_modulus", true, 5.45e8, "", 0.5, 2.0,
+                 "the contacts' overlap under load: small in a heap, large under a sleeper"};
+  out.push_back(stiffness);
+  return out;
+}
+
 std::optional<Knob> jack_loading_knob(const std::vector<double>& plateaus_n, const std::vector<json>& configs) {
   double plateau = 0.0, duration = 0.0;
   for (double p : plateaus_n) plateau += p / static_cast<double>(plateaus_n.size());

@@ -62,6 +62,13 @@ std::optional<Knob> jack_loading_knob(const std::vector<double>& plateaus_n, con
 /// steps sized from its rounds.
 std::vector<Knob> catalogue_of(const scene::MeasuredDataSet& data);
 
+/// The model's own candidates, for what the model may lack rather than what a laboratory got otherwise than
+/// it declared: the stones' shape (ten-sphere clumps, `ballast_blocky`, where `model` has spheres), the
+/// rolling torque's lever (the other of "contact" and "effective", which changes the rolling friction's
+/// meaning) and Young's modulus as a factor (0.5-2) on the model's. `model` is the loop's model config (its
+/// fields before the conditions'). A numeric knob the model does not give is at the schemas' default.
+std::vector<Knob> model_catalogue(const nlohmann::json& model);
+
 /// A user's knob from "POINTER=LOW:HIGH[:DECLARED]" ("/cylinder/static_friction=0:0.6:0"),
 /// "POINTER*=LOW:HIGH" for a scale, or "NAME={PATCH}" for a discrete alternative (a JSON merge patch over
 /// each condition: 'jack={"push":{"control":"force","load_steps":[500,1000],"step_hold":2}}'). Throws

@@ -396,6 +396,16 @@ Comparison compare_candidates(
     // Among the candidates that show an effect, the one whose fit within its range explains most: a knob
     // whose noisy sensitivity happens to point along the residual cannot reach it within its range.
     r.significant = r.p_holm < alpha && r.chi2_best < r.chi2_declared;
+    // A discrete alternative is added whole, so it counts only where the data hold it whole: a weight whose
+    // interval stops short of 1 points the right way but overshoots (a part of it, or another effect).
+    if (r.significant && r.knob.discrete() && r.interval_high < 1.0) {
+      r.significant = false;
+      std::ostringstream note;
+      note << r.knob.name << ": its effect points along the residual (p " << r.p_holm
+           << " Holm), but its weight " << r.best << " [" << r.interval_low << ", " << r.interval_high
+           << "] stops short of the alternative whole, so it is not named";
+      out.notes.push_back(note.str());
+    }
     if (r.significant && (!out.named || r.chi2_best < out.candidates[*out.named].chi2_best)) out.named = k;
   }
   std::ostringstream verdict;

@@ -85,7 +85,7 @@ struct Constructed {
   std::vector<std::vector<std::array<std::vector<Observations>, 3>>> predicted;
 };
 
-Constructed constructed(double weight, stats::RandomStream& noise) {
+Constructed constructed(double weight, stats::RandomStream& noise, double size = 1.0) {
   Constructed c;
   const Knob jack = parse_knob(R"(jack={"push":{"control":"force","load_rate":100}})");
   c.plan.knobs = {jack};
@@ -93,7 +93,8 @@ Constructed constructed(double weight, stats::RandomStream& noise) {
   c.plan.declared_level = {1};
   auto pushes = [&](double base, double w) {
     std::vector<Observations> out;
-    for (int k = 0; k < 4; ++k) out.push_back(observe_push(base - 4.0 * w + noise.normal(), base + 2.0 + w + noise.normal()));
+    for (int k = 0; k < 4; ++k)
+      out.push_back(observe_push(base - 4.0 * size * w + noise.normal(), base + 2.0 + size * w + noise.normal()));
     return out;
   };
   c.predicted.assign(1, std::vector<std::array<std::vector<Observations>, 3>>(2));
@@ -133,11 +134,46 @@ TEST_CASE("a discrete alternative is tested one-sided and at its level under the
   // The opposite of the alternative's effect is not the alternative: never named.
   stats::RandomStream opposite(19);
   CHECK_FALSE(compare(constructed(-1.0, opposite)).named);
-  // Under the null, named at most about alpha of the time: binomial sd of 300 draws at 5% is 1.3%.
+  // Under the null the score test fires about alpha of the time (binomial sd of 300 draws at 5% is 1.3%);
+  // what it fires on is a part of the alternative, never the whole of it, so nothing is named.
   stats::RandomStream noise(23);
-  int named = 0;
-  for (int k = 0; k < 300; ++k) named += compare(constructed(0.0, noise)).named.has_value();
-  INFO("named under the null: " << named << " of 300");
-  CHECK(named < 27);  // 11 of 300 (3.7%) with these seeds
-  CHECK(named > 3);  // a one-sided test at 5% that never fires would not be at its level either
+  int fired = 0, named = 0;
+  for (int k = 0; k < 300; ++k) {
+    const Comparison r = compare(constructed(0.0, noise));
+    fired += r.candidates[0].p_holm < 0.05;
+    named += r.named.has_value();
+  }
+  INFO("under the null the score fired " << fired << " and named " << named << " of 300");
+  CHECK(fired < 27);  // 11 of 300 (3.7%) with these seeds
+  CHECK(fired > 3);   // a one-sided test at 5% that never fires would not be at its level either
+  CHECK(named <= fired);
+}
+
+TEST_CASE("a discrete alternative that the data hold only in part is not named", "[loop]") {
+  // An alternative five times as strong as what made the data (its weight 0.2): the score test sees the
+  // direction, but the alternative whole would overshoot, so it is not added.
+  stats::RandomStream noise(29);
+  const Comparison r = compare(constructed(0.2, noise, 5.0));
+  INFO(comparison_json(r).dump(1));
+  CHECK_FALSE(r.named);
+  const CandidateResult& jack = r.candidates[0];
+  CHECK(jack.p_holm < 1e-4);
+  CHECK(jack.best == Approx(0.2).margin(0.08));
+  CHECK(jack.interval_high < 1.0);
+  REQUIRE(r.notes.size() == 1);
+  CHECK_THAT(r.notes[0], Catch::Contains("stops short of the alternative whole"));
+}
+
+TEST_CASE("the model's own candidates: the stones' shape, the rolling lever, the stiffness", "[loop]") {
+  const std::vector<Knob> spheres = model_catalogue({{"shape", "sphere"}});
+  REQUIRE(spheres.size() == 3);
+  CHECK(spheres[0].alternative == json{{"shape", "ballast_blocky"}});
+  CHECK(spheres[1].alternative.at("parameters").at("rolling_lever") == "effective");
+  CHECK(spheres[2].scale);
+  CHECK(with_knob({{"youngs_modulus", 1e9}}, spheres[2], 2.0).at("youngs_modulus") == 2e9);
+  CHECK(with_knob(json::object(), spheres[2], 0.5).at("youngs_modulus") == Approx(2.725e8));
+  // A model of clumps (the schemas' default shape) with LIGGGHTS's lever: no shape candidate, the other lever.
+  const std::vector<Knob> clumps = model_catalogue({{"parameters", {{"rolling_lever", "effective"}}}});
+  REQUIRE(clumps.size() == 2);
+  CHECK(clumps[0].name == "rolling lever: contact");
 }
