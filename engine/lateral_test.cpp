@@ -676,8 +676,20 @@ class LateralRun {
     ++p_.looks;
   }
 
-  void push_stretch() {
+  // The time between two looks: a twentieth of a sample's push at the push's speed. Under a jack the sleeper
+  // may run away once the load passes the resistance, so a look then covers at most a twentieth of a sample
+  // at the sleeper's own speed, and the curve keeps a sample every sample_interval of displacement (never
+  // less than a time step, so that every look moves on).
+  double look_stretch() const {
     const double stretch = t_.push.sample_interval / t_.push.speed / kLooksPerSample;
+    if (t_.push.control != PushControl::Force) return stretch;
+    const double speed = std::abs(sim_->wall_velocity(middle_).x());
+    const double running = speed > 0.0 ? t_.push.sample_interval / kLooksPerSample / speed : stretch;
+    return std::max(std::min(stretch, running), sim_->time_step());
+  }
+
+  void push_stretch() {
+    const double stretch = look_stretch();
     if (t_.push.control == PushControl::Force) sim_->set_wall_load(middle_, Vec3(applied_load(), 0, 0));
     advance(stretch);
     look();

@@ -416,6 +416,8 @@ Comparison compare_candidates(
         out.indistinguishable.push_back(k);
     }
     if (n.knob.discrete()) {
+      out.notes.push_back(n.knob.name + " is taken as its patch gives it; its own settings are not fitted here: a "
+                          "loop with the patch in the model and a setting as a knob fits one");
       verdict << "missing effect: " << n.knob.name << " (an alternative to what is declared), its effect's weight "
               << n.best << " [" << n.interval_low << ", " << n.interval_high << "] (1: the alternative whole)";
     } else {

@@ -216,6 +216,13 @@ TEST_CASE("a force-controlled push holds below the bed's resistance and moves th
   CHECK(at_1mm->applied_load > 0.7 * resistance);
   CHECK(at_1mm->applied_load < 1.6 * resistance);
   CHECK(r.curve.back().displacement >= 0.002 * 0.9);
+  // Running away, the sleeper is still sampled every sample_interval of displacement (the looks shorten with
+  // its speed), so the last fifth of the push, where the plateau is read, holds samples.
+  double widest = 0.0;
+  for (std::size_t k = 1; k < r.curve.size(); ++k)
+    widest = std::max(widest, r.curve[k].displacement - r.curve[k - 1].displacement);
+  INFO("widest gap between samples " << widest * 1e3 << " mm");
+  CHECK(widest < 1.5 * ramp.push.sample_interval);
 
   // Load steps held below the resistance: the sleeper barely moves, and the push ends after the last hold.
   LateralTest steps = moved;
