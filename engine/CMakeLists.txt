@@ -6,7 +6,8 @@ add_library(ballast_engine
   contact_law.cpp
   grading.cpp
   heap_measurement.cpp
-  lateral_test.cpp
+  lateral_bed.cpp
+  lateral_run.cpp
   material.cpp
   neighbor_list.cpp
   pair_batch.cpp
