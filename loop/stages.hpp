@@ -19,8 +19,10 @@ namespace ballast::loop {
 std::vector<std::vector<std::array<std::vector<Observations>, 3>>> arrange_sensitivities(
     const SensitivityPlan& plan, std::size_t condition_count, const std::vector<PredictedTest>& tests);
 
-/// Seeds of the runs that check an added effect are the predictions' seeds plus this: fresh fills.
-inline constexpr std::uint64_t kEffectSeedOffset = 1000;
+/// Seeds of the runs that check an added effect are the predictions' seeds plus this: fresh fills, far from
+/// the seeds an engine-made data set is filled with (`ballast synth` starts at 1001), so that no check
+/// repeats a fill of the data it checks.
+inline constexpr std::uint64_t kEffectSeedOffset = 1u << 21;
 
 /// The prediction runs again with the knob at `value` and fresh seeds: the model with the effect added.
 std::vector<PredictionRun> effect_runs(const std::vector<PredictionRun>& predictions, const Knob& knob,
