@@ -368,6 +368,23 @@ try {
       assert(effect.includes(`${report.cost.runs} DEM runs`), `the cost reads: ${effect}`);
       assert(await page.locator('#angles-card').isHidden(), 'a loop job shows the angle card');
       await page.locator('#loop-card').screenshot({ path: path.join(args.artifacts, 'job-loop.png') });
+
+      // The same job as if its named effect were a discrete alternative (the jack's loading): the page gives
+      // the candidate's declared value as "as declared", its fit as a weight, and the effect as added whole.
+      const jacked = structuredClone(job);
+      const candidate = jacked.result.comparison.candidates.find((c) => c.name === report.comparison.named);
+      Object.assign(candidate, { name: 'jack loading', alternative: { push: { control: 'force', load_steps: [5, 10] } }, added: 1 });
+      jacked.result.comparison.named = 'jack loading';
+      jacked.result.effect_added.knob = { name: 'jack loading', pointer: '/push/control', value: 1, alternative: candidate.alternative };
+      await page.route(`**/api/v1/jobs/${job.id}`, (route) => route.fulfill({ json: jacked }));
+      await page.reload();
+      await page.locator('#loop-card').waitFor({ state: 'visible', timeout: 20000 });
+      const jackRow = await page.locator('#loop-candidates tbody tr.selected').innerText();
+      assert(jackRow.includes('jack loading') && jackRow.includes('as declared') && jackRow.includes('of it'),
+        `a discrete candidate's row reads: ${jackRow}`);
+      const jackEffect = await page.locator('#loop-effect').innerText();
+      assert(jackEffect.includes('With jack loading (the alternative whole)'), `a discrete effect added reads: ${jackEffect}`);
+      await page.unroute(`**/api/v1/jobs/${job.id}`);
     } finally {
       loop.child.kill('SIGTERM');
     }
