@@ -299,9 +299,25 @@ int loop_command(const std::vector<std::string>& args) {
 
   const auto start = std::chrono::steady_clock::now();
   const std::vector<loop::PredictionRun> predictions = loop::plan_predictions(data, model, seed_list);
+  // The candidates: the catalogue's, the model's own if asked, then the user's and the free parameters; every
+  // config they will run is built now, so that a knob the engine refuses stops the loop before any run.
+  std::vector<loop::Knob> all = o.catalogue ? loop::catalogue_of(data) : std::vector<loop::Knob>{};
+  if (o.model_candidates) {
+    const std::vector<loop::Knob> own = loop::model_catalogue(model);
+    all.insert(all.end(), own.begin(), own.end());
+  }
+  all.insert(all.end(), knobs.begin(), knobs.end());
+  knobs = all;
+  const std::string base_dir = std::filesystem::path(*o.data_path).parent_path().string();
+  try {
+    if (!knobs.empty())
+      loop::check_sensitivity_configs(loop::plan_sensitivities(predictions, knobs), data.kind, base_dir);
+  } catch (const stats::InputError& error) {
+    throw SceneInputError(std::string("loop: ") + error.what());
+  }
   std::cerr << "loop: " << data.conditions.size() << " condition(s) x " << o.seeds << " seeds = "
             << predictions.size() << " runs on " << o.jobs << " thread(s)\n";
-  LocalStage stage{data, std::filesystem::path(*o.data_path).parent_path().string(), o.jobs};
+  LocalStage stage{data, base_dir, o.jobs};
   std::vector<json> configs;
   std::vector<std::size_t> condition;
   configs_of(predictions, configs, condition);
@@ -314,13 +330,6 @@ int loop_command(const std::vector<std::string>& args) {
   }
   print_report(input, report);
 
-  std::vector<loop::Knob> all = o.catalogue ? loop::catalogue_of(data) : std::vector<loop::Knob>{};
-  if (o.model_candidates) {
-    const std::vector<loop::Knob> own = loop::model_catalogue(model);
-    all.insert(all.end(), own.begin(), own.end());
-  }
-  all.insert(all.end(), knobs.begin(), knobs.end());
-  knobs = all;
   json comparison_doc, after_doc;
   if (!knobs.empty()) {
     std::tie(comparison_doc, after_doc) = candidate_stages(stage, predictions, input, report, knobs, o.alpha);

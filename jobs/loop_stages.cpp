@@ -186,6 +186,17 @@ std::vector<RunPlan> loop_prediction_runs(const JobRequest& r) {
   return runs;
 }
 
+void check_loop_knobs(const JobRequest& r) {
+  const LoopSetup s = loop_setup(r);
+  if (s.knobs.empty()) return;
+  try {
+    loop::check_sensitivity_configs(loop::plan_sensitivities(loop::plan_predictions(s.data, s.model, s.seeds), s.knobs),
+                                    s.data.kind, r.stl_dir.string());
+  } catch (const stats::InputError& error) {
+    throw RequestError("/knobs", error.what());
+  }
+}
+
 std::int64_t loop_planned_run_count(const JobRequest& r) {
   const LoopSetup s = loop_setup(r);
   const std::vector<loop::PredictionRun> predictions = loop::plan_predictions(s.data, s.model, s.seeds);

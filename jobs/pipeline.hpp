@@ -78,6 +78,11 @@ struct LoopModel {
 };
 LoopModel loop_model(const JobRequest& request);
 
+/// Every config a loop's sensitivities will run, built at submission (STL names in request.stl_dir), so that
+/// a knob the engine refuses is a 400 at /knobs now rather than a job that fails after its predictions.
+/// Throws RequestError.
+void check_loop_knobs(const JobRequest& request);
+
 /// What a loop stage's end leads to: the next stage's runs, or the job's report.
 struct LoopStep {
   std::string next_stage;           ///< "" when the job is done

@@ -140,6 +140,7 @@ std::int64_t Service::submit(const JobRequest& given) {
           : given;
   request.stl_dir = stl_folder(options_.data_dir);
   check_request_files(request, request.stl_dir);
+  if (request.kind == JobKind::Loop) check_loop_knobs(request);
   // Counted before the transaction: two submissions racing past a full queue by one are harmless, a queue
   // that grows without end is not.
   if (const std::int64_t unfinished = store_.unfinished_jobs(); unfinished >= options_.max_unfinished_jobs) {

@@ -1,8 +1,13 @@
 #include "loop/stages.hpp"
 
 #include <cmath>
+#include <set>
+#include <sstream>
 
 #include "loop/report_json.hpp"
+#include "scene/lateral_config.hpp"
+#include "scene/repose_config.hpp"
+#include "stats/errors.hpp"
 
 namespace ballast::loop {
 
@@ -18,6 +23,28 @@ std::vector<std::vector<std::array<std::vector<Observations>, 3>>> arrange_sensi
     out[run.knob][run.condition][run.level].push_back(tests[k].observed);
   }
   return out;
+}
+
+void check_sensitivity_configs(const SensitivityPlan& plan, const std::string& kind, const std::string& base_dir) {
+  std::set<std::array<std::size_t, 3>> checked;  // (knob, level, condition): the seeds do not change a config's validity
+  for (const SensitivityRun& run : plan.runs) {
+    if (!checked.insert({run.knob, run.level, run.condition}).second) continue;
+    const auto refuse = [&](const std::string& what) {
+      std::ostringstream m;
+      m << "knob " << plan.knobs[run.knob].name << " at " << plan.levels[run.knob][run.level] << " in condition "
+        << run.condition + 1 << " makes a config the engine refuses: " << what;
+      throw stats::InputError(m.str());
+    };
+    try {
+      if (kind == "lateral") {
+        (void)scene::parse_lateral_config(run.config, base_dir);
+      } else {
+        (void)scene::parse_repose_config(run.config, base_dir);
+      }
+    } catch (const std::exception& error) {  // a SceneFileError's what() names its field
+      refuse(error.what());
+    }
+  }
 }
 
 std::vector<PredictionRun> effect_runs(const std::vector<PredictionRun>& predictions, const Knob& knob,

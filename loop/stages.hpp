@@ -6,6 +6,7 @@
 #include <array>
 #include <cstdint>
 #include <nlohmann/json.hpp>
+#include <string>
 #include <vector>
 
 #include "loop/comparison.hpp"
@@ -18,6 +19,13 @@ namespace ballast::loop {
 /// `tests` are in the order of `plan.runs`, and a run that made no test is left out.
 std::vector<std::vector<std::array<std::vector<Observations>, 3>>> arrange_sensitivities(
     const SensitivityPlan& plan, std::size_t condition_count, const std::vector<PredictedTest>& tests);
+
+/// Every config the sensitivities will run (each knob at each of its levels, in each condition) built as the
+/// engine builds it, before any run: a knob that makes a config the engine refuses (a field the schema does
+/// not have, a patch's bad value) is refused at once. `kind` is the data set's ("repose" or "lateral"), STL
+/// names relative to `base_dir`. Throws stats::InputError naming the knob, its value, the condition and the
+/// field.
+void check_sensitivity_configs(const SensitivityPlan& plan, const std::string& kind, const std::string& base_dir);
 
 /// Seeds of the runs that check an added effect are the predictions' seeds plus this: fresh fills, far from
 /// the seeds an engine-made data set is filled with (`ballast synth` starts at 1001), so that no check

@@ -88,6 +88,12 @@ TEST_CASE("loop and synth refuse bad input by name", "[loop]") {
       run_ballast(temp, {"loop", kData + "/../../examples/lab_table2.json", "--seeds", "1"});
   CHECK(seeds.exit_code == 2);
   CHECK_THAT(seeds.err, Catch::Contains("--seeds"));
+  // A knob whose configs the engine refuses stops the loop before its first run, naming the knob and field.
+  const Outcome patch = run_ballast(temp, {"loop", kData + "/../../examples/lab_table2.json", "--seeds", "2",
+                                           "--no-catalogue", "--knob", R"(backwards={"cylinder":{"lift_speed":-0.01}})"});
+  CHECK(patch.exit_code == 2);
+  CHECK_THAT(patch.err, Catch::Contains("knob backwards at 1") && Catch::Contains("/cylinder/lift_speed"));
+  CHECK_THAT(patch.err, !Catch::Contains("run 1 of"));
   const Outcome out = run_ballast(temp, {"synth", "--replicates", "2"});
   CHECK(out.exit_code == 2);
   CHECK_THAT(out.err, Catch::Contains("--out"));

@@ -122,6 +122,13 @@ TEST_CASE("a loop request is refused with the field named: its data set, its kno
   CHECK_THAT(refusal({{"kind", "loop"}, {"data", bad}}), Catch::Contains("/data/tests/1/H"));
   CHECK_THAT(refusal({{"kind", "loop"}, {"data", data}, {"knobs", {"/floor/static_friction=0.9:0.1"}}}),
              Catch::Contains("/knobs/0"));
+  // A knob whose configs the engine refuses (here a discrete patch with a lift speed below 0) is refused at
+  // submission (Service::submit checks every config the sensitivities will run), before any run is made.
+  const JobRequest patched = normalise_request(
+      {{"kind", "loop"}, {"data", data}, {"knobs", {R"(backwards={"cylinder":{"lift_speed":-0.01}})"}}});
+  CHECK_THROWS_WITH(check_loop_knobs(patched),
+                    Catch::Contains("/knobs") && Catch::Contains("knob backwards at 1") &&
+                        Catch::Contains("/cylinder/lift_speed"));
   json stone = data;
   stone["declared"] = {{"shape", {{"stl", "/etc/passwd"}, {"scale", 0.1}, {"spheres", 5}}}};
   CHECK_THAT(refusal({{"kind", "loop"}, {"data", stone}}), Catch::Contains("/data/declared/shape/stl") &&
