@@ -301,13 +301,7 @@ int loop_command(const std::vector<std::string>& args) {
   const std::vector<loop::PredictionRun> predictions = loop::plan_predictions(data, model, seed_list);
   // The candidates: the catalogue's, the model's own if asked, then the user's and the free parameters; every
   // config they will run is built now, so that a knob the engine refuses stops the loop before any run.
-  std::vector<loop::Knob> all = o.catalogue ? loop::catalogue_of(data) : std::vector<loop::Knob>{};
-  if (o.model_candidates) {
-    const std::vector<loop::Knob> own = loop::model_catalogue(model);
-    all.insert(all.end(), own.begin(), own.end());
-  }
-  all.insert(all.end(), knobs.begin(), knobs.end());
-  knobs = all;
+  knobs = loop::loop_knobs(data, model, o.catalogue, o.model_candidates, knobs);
   const std::string base_dir = std::filesystem::path(*o.data_path).parent_path().string();
   try {
     if (!knobs.empty())

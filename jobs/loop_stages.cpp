@@ -42,13 +42,11 @@ LoopSetup loop_setup(const JobRequest& r) {
   const int seeds = r.full.at("seeds").get<int>(), first = r.full.at("first_seed").get<int>();
   for (int k = 0; k < seeds; ++k) s.seeds.push_back(static_cast<std::uint64_t>(first + k));
   s.alpha = r.full.at("alpha").get<double>();
-  if (r.full.at("catalogue").get<bool>()) s.knobs = loop::catalogue_of(s.data);
-  if (r.full.value("model_candidates", false)) {
-    const std::vector<loop::Knob> own = loop::model_catalogue(s.model);
-    s.knobs.insert(s.knobs.end(), own.begin(), own.end());
-  }
-  for (const json& k : r.full.at("knobs")) s.knobs.push_back(loop::parse_knob(k.get<std::string>()));
-  s.knobs.insert(s.knobs.end(), model.free.begin(), model.free.end());
+  std::vector<loop::Knob> own;
+  for (const json& k : r.full.at("knobs")) own.push_back(loop::parse_knob(k.get<std::string>()));
+  own.insert(own.end(), model.free.begin(), model.free.end());
+  s.knobs = loop::loop_knobs(s.data, s.model, r.full.at("catalogue").get<bool>(),
+                             r.full.value("model_candidates", false), own);
   return s;
 }
 

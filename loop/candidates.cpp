@@ -110,6 +110,17 @@ std::vector<Knob> catalogue_of(const scene::MeasuredDataSet& data) {
   return out;
 }
 
+std::vector<Knob> loop_knobs(const scene::MeasuredDataSet& data, const json& model, bool catalogue,
+                             bool model_candidates, const std::vector<Knob>& own) {
+  std::vector<Knob> out = catalogue ? catalogue_of(data) : std::vector<Knob>{};
+  if (model_candidates) {
+    const std::vector<Knob> mine = model_catalogue(model);
+    out.insert(out.end(), mine.begin(), mine.end());
+  }
+  out.insert(out.end(), own.begin(), own.end());
+  return out;
+}
+
 namespace {
 
 // "NAME={PATCH}": a discrete alternative.

@@ -50,11 +50,11 @@ std::vector<Knob> lateral_catalogue();
 
 /// The lateral test's discrete knob: the rounds loaded by a jack in steps although they declare a push at
 /// constant speed (the seed paper's explanation for two of its three field rounds, section 6.2). The jack's
-/// steps are not declared, so they are sized from the data: `jack_step_fraction` of the rounds' mean
-/// plateau each, up to three times it (the sleeper runs away before), each held `jack_steps_per_push`-th of
-/// the mean declared push's duration (distance over speed), so that the jack reaches the plateau in about
-/// the time the declared push takes. None where a condition already declares force control, or without a
-/// plateau to size the steps from.
+/// steps are not declared, so they are sized from the data: kJackStepFraction of the rounds' mean plateau
+/// each, up to three times it (the sleeper runs away before), each held kJackStepFraction of the mean
+/// declared push's duration (distance over speed). One fraction for both, so that the 1 / kJackStepFraction
+/// steps to the plateau take the declared push's duration. None where a condition already declares force
+/// control, or without a plateau to size the steps from.
 inline constexpr double kJackStepFraction = 0.125;
 std::optional<Knob> jack_loading_knob(const std::vector<double>& plateaus_n, const std::vector<nlohmann::json>& configs);
 
@@ -68,6 +68,11 @@ std::vector<Knob> catalogue_of(const scene::MeasuredDataSet& data);
 /// meaning) and Young's modulus as a factor (0.5-2) on the model's. `model` is the loop's model config (its
 /// fields before the conditions'). A numeric knob the model does not give is at the schemas' default.
 std::vector<Knob> model_catalogue(const nlohmann::json& model);
+
+/// A loop's candidates in the order its reports give them: the catalogue's for the data set (if
+/// `catalogue`), the model's own (if `model_candidates`), then `own` (the user's knobs and free parameters).
+std::vector<Knob> loop_knobs(const scene::MeasuredDataSet& data, const nlohmann::json& model, bool catalogue,
+                             bool model_candidates, const std::vector<Knob>& own);
 
 /// A user's knob from "POINTER=LOW:HIGH[:DECLARED]" ("/cylinder/static_friction=0:0.6:0"),
 /// "POINTER*=LOW:HIGH" for a scale, or "NAME={PATCH}" for a discrete alternative (a JSON merge patch over
